@@ -1,0 +1,40 @@
+# The README's two commands: `make run` and `make test`. Both install what is missing first.
+BUILD      ?= build
+ASAN_BUILD ?= build-asan
+JOBS       ?= $(shell nproc)
+CMAKE_ARGS ?=
+
+.PHONY: setup configure build run test asan bench clean
+
+setup:
+	@bash scripts/setup.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+
+configure: setup $(BUILD)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+# Until the server exists: the filter over the shipped recorded scans, with a summary per scan.
+run: build
+	$(BUILD)/unisat filter --mission data/demo/mission.json --scans data/demo/scans.jsonl --format summary
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	$(MAKE) --no-print-directory asan
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything, running every test.
+asan: setup
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNISAT_SANITIZE=ON $(CMAKE_ARGS)
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+bench: build
+	@mkdir -p $(BUILD)/bench
+	$(BUILD)/bench_filter data/missions/base.json $(BUILD)/bench/filter.json
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD)

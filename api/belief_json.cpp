@@ -1,0 +1,41 @@
+#include "api/belief_json.h"
+
+namespace unisat::api {
+namespace {
+
+nlohmann::json pos_cov_json(const Gaussian& g) {
+  const Mat2 c = g.pos_cov();
+  return nlohmann::json::array({{c(0, 0), c(0, 1)}, {c(1, 0), c(1, 1)}});
+}
+
+nlohmann::json moments_json(const Label& label, TrackKind kind, double r, const Gaussian& g) {
+  return {{"label", label.str()},
+          {"kind", kind_name(kind)},
+          {"r", r},
+          {"mean", {g.mean(0), g.mean(1)}},
+          {"cov", pos_cov_json(g)}};
+}
+
+}  // namespace
+
+nlohmann::json lmb_component_json(const LmbComponent& c) {
+  return moments_json(c.label, c.kind(), c.r, c.moments());
+}
+
+nlohmann::json estimate_json(const Estimate& e) { return moments_json(e.label, e.kind, e.r, e.moments); }
+
+nlohmann::json belief_line_json(const Glmb& g, const Lmb& lmb, const std::vector<Estimate>& est,
+                                double entropy) {
+  nlohmann::json lmb_j = nlohmann::json::array();
+  for (const auto& c : lmb.components) lmb_j.push_back(lmb_component_json(c));
+  nlohmann::json est_j = nlohmann::json::array();
+  for (const auto& e : est) est_j.push_back(estimate_json(e));
+  return {{"t", g.t},
+          {"cardinality", g.cardinality()},
+          {"entropy", entropy},
+          {"hypotheses", g.hyps.size()},
+          {"lmb", std::move(lmb_j)},
+          {"estimates", std::move(est_j)}};
+}
+
+}  // namespace unisat::api

@@ -1,0 +1,23 @@
+// Wire format of the belief: the filter's per-scan line, LMB components and estimates.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "engine/estimator.h"
+#include "engine/glmb.h"
+#include "engine/lmb.h"
+
+namespace unisat::api {
+
+/// {"label", "kind", "r", "mean": [x, y], "cov": [[..], [..]]} (position only).
+nlohmann::json lmb_component_json(const LmbComponent& c);
+/// {"label", "kind", "r", "mean": [x, y], "cov": [[..], [..]]}.
+nlohmann::json estimate_json(const Estimate& e);
+
+/// The line `unisat filter` prints per scan:
+/// {"t", "cardinality": [p0, p1, ...], "entropy", "hypotheses", "lmb": [...], "estimates": [...]}.
+nlohmann::json belief_line_json(const Glmb& g, const Lmb& lmb, const std::vector<Estimate>& est,
+                                double entropy);
+
+}  // namespace unisat::api

@@ -1,0 +1,424 @@
+#include "api/mission_json.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <utility>
+
+namespace unisat::api {
+namespace {
+
+using json = nlohmann::json;
+
+// The engine (spatial_density.cpp) rejects mixtures nested deeper than this; the parser stops
+// at the same depth so that hostile input cannot recurse further.
+constexpr int kMaxMixtureDepth = 8;
+constexpr std::size_t kUnbounded = SIZE_MAX;
+
+// Readers throw Bad; the public functions turn it into a ParamError.
+struct Bad {
+  ParamError e;
+};
+[[noreturn]] void fail(std::string at, std::string reason) {
+  throw Bad{{std::move(at), std::move(reason)}};
+}
+
+// One reference token of a JSON pointer (RFC 6901: "~" -> "~0", "/" -> "~1").
+std::string token(const std::string& key) {
+  std::string out;
+  for (char c : key) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+  return out;
+}
+std::string idx(const std::string& at, std::size_t i) { return at + "/" + std::to_string(i); }
+
+std::string kind(const json& v) {
+  if (v.is_null()) return "null";
+  const std::string t = v.is_number_integer() ? "integer" : v.type_name();
+  return (t == "array" || t == "object" || t == "integer" ? "an " : "a ") + t;
+}
+
+// ---- typed readers: T read(const json& value, const std::string& pointer) ----
+
+double num(const json& v, const std::string& at) {
+  if (!v.is_number()) fail(at, "must be a number, not " + kind(v));
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail(at, "must be a finite number");
+  return d;
+}
+
+int integer(const json& v, const std::string& at) {
+  const std::string range =
+      "must be an integer in " + std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX);
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) fail(at, range);
+  } else if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if (i < INT_MIN || i > INT_MAX) fail(at, range);
+  } else {
+    // Integral floats (1000.0, 1e3) are accepted; 1.5 is not.
+    const double d = num(v, at);
+    if (d != std::floor(d)) fail(at, "must be an integer, not " + v.dump());
+    if (d < INT_MIN || d > INT_MAX) fail(at, range);
+    return static_cast<int>(d);
+  }
+  return v.get<int>();
+}
+
+bool boolean(const json& v, const std::string& at) {
+  if (!v.is_boolean()) fail(at, "must be true or false, not " + kind(v));
+  return v.get<bool>();
+}
+
+std::string str(const json& v, const std::string& at) {
+  if (!v.is_string()) fail(at, "must be a string, not " + kind(v));
+  return v.get<std::string>();
+}
+
+Vec2 vec2(const json& v, const std::string& at) {
+  if (!v.is_array() || v.size() != 2) fail(at, "must be an array of two numbers [x, y]");
+  return {num(v[0], idx(at, 0)), num(v[1], idx(at, 1))};
+}
+
+Mat2 mat2(const json& v, const std::string& at) {
+  if (!v.is_array() || v.size() != 2) fail(at, "must be a 2x2 matrix [[a, b], [c, d]]");
+  Mat2 m;
+  m.row(0) = vec2(v[0], idx(at, 0)).transpose();
+  m.row(1) = vec2(v[1], idx(at, 1)).transpose();
+  return m;
+}
+
+/// An array of at most `max` elements, each read with `read`.
+template <class Read>
+auto list(const json& v, const std::string& at, std::size_t max, Read read) {
+  using T = decltype(read(v, at));
+  if (!v.is_array()) fail(at, "must be an array, not " + kind(v));
+  if (v.size() > max) fail(at, "has more than " + std::to_string(max) + " elements");
+  std::vector<T> out;
+  out.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(read(v[i], idx(at, i)));
+  return out;
+}
+
+std::vector<double> nums(const json& v, const std::string& at) {
+  return list(v, at, kUnbounded, num);
+}
+
+/// Enumerations: the wire names and their values.
+template <class E>
+using Names = std::initializer_list<std::pair<const char*, E>>;
+const Names<MotionKind> kMotionNames = {
+    {"random_walk", MotionKind::RandomWalk},
+    {"near_constant_velocity", MotionKind::NearConstantVelocity}};
+const Names<AssociationMethod> kAssociationNames = {{"gibbs", AssociationMethod::Gibbs},
+                                                    {"murty", AssociationMethod::Murty}};
+
+template <class E>
+auto choice(const Names<E>& names) {
+  return [&names](const json& v, const std::string& at) {
+    const std::string s = str(v, at);
+    std::string reason = "must be one of";
+    for (const auto& [n, e] : names) {
+      if (s == n) return e;
+      reason += std::string(reason.back() == 'f' ? " \"" : ", \"") + n + "\"";
+    }
+    fail(at, reason + " (got \"" + s + "\")");
+  };
+}
+
+template <class E>
+const char* name_of(const Names<E>& names, E e) {
+  for (const auto& [n, v] : names)
+    if (v == e) return n;
+  return "?";
+}
+
+/// An object whose keys must all be known (or listed in `extra`, which are skipped).
+class Obj {
+ public:
+  Obj(const json& j, std::string at, std::initializer_list<const char*> known,
+      const std::vector<std::string>& extra = {})
+      : j_(j), at_(std::move(at)) {
+    if (!j.is_object()) fail(at_, "must be an object, not " + kind(j));
+    for (const auto& item : j.items()) {
+      const std::string& key = item.key();
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }) &&
+          std::find(extra.begin(), extra.end(), key) == extra.end())
+        fail(ptr(key), "is not a known field");
+    }
+  }
+  std::string ptr(const std::string& key) const { return at_ + "/" + token(key); }
+  const json* find(const char* key) const {
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  /// A required field, read with `read`.
+  template <class Read>
+  auto req(const char* key, Read read) const {
+    const json* v = find(key);
+    if (!v) fail(ptr(key), "is required");
+    return read(*v, ptr(key));
+  }
+  /// An optional field: `out` keeps its default when the field is absent.
+  template <class T, class Read>
+  void opt(const char* key, T& out, Read read) const {
+    if (const json* v = find(key)) out = read(*v, ptr(key));
+  }
+
+ private:
+  const json& j_;
+  std::string at_;
+};
+
+// ---- mission ----
+
+SpatialDensity spatial(const json& j, const std::string& at, int depth);
+
+auto spatial_at(int depth) {
+  return [depth](const json& v, const std::string& at) { return spatial(v, at, depth); };
+}
+
+SpatialDensity spatial(const json& j, const std::string& at, int depth) {
+  if (!j.is_object()) fail(at, "must be an object, not " + kind(j));
+  if (!j.contains("type")) fail(at + "/type", "is required");
+  const std::string type = str(j.at("type"), at + "/type");
+  if (type == "gaussian") {
+    Obj o(j, at, {"type", "mean", "cov"});
+    return GaussianSpatial{o.req("mean", vec2), o.req("cov", mat2)};
+  }
+  if (type == "uniform_polygon") {
+    Obj o(j, at, {"type", "vertices"});
+    return UniformPolygonSpatial{o.req("vertices", [](const json& v, const std::string& p) {
+      return list(v, p, kUnbounded, vec2);
+    })};
+  }
+  if (type == "grid") {
+    Obj o(j, at, {"type", "origin", "cell", "weights"});
+    GridSpatial g;
+    o.opt("origin", g.origin_m, vec2);
+    o.opt("cell", g.cell_m, num);
+    g.weights = o.req("weights", [](const json& v, const std::string& p) {
+      return list(v, p, kUnbounded, nums);
+    });
+    return g;
+  }
+  if (type == "mixture") {
+    if (depth > kMaxMixtureDepth)
+      fail(at, "mixtures nest deeper than " + std::to_string(kMaxMixtureDepth));
+    Obj o(j, at, {"type", "components"});
+    auto m = std::make_shared<MixtureSpatial>();
+    m->components = o.req("components", [depth](const json& v, const std::string& p) {
+      return list(v, p, kUnbounded, [depth](const json& c, const std::string& cp) {
+        Obj co(c, cp, {"weight", "spatial"});
+        MixtureComponent mc;
+        co.opt("weight", mc.weight, num);
+        mc.density = co.req("spatial", spatial_at(depth + 1));
+        return mc;
+      });
+    });
+    return m;
+  }
+  fail(at + "/type",
+       "must be one of \"gaussian\", \"uniform_polygon\", \"grid\", \"mixture\" (got \"" + type +
+           "\")");
+}
+
+Cluster cluster(const json& j, const std::string& at, std::size_t i) {
+  Obj o(j, at, {"name", "spatial", "cardinality"});
+  Cluster c;
+  c.name = "cluster" + std::to_string(i);
+  o.opt("name", c.name, str);
+  c.spatial = o.req("spatial", spatial_at(0));
+  c.cardinality = o.req("cardinality", [](const json& v, const std::string& p) {
+    return list(v, p, kMaxClusterCardinality + 1, num);
+  });
+  return c;
+}
+
+Mission read_mission(const json& j, const std::vector<std::string>& extra) {
+  Mission m;
+  const Obj o(j, "",
+              {"name", "workspace", "clusters", "motion", "survival", "sensor", "birth", "agent",
+               "filter", "duration"},
+              extra);
+  o.opt("name", m.name, str);
+  m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
+    Obj w(v, p, {"width", "height"});
+    Workspace ws;
+    w.opt("width", ws.width_m, num);
+    w.opt("height", ws.height_m, num);
+    return ws;
+  });
+  m.prior.clusters = o.req("clusters", [](const json& v, const std::string& p) {
+    std::size_t i = 0;
+    return list(v, p, kMaxClusters,
+                [&i](const json& c, const std::string& cp) { return cluster(c, cp, i++); });
+  });
+  o.opt("motion", m.motion, [](const json& v, const std::string& p) {
+    Obj s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
+    MotionParams r;
+    s.opt("model", r.model, choice(kMotionNames));
+    s.opt("sigma", r.sigma, num);
+    s.opt("dt", r.dt, num);
+    s.opt("velocity_sigma", r.velocity_sigma, num);
+    return r;
+  });
+  o.opt("survival", m.survival, num);
+  o.opt("sensor", m.sensor, [](const json& v, const std::string& p) {
+    Obj s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
+    SensorParams r;
+    s.opt("p_d", r.p_d, num);
+    s.opt("r_in", r.r_in, num);
+    s.opt("r_out", r.r_out, num);
+    s.opt("sigma", r.sigma, num);
+    s.opt("clutter_rate", r.clutter_rate, num);
+    return r;
+  });
+  o.opt("birth", m.birth, [](const json& v, const std::string& p) {
+    Obj s(v, p, {"enabled", "r_b", "sigma"});
+    BirthParams r;
+    s.opt("enabled", r.enabled, boolean);
+    s.opt("r_b", r.r_b, num);
+    s.opt("sigma", r.sigma_m, num);
+    return r;
+  });
+  o.opt("agent", m.agent, [](const json& v, const std::string& p) {
+    Obj s(v, p, {"start", "speed", "headings"});
+    AgentParams r;
+    s.opt("start", r.start_m, vec2);
+    s.opt("speed", r.speed_mps, num);
+    s.opt("headings", r.headings, integer);
+    return r;
+  });
+  o.opt("filter", m.filter, [](const json& v, const std::string& p) {
+    Obj s(v, p,
+          {"particles", "max_hypotheses", "association", "prune_threshold", "gm_threshold",
+           "resample_ess_ratio", "entropy_cell"});
+    FilterParams r;
+    s.opt("particles", r.particles, integer);
+    s.opt("max_hypotheses", r.max_hypotheses, integer);
+    s.opt("association", r.association, choice(kAssociationNames));
+    s.opt("prune_threshold", r.prune_threshold, num);
+    s.opt("gm_threshold", r.gm_threshold_m, num);
+    s.opt("resample_ess_ratio", r.resample_ess_ratio, num);
+    s.opt("entropy_cell", r.entropy_cell_m, num);
+    return r;
+  });
+  o.opt("duration", m.duration_steps, integer);
+  // Mission::validate() reports pointers with the JSON key names used above ("/agent/start",
+  // "/filter/gm_threshold", "/birth/sigma", "/duration"), so no renaming is needed here.
+  if (auto e = m.validate()) throw Bad{*e};
+  return m;
+}
+
+json vec2_json(const Vec2& v) { return json::array({v.x(), v.y()}); }
+
+json spatial_json(const SpatialDensity& d) {
+  return std::visit(
+      [](const auto& x) -> json {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, GaussianSpatial>) {
+          const Mat2& c = x.cov_m2;
+          return {{"type", "gaussian"},
+                  {"mean", vec2_json(x.mean_m)},
+                  {"cov", json::array(
+                              {json::array({c(0, 0), c(0, 1)}), json::array({c(1, 0), c(1, 1)})})}};
+        } else if constexpr (std::is_same_v<T, UniformPolygonSpatial>) {
+          json v = json::array();
+          for (const auto& p : x.vertices_m) v.push_back(vec2_json(p));
+          return {{"type", "uniform_polygon"}, {"vertices", std::move(v)}};
+        } else if constexpr (std::is_same_v<T, GridSpatial>) {
+          return {{"type", "grid"},
+                  {"origin", vec2_json(x.origin_m)},
+                  {"cell", x.cell_m},
+                  {"weights", x.weights}};
+        } else {
+          json comps = json::array();
+          if (x)
+            for (const auto& c : x->components)
+              comps.push_back({{"weight", c.weight}, {"spatial", spatial_json(c.density)}});
+          return {{"type", "mixture"}, {"components", std::move(comps)}};
+        }
+      },
+      d);
+}
+
+}  // namespace
+
+std::variant<Mission, ParamError> mission_from_json(const json& j,
+                                                    const std::vector<std::string>& extra_keys) {
+  try {
+    return read_mission(j, extra_keys);
+  } catch (const Bad& b) {
+    return b.e;
+  }
+}
+
+json mission_to_json(const Mission& m) {
+  json clusters = json::array();
+  for (const auto& c : m.prior.clusters)
+    clusters.push_back(
+        {{"name", c.name}, {"spatial", spatial_json(c.spatial)}, {"cardinality", c.cardinality}});
+  const auto& mo = m.motion;
+  const auto& s = m.sensor;
+  const auto& f = m.filter;
+  return {
+      {"name", m.name},
+      {"workspace", {{"width", m.workspace.width_m}, {"height", m.workspace.height_m}}},
+      {"clusters", std::move(clusters)},
+      {"motion",
+       {{"model", name_of(kMotionNames, mo.model)},
+        {"sigma", mo.sigma},
+        {"dt", mo.dt},
+        {"velocity_sigma", mo.velocity_sigma}}},
+      {"survival", m.survival},
+      {"sensor",
+       {{"p_d", s.p_d},
+        {"r_in", s.r_in},
+        {"r_out", s.r_out},
+        {"sigma", s.sigma},
+        {"clutter_rate", s.clutter_rate}}},
+      {"birth", {{"enabled", m.birth.enabled}, {"r_b", m.birth.r_b}, {"sigma", m.birth.sigma_m}}},
+      {"agent",
+       {{"start", vec2_json(m.agent.start_m)},
+        {"speed", m.agent.speed_mps},
+        {"headings", m.agent.headings}}},
+      {"filter",
+       {{"particles", f.particles},
+        {"max_hypotheses", f.max_hypotheses},
+        {"association", name_of(kAssociationNames, f.association)},
+        {"prune_threshold", f.prune_threshold},
+        {"gm_threshold", f.gm_threshold_m},
+        {"resample_ess_ratio", f.resample_ess_ratio},
+        {"entropy_cell", f.entropy_cell_m}}},
+      {"duration", m.duration_steps}};
+}
+
+std::variant<Scan, ParamError> scan_from_json(const json& j) {
+  try {
+    const Obj o(j, "", {"t", "agent", "detections"});
+    Scan s;
+    s.t = o.req("t", integer);
+    s.agent_m = o.req("agent", [](const json& v, const std::string& p) {
+      Obj a(v, p, {"x", "y"});
+      return Vec2{a.req("x", num), a.req("y", num)};  // braces: x is read first
+    });
+    o.opt("detections", s.detections_m,
+          [](const json& v, const std::string& p) { return list(v, p, kUnbounded, vec2); });
+    if (auto e = s.validate()) return *e;
+    return s;
+  } catch (const Bad& b) {
+    return b.e;
+  }
+}
+
+json scan_to_json(const Scan& s) {
+  json det = json::array();
+  for (const auto& z : s.detections_m) det.push_back(vec2_json(z));
+  return {{"t", s.t},
+          {"agent", {{"x", s.agent_m.x()}, {"y", s.agent_m.y()}}},
+          {"detections", std::move(det)}};
+}
+
+}  // namespace unisat::api

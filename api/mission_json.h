@@ -1,0 +1,51 @@
+// Wire format of the mission definition and of scans: strict conversion between JSON and the
+// engine's parameter structs. Every error names the offending field with a JSON pointer into
+// the input ("/clusters/0/cardinality/2") and says what is wrong in plain English.
+//
+// Mission JSON (every field but `workspace` and `clusters` defaults to the engine struct's
+// default; a cluster needs `spatial` and `cardinality`, its `name` defaults to "cluster<i>"):
+//   {"name", "workspace": {"width", "height"},
+//    "clusters": [{"name", "spatial": {...}, "cardinality": [p0, p1, ...]}],
+//    "motion": {"model": "random_walk" | "near_constant_velocity", "sigma", "dt",
+//    "velocity_sigma"}, "survival", "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},
+//    "birth": {"enabled", "r_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"},
+//    "filter": {"particles", "max_hypotheses", "association": "gibbs" | "murty",
+//               "prune_threshold", "gm_threshold", "resample_ess_ratio", "entropy_cell"},
+//    "duration"}
+// Spatial densities (all fields required except grid `origin` [0, 0], `cell` 10 and
+// mixture component `weight` 1):
+//   {"type": "gaussian", "mean": [x, y], "cov": [[a, b], [c, d]]}
+//   {"type": "uniform_polygon", "vertices": [[x, y], ...]}
+//   {"type": "grid", "origin": [x, y], "cell": c, "weights": [[...], ...]}
+//   {"type": "mixture", "components": [{"weight": w, "spatial": {...}}, ...]}
+// Integer fields accept integral numbers only (1000 or 1000.0, not 1.5) within int range.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/mission.h"
+#include "engine/param_error.h"
+
+namespace unisat::api {
+
+/// Most clusters a mission may define.
+inline constexpr std::size_t kMaxClusters = 100;
+
+/// Parses a mission definition and validates it as a whole (Mission::validate()). Unknown
+/// fields anywhere, wrong types, missing required fields and out-of-range values are errors.
+/// Top-level keys listed in `extra_keys` are ignored (known keys are always parsed).
+std::variant<Mission, ParamError> mission_from_json(
+    const nlohmann::json& j, const std::vector<std::string>& extra_keys = {});
+/// The full mission with every default filled in; mission_from_json(mission_to_json(m))
+/// gives back m exactly.
+nlohmann::json mission_to_json(const Mission& m);
+
+/// A scan line: {"t": k, "agent": {"x": .., "y": ..}, "detections": [[x, y], ...]}; `t` and
+/// `agent` required, `detections` defaults to []. Also runs Scan::validate().
+std::variant<Scan, ParamError> scan_from_json(const nlohmann::json& j);
+nlohmann::json scan_to_json(const Scan& s);
+
+}  // namespace unisat::api

@@ -1,0 +1,43 @@
+// A mission definition as the engine sees it: every model parameter in one struct. The
+// api layer maps the mission JSON onto it; validate() checks values and names the field
+// with a JSON pointer into that JSON ("/sensor/p_d").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/agent_model.h"
+#include "engine/filter_params.h"
+#include "engine/motion_model.h"
+#include "engine/param_error.h"
+#include "engine/population_prior.h"
+#include "engine/sensor_model.h"
+#include "engine/workspace.h"
+
+namespace unisat {
+
+struct Mission {
+  std::string name = "mission";
+  Workspace workspace;
+  PopulationPrior prior;
+  MotionParams motion;
+  double survival = 0.99;  ///< P_S per step
+  SensorParams sensor;
+  BirthParams birth;
+  AgentParams agent;
+  FilterParams filter;
+  int duration_steps = 500;  ///< T
+
+  Validation validate() const;
+};
+
+/// One scan: the agent position at time step t and the detections (positions, metres).
+struct Scan {
+  int t = 0;
+  Vec2 agent_m = Vec2::Zero();
+  std::vector<Vec2> detections_m;
+
+  Validation validate() const;
+};
+
+}  // namespace unisat

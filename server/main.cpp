@@ -1,0 +1,43 @@
+// The `unisat` executable: one binary, with subcommands.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "server/cli_filter.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: unisat <command> [options]\n"
+    "commands:\n"
+    "  filter   run the belief filter over recorded scans (unisat filter --help)\n"
+    "  version  print the version\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Logs go to stderr so that stdout carries only the command's output.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("unisat"));
+  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %v");
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  if (cmd == "filter") return unisat::cli::run_filter(rest);
+  if (cmd == "version" || cmd == "--version") {
+    std::puts("unisat 0.1.0");
+    return 0;
+  }
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  spdlog::error("unknown command '{}'", cmd);
+  std::fputs(kUsage, stderr);
+  return 2;
+}

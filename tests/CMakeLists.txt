@@ -1,0 +1,39 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(unisat_catch_main OBJECT catch_main.cpp)
+target_link_libraries(unisat_catch_main PUBLIC Catch2::Catch2)
+
+# One test executable per component, named after it.
+function(unisat_test name)
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
+  target_link_libraries(${name} PRIVATE unisat_cli Catch2::Catch2 unisat_warnings)
+  target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             UNISAT_BINARY="$<TARGET_FILE:unisat>")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+foreach(t
+    test_assignment
+    test_association
+    test_belief_init
+    test_cli_filter
+    test_entropy
+    test_glmb_filter
+    test_lmb
+    test_mission_json
+    test_models
+    test_murty
+    test_spatial_density
+  )
+  unisat_test(${t})
+endforeach()
+
+# Benchmarks and tools (not tests): `make bench` runs them.
+add_executable(bench_filter bench/bench_filter.cpp)
+target_link_libraries(bench_filter PRIVATE unisat_api unisat_warnings)
+set_target_properties(bench_filter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(record_scene bench/record_scene.cpp)
+target_link_libraries(record_scene PRIVATE unisat_api unisat_warnings)
+set_target_properties(record_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,123 @@
+// Filter step benchmark: median time of one joint prediction-update on base-config sizes
+// (5 clusters, 1000 particles per label, up to 1000 hypotheses), peak memory, and how the
+// step time grows with particles, labels and the hypothesis cap.
+//
+// usage: bench_filter MISSION.json REPORT.json [steps]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "api/mission_json.h"
+#include "engine/glmb_filter.h"
+#include "scene.h"
+
+using namespace unisat;
+
+namespace {
+
+struct Figures {
+  double median_ms = 0, p90_ms = 0, max_ms = 0, mean_hyps = 0, mean_tracks = 0;
+  int labels = 0;
+};
+
+Figures run(const Mission& m, int steps, std::uint64_t seed) {
+  const bench::RecordedScene scene = bench::record_scene(m, steps, seed);
+  GlmbFilter f(m, seed);
+  Figures fig;
+  fig.labels = static_cast<int>(f.belief().tracks.size());
+  std::vector<double> ms;
+  double hyps = 0, tracks = 0;
+  for (const Scan& s : scene.scans) {
+    StepSummary sum;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (f.step(s, &sum)) std::abort();
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    hyps += sum.hypotheses;
+    tracks += sum.tracks;
+  }
+  std::sort(ms.begin(), ms.end());
+  fig.median_ms = ms[ms.size() / 2];
+  fig.p90_ms = ms[ms.size() * 9 / 10];
+  fig.max_ms = ms.back();
+  fig.mean_hyps = hyps / static_cast<double>(ms.size());
+  fig.mean_tracks = tracks / static_cast<double>(ms.size());
+  return fig;
+}
+
+nlohmann::json to_json(const Figures& f) {
+  return {{"median_ms", f.median_ms}, {"p90_ms", f.p90_ms}, {"max_ms", f.max_ms},
+          {"mean_hypotheses", f.mean_hyps}, {"mean_tracks", f.mean_tracks}, {"labels", f.labels}};
+}
+
+void print_row(const char* what, const std::string& value, const Figures& f) {
+  std::printf("%-16s %8s %7d %10.1f %10.1f %10.3f %10.3f %10.3f\n", what, value.c_str(), f.labels,
+              f.mean_hyps, f.mean_tracks, f.median_ms, f.p90_ms, f.max_ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: bench_filter MISSION.json REPORT.json [steps]\n");
+    return 2;
+  }
+  std::ifstream in(argv[1]);
+  auto parsed = api::mission_from_json(nlohmann::json::parse(in));
+  if (auto* e = std::get_if<ParamError>(&parsed)) {
+    std::fprintf(stderr, "%s: %s: %s\n", argv[1], e->field.c_str(), e->reason.c_str());
+    return 2;
+  }
+  const Mission base = std::get<Mission>(parsed);
+  const int steps = argc > 3 ? std::stoi(argv[3]) : 500;
+  const int scale_steps = std::min(steps, 200);
+  nlohmann::json report;
+
+  std::printf("%-16s %8s %7s %10s %10s %10s %10s %10s\n", "series", "value", "labels", "hyps",
+              "tracks", "median ms", "p90 ms", "max ms");
+  const Figures b = run(base, steps, 1);
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  const double peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  print_row("base", std::to_string(steps) + " st", b);
+  report["base"] = to_json(b);
+  report["base"]["steps"] = steps;
+  report["base"]["peak_rss_mb"] = peak_mb;
+
+  for (int n : {250, 500, 1000, 2000}) {
+    Mission m = base;
+    m.filter.particles = n;
+    const Figures f = run(m, scale_steps, 1);
+    print_row("particles", std::to_string(n), f);
+    report["particles"][std::to_string(n)] = to_json(f);
+  }
+  for (int copies : {1, 2, 3}) {
+    // More labels: the clusters repeated, shifted so that they do not overlap.
+    Mission m = base;
+    for (int k = 1; k < copies; ++k)
+      for (const auto& c : base.prior.clusters) {
+        Cluster cc = c;
+        if (auto* g = std::get_if<GaussianSpatial>(&cc.spatial)) g->mean_m = Vec2(g->mean_m.x() + 60.0 * k, g->mean_m.y() - 60.0 * k);
+        cc.name.append("-").append(std::to_string(k));
+        m.prior.clusters.push_back(cc);
+      }
+    const Figures f = run(m, scale_steps, 1);
+    print_row("clusters", std::to_string(5 * copies), f);
+    report["labels"][std::to_string(f.labels)] = to_json(f);
+  }
+  for (int h : {100, 300, 1000, 3000}) {
+    Mission m = base;
+    m.filter.max_hypotheses = h;
+    const Figures f = run(m, scale_steps, 1);
+    print_row("max_hypotheses", std::to_string(h), f);
+    report["max_hypotheses"][std::to_string(h)] = to_json(f);
+  }
+  std::printf("peak RSS after the base run: %.1f MB\n", peak_mb);
+  std::ofstream(argv[2]) << report.dump(2) << "\n";
+  return 0;
+}

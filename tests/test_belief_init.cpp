@@ -1,0 +1,105 @@
+// Initial GLMB from the population prior: nested label sets, the product over clusters,
+// the hypothesis cap.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "engine/belief_init.h"
+#include "engine/population_prior.h"
+#include "test_support.h"
+
+using namespace unisat;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+PopulationPrior three_clusters() {
+  PopulationPrior p;
+  p.clusters.push_back(test::gaussian_cluster("a", Vec2(200, 200), 30, {0.1, 0.2, 0.3, 0.4}));
+  p.clusters.push_back(test::gaussian_cluster("b", Vec2(800, 300), 50, {0.5, 0.0, 0.5}));
+  p.clusters.push_back(test::gaussian_cluster("c", Vec2(600, 900), 40, {0.0, 0.25, 0.25, 0.25, 0.25}));
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("the initial cardinality distribution is the convolution of the clusters' pmfs", "[init]") {
+  const PopulationPrior prior = three_clusters();
+  FilterParams fp;
+  fp.particles = 50;
+  Rng rng(1);
+  const BeliefInit b = initialise_belief(prior, fp, MotionModel(MotionParams{}), rng);
+  // Sizes are under the cap: 4 * 2 * 4 = 32 combinations (rho_b(1) = 0 is no option).
+  CHECK(b.full_hypotheses == 32.0);
+  CHECK(b.glmb.hyps.size() == 32);
+  CHECK_THAT(b.dropped_mass, WithinAbs(0.0, 1e-12));
+  const auto pmf = b.glmb.cardinality();
+  const auto expect = prior.total_cardinality();
+  REQUIRE(pmf.size() == expect.size());
+  for (std::size_t n = 0; n < pmf.size(); ++n) CHECK_THAT(pmf[n], WithinAbs(expect[n], 1e-12));
+  // Labels: N_c per cluster, each a particle cloud of the requested size.
+  CHECK(b.glmb.tracks.size() == 3 + 2 + 4);
+  for (const auto& t : b.glmb.tracks) {
+    REQUIRE(t.cloud() != nullptr);
+    CHECK(t.cloud()->size() == 50);
+  }
+}
+
+TEST_CASE("hypotheses hold nested label sets per cluster", "[init]") {
+  PopulationPrior prior;
+  prior.clusters.push_back(test::gaussian_cluster("a", Vec2(200, 200), 30, {0.1, 0.2, 0.3, 0.4}));
+  FilterParams fp;
+  fp.particles = 10;
+  Rng rng(2);
+  const BeliefInit b = initialise_belief(prior, fp, MotionModel(MotionParams{}), rng);
+  REQUIRE(b.glmb.hyps.size() == 4);
+  for (const auto& h : b.glmb.hyps) {
+    const auto k = h.tracks.size();
+    for (std::size_t i = 0; i < k; ++i) CHECK(b.glmb.tracks[static_cast<std::size_t>(h.tracks[i])].label == Label::prior(0, static_cast<int>(i) + 1));
+    CHECK_THAT(std::exp(h.log_w), WithinAbs(prior.clusters[0].cardinality[k], 1e-12));
+  }
+}
+
+TEST_CASE("the hypothesis cap keeps the highest-weight combinations and renormalises", "[init]") {
+  const PopulationPrior prior = three_clusters();
+  FilterParams fp;
+  fp.particles = 5;
+  fp.max_hypotheses = 10;
+  Rng rng(3);
+  const BeliefInit b = initialise_belief(prior, fp, MotionModel(MotionParams{}), rng);
+  REQUIRE(b.glmb.hyps.size() == 10);
+  // Brute force: every combination's weight, sorted.
+  std::vector<double> all;
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t k = 0; k < 5; ++k) {
+        const double w = prior.clusters[0].cardinality[i] * prior.clusters[1].cardinality[j] *
+                         prior.clusters[2].cardinality[k];
+        if (w > 0) all.push_back(w);
+      }
+  std::sort(all.rbegin(), all.rend());
+  double kept = 0.0;
+  for (int i = 0; i < 10; ++i) kept += all[static_cast<std::size_t>(i)];
+  CHECK_THAT(b.dropped_mass, WithinAbs(1.0 - kept, 1e-12));
+  std::vector<double> got;
+  for (const auto& h : b.glmb.hyps) got.push_back(std::exp(h.log_w));
+  std::sort(got.rbegin(), got.rend());
+  for (int i = 0; i < 10; ++i) CHECK_THAT(got[static_cast<std::size_t>(i)], WithinAbs(all[static_cast<std::size_t>(i)] / kept, 1e-12));
+  CHECK_THAT(b.glmb.total_weight(), WithinAbs(1.0, 1e-12));
+}
+
+TEST_CASE("particle clouds follow the cluster's spatial density", "[init]") {
+  PopulationPrior prior;
+  prior.clusters.push_back(test::gaussian_cluster("a", Vec2(300, 700), 20, {0.0, 1.0}));
+  FilterParams fp;
+  fp.particles = 20000;
+  Rng rng(4);
+  const BeliefInit b = initialise_belief(prior, fp, MotionModel(MotionParams{}), rng);
+  const Gaussian g = b.glmb.tracks[0].moments();
+  CHECK_THAT(g.mean(0), WithinAbs(300, 0.6));
+  CHECK_THAT(g.mean(1), WithinAbs(700, 0.6));
+  CHECK_THAT(g.cov(0, 0), WithinAbs(400, 20));
+  CHECK_THAT(g.cov(1, 1), WithinAbs(400, 20));
+}

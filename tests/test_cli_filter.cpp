@@ -1,0 +1,144 @@
+// `unisat filter` end to end: the real binary on the shipped demo scans and on bad input.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("unisat_cli_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+Result run(const std::string& args) {
+  const fs::path d = scratch();
+  const std::string cmd = std::string(UNISAT_BINARY) + " " + args + " >" + (d / "out").string() + " 2>" +
+                          (d / "err").string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(d / "out");
+  r.err = slurp(d / "err");
+  return r;
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const std::string kDemo = std::string(UNISAT_SOURCE_DIR) + "/data/demo/";
+
+std::string demo_args(const std::string& extra = "") {
+  return "filter --mission " + kDemo + "mission.json --scans " + kDemo + "scans.jsonl" + extra;
+}
+
+}  // namespace
+
+TEST_CASE("filter writes one JSON line per scan with the documented fields", "[cli]") {
+  const Result r = run(demo_args(" --seed 3"));
+  REQUIRE(r.exit_code == 0);
+  std::istringstream lines(r.out), scans(slurp(kDemo + "scans.jsonl"));
+  std::string line, scan;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    REQUIRE(std::getline(scans, scan));
+    const auto j = nlohmann::json::parse(line);
+    CHECK(j.at("t") == nlohmann::json::parse(scan).at("t"));
+    double s = 0;
+    for (double p : j.at("cardinality")) s += p;
+    CHECK(s == Approx(1.0).margin(1e-9));
+    CHECK(j.at("entropy").is_number());
+    CHECK(j.at("hypotheses").get<int>() >= 1);
+    for (const auto& c : j.at("lmb")) {
+      CHECK((c.at("kind") == "smc" || c.at("kind") == "gm"));
+      CHECK(c.at("r").get<double>() >= 0.0);
+      CHECK(c.at("r").get<double>() <= 1.0);
+      CHECK(c.at("mean").size() == 2);
+      CHECK(c.at("cov").size() == 2);
+    }
+    for (const auto& e : j.at("estimates")) CHECK(e.at("label").is_string());
+    ++n;
+  }
+  CHECK(n == 120);
+  CHECK(!std::getline(scans, scan));
+}
+
+TEST_CASE("filter output is the same for the same seed and differs for another", "[cli]") {
+  const Result a = run(demo_args(" --seed 5")), b = run(demo_args(" --seed 5")), c = run(demo_args(" --seed 6"));
+  REQUIRE(a.exit_code == 0);
+  CHECK(a.out == b.out);
+  CHECK(a.out != c.out);
+}
+
+TEST_CASE("filter finds objects of the demo scene", "[cli]") {
+  const Result r = run(demo_args());
+  REQUIRE(r.exit_code == 0);
+  const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);
+  const auto j = nlohmann::json::parse(last);
+  int gm = 0;
+  for (const auto& c : j.at("lmb")) gm += c.at("kind") == "gm" && c.at("r").get<double>() > 0.5 ? 1 : 0;
+  CHECK(gm >= 1);
+}
+
+TEST_CASE("filter rejects bad input with the field named and a non-zero exit", "[cli]") {
+  const std::string good = slurp(kDemo + "mission.json");
+  auto mission = nlohmann::json::parse(good);
+  SECTION("a bad value") {
+    mission["sensor"]["p_d"] = 1.5;
+    const Result r = run("filter --mission " + write("m.json", mission.dump()).string() + " --scans " + kDemo + "scans.jsonl");
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("/sensor/p_d") != std::string::npos);
+    CHECK(r.out.empty());
+  }
+  SECTION("an unknown field") {
+    mission["sensr"] = nlohmann::json::object();
+    const Result r = run("filter --mission " + write("m.json", mission.dump()).string() + " --scans " + kDemo + "scans.jsonl");
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("/sensr") != std::string::npos);
+  }
+  SECTION("a scan out of order names its line") {
+    const auto scans = write("s.jsonl", "{\"t\": 0, \"agent\": {\"x\": 1, \"y\": 2}, \"detections\": []}\n"
+                                        "{\"t\": 2, \"agent\": {\"x\": 1, \"y\": 2}, \"detections\": []}\n"
+                                        "{\"t\": 1, \"agent\": {\"x\": 1, \"y\": 2}, \"detections\": []}\n");
+    const Result r = run("filter --mission " + kDemo + "mission.json --scans " + scans.string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("s.jsonl:3: /t") != std::string::npos);
+  }
+  SECTION("a scan that is not JSON") {
+    const auto scans = write("s.jsonl", "{\"t\": 0, \"agent\": {\"x\": 1, \"y\": 2}}\n{nope\n");
+    const Result r = run("filter --mission " + kDemo + "mission.json --scans " + scans.string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("s.jsonl:2: not valid JSON") != std::string::npos);
+  }
+  SECTION("missing arguments and files") {
+    CHECK(run("filter --scans x").exit_code == 2);
+    CHECK(run("filter --mission /nonexistent.json --scans x").err.find("cannot open") != std::string::npos);
+    CHECK(run("filter --mission a --scans b --seed -1").exit_code == 2);
+    CHECK(run("filter --bogus").exit_code == 2);
+    CHECK(run("nosuchcommand").exit_code == 2);
+  }
+}

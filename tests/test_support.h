@@ -1,0 +1,32 @@
+// Shared fixtures of the engine tests.
+#pragma once
+
+#include "engine/mission.h"
+
+namespace unisat::test {
+
+/// A one-cluster mission around (600, 600) with the defaults of the science brief.
+inline Mission small_mission(std::vector<double> cardinality = {0.2, 0.5, 0.3}, double cluster_sigma_m = 10.0) {
+  Mission m;
+  m.name = "test";
+  Cluster c;
+  c.name = "centre";
+  GaussianSpatial g;
+  g.mean_m = Vec2(600.0, 600.0);
+  g.cov_m2 = Mat2::Identity() * cluster_sigma_m * cluster_sigma_m;
+  c.spatial = g;
+  c.cardinality = std::move(cardinality);
+  m.prior.clusters.push_back(c);
+  m.filter.particles = 500;
+  return m;
+}
+
+inline Cluster gaussian_cluster(const char* name, Vec2 mean, double sigma, std::vector<double> rho) {
+  Cluster c;
+  c.name = name;
+  c.spatial = GaussianSpatial{mean, Mat2::Identity() * sigma * sigma};
+  c.cardinality = std::move(rho);
+  return c;
+}
+
+}  // namespace unisat::test
