@@ -35,6 +35,9 @@ asan: setup
 bench: build
 	@mkdir -p $(BUILD)/bench
 	$(BUILD)/bench_filter data/missions/base.json $(BUILD)/bench/filter.json
+	$(BUILD)/bench_planner data/missions/base.json $(BUILD)/bench/planner.json
+	$(BUILD)/unisat bench --scenario base --planners unisat,multiobjective --runs 100 --seed 1 \
+	  --out $(BUILD)/bench/study-base.json --svg $(BUILD)/bench/study-base.svg
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)

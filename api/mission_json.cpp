@@ -236,6 +236,12 @@ Cluster cluster(const json& j, const std::string& at, std::size_t i) {
   return c;
 }
 
+std::vector<Cluster> read_clusters(const json& v, const std::string& at) {
+  std::size_t i = 0;
+  return list(v, at, kMaxClusters,
+              [&i](const json& c, const std::string& cp) { return cluster(c, cp, i++); });
+}
+
 Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
   const Obj o(j, "",
@@ -250,11 +256,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     w.opt("height", ws.height_m, num);
     return ws;
   });
-  m.prior.clusters = o.req("clusters", [](const json& v, const std::string& p) {
-    std::size_t i = 0;
-    return list(v, p, kMaxClusters,
-                [&i](const json& c, const std::string& cp) { return cluster(c, cp, i++); });
-  });
+  m.prior.clusters = o.req("clusters", read_clusters);
   o.opt("motion", m.motion, [](const json& v, const std::string& p) {
     Obj s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
     MotionParams r;
@@ -355,11 +357,25 @@ std::variant<Mission, ParamError> mission_from_json(const json& j,
   }
 }
 
-json mission_to_json(const Mission& m) {
-  json clusters = json::array();
-  for (const auto& c : m.prior.clusters)
-    clusters.push_back(
+std::variant<std::vector<Cluster>, ParamError> clusters_from_json(const json& j,
+                                                                  const std::string& at) {
+  try {
+    return read_clusters(j, at);
+  } catch (const Bad& b) {
+    return b.e;
+  }
+}
+
+json clusters_to_json(const std::vector<Cluster>& clusters) {
+  json out = json::array();
+  for (const auto& c : clusters)
+    out.push_back(
         {{"name", c.name}, {"spatial", spatial_json(c.spatial)}, {"cardinality", c.cardinality}});
+  return out;
+}
+
+json mission_to_json(const Mission& m) {
+  json clusters = clusters_to_json(m.prior.clusters);
   const auto& mo = m.motion;
   const auto& s = m.sensor;
   const auto& f = m.filter;

@@ -43,6 +43,14 @@ std::variant<Mission, ParamError> mission_from_json(
 /// gives back m exactly.
 nlohmann::json mission_to_json(const Mission& m);
 
+/// A list of clusters in the mission's "clusters" format (at most kMaxClusters), read from
+/// `j` found at JSON pointer `at` ("/truth/clusters"), which prefixes every error pointer.
+/// Checks the format only: validate the values with PopulationPrior::validate().
+std::variant<std::vector<Cluster>, ParamError> clusters_from_json(const nlohmann::json& j,
+                                                                  const std::string& at);
+/// The "clusters" array of mission_to_json.
+nlohmann::json clusters_to_json(const std::vector<Cluster>& clusters);
+
 /// A scan line: {"t": k, "agent": {"x": .., "y": ..}, "detections": [[x, y], ...]}; `t` and
 /// `agent` required, `detections` defaults to []. Also runs Scan::validate().
 std::variant<Scan, ParamError> scan_from_json(const nlohmann::json& j);

@@ -4,6 +4,7 @@ add_library(unisat_engine
   assignment.cpp
   association.cpp
   belief_init.cpp
+  belief_rollout.cpp
   coverage_path.cpp
   entropy.cpp
   estimator.cpp
@@ -15,15 +16,24 @@ add_library(unisat_engine
   lmb.cpp
   log_math.cpp
   mission.cpp
+  monte_carlo.cpp
   motion_model.cpp
+  multiobjective_planner.cpp
   murty.cpp
+  occupancy_grid.cpp
+  ospa2.cpp
   particle_cloud.cpp
+  planner.cpp
   population_prior.cpp
   rng.cpp
   sensor_model.cpp
+  scenario.cpp
   sensor_simulator.cpp
+  simulation.cpp
+  simple_planners.cpp
   spatial_density.cpp
   track.cpp
+  unisat_planner.cpp
 )
 target_include_directories(unisat_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(unisat_engine PUBLIC Eigen3::Eigen PRIVATE unisat_warnings)
+target_link_libraries(unisat_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE unisat_warnings)

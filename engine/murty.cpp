@@ -194,7 +194,10 @@ class MurtySolver {
   // Once need_ entries are queued, an entry with key >= threshold() can never be popped
   // before them (it also has a larger seq), so it is not queued at all. This changes nothing
   // in the output, it only saves work.
-  double threshold() const { return live_ >= need_ ? bound_.front() : kInf; }
+  double threshold() const {
+    assert(need_ > 0);  // only consulted while results are still wanted
+    return live_ >= need_ ? bound_.front() : kInf;
+  }
   void note_queued(double key) {
     if (live_ < need_) {
       bound_.push_back(key);

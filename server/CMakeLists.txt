@@ -1,7 +1,11 @@
 # The `unisat` executable (subcommands; the HTTP/WebSocket server comes later).
 add_library(unisat_cli
   cli_args.cpp
+  cli_bench.cpp
   cli_filter.cpp
+  cli_ospa2.cpp
+  cli_simulate.cpp
+  svg_plot.cpp
 )
 target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(unisat_cli PUBLIC unisat_api spdlog::spdlog PRIVATE unisat_warnings)

@@ -7,6 +7,9 @@
 #include <vector>
 
 #include "server/cli_filter.h"
+#include "server/cli_bench.h"
+#include "server/cli_ospa2.h"
+#include "server/cli_simulate.h"
 
 namespace {
 
@@ -14,6 +17,9 @@ constexpr const char* kUsage =
     "usage: unisat <command> [options]\n"
     "commands:\n"
     "  filter   run the belief filter over recorded scans (unisat filter --help)\n"
+    "  simulate one simulated mission of a scenario (unisat simulate --help)\n"
+    "  bench    the Monte Carlo study of planners on scenarios (unisat bench --help)\n"
+    "  ospa2    OSPA(2) tracking error between true and estimated tracks (unisat ospa2 --help)\n"
     "  version  print the version\n";
 
 }  // namespace
@@ -29,6 +35,9 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   const std::vector<std::string> rest(argv + 2, argv + argc);
   if (cmd == "filter") return unisat::cli::run_filter(rest);
+  if (cmd == "ospa2") return unisat::cli::run_ospa2(rest);
+  if (cmd == "simulate") return unisat::cli::run_simulate(rest);
+  if (cmd == "bench") return unisat::cli::run_bench(rest);
   if (cmd == "version" || cmd == "--version") {
     std::puts("unisat 0.1.0");
     return 0;

@@ -17,13 +17,19 @@ foreach(t
     test_assignment
     test_association
     test_belief_init
+    test_cli_bench
     test_cli_filter
+    test_cli_ospa2
     test_entropy
     test_glmb_filter
     test_lmb
     test_mission_json
     test_models
     test_murty
+    test_planner
+    test_ospa2
+    test_scenario_json
+    test_simulation
     test_spatial_density
   )
   unisat_test(${t})
@@ -37,3 +43,7 @@ set_target_properties(bench_filter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 add_executable(record_scene bench/record_scene.cpp)
 target_link_libraries(record_scene PRIVATE unisat_api unisat_warnings)
 set_target_properties(record_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bench_planner bench/bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE unisat_api unisat_warnings)
+set_target_properties(bench_planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

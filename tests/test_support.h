@@ -21,9 +21,9 @@ inline Mission small_mission(std::vector<double> cardinality = {0.2, 0.5, 0.3}, 
   return m;
 }
 
-inline Cluster gaussian_cluster(const char* name, Vec2 mean, double sigma, std::vector<double> rho) {
+inline Cluster gaussian_cluster(std::string name, Vec2 mean, double sigma, std::vector<double> rho) {
   Cluster c;
-  c.name = name;
+  c.name = std::move(name);
   c.spatial = GaussianSpatial{mean, Mat2::Identity() * sigma * sigma};
   c.cardinality = std::move(rho);
   return c;

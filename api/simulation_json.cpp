@@ -1,0 +1,85 @@
+#include "api/simulation_json.h"
+
+#include "api/belief_json.h"
+
+namespace unisat::api {
+
+nlohmann::json step_json(const StepRecord& r, const AgentModel& agent) {
+  nlohmann::json cands = nlohmann::json::array();
+  for (const auto& c : r.plan.candidates) {
+    nlohmann::json cj{{"action", c.action}, {"value", c.value}};
+    if (!c.objectives.empty()) cj["objectives"] = c.objectives;
+    if (r.replanned) {
+      nlohmann::json path = nlohmann::json::array();
+      for (const auto& p : c.path) path.push_back({p.x(), p.y()});
+      cj["path"] = std::move(path);
+    }
+    cands.push_back(std::move(cj));
+  }
+  nlohmann::json est = nlohmann::json::array();
+  for (const auto& e : r.estimates) est.push_back(estimate_json(e));
+  nlohmann::json truth = nlohmann::json::array();
+  for (const auto& o : r.truth) truth.push_back({{"id", o.id}, {"x", o.pos().x()}, {"y", o.pos().y()}});
+  nlohmann::json det = nlohmann::json::array();
+  for (const auto& z : r.scan.detections_m) det.push_back({z.x(), z.y()});
+  return {{"t", r.t},
+          {"agent", {{"x", r.agent_m.x()}, {"y", r.agent_m.y()}}},
+          {"action", r.action},
+          {"action_name", agent.action_name(r.action)},
+          {"replanned", r.replanned},
+          {"candidates", std::move(cands)},
+          {"detections", std::move(det)},
+          {"estimates", std::move(est)},
+          {"cardinality", r.cardinality},
+          {"entropy", r.entropy},
+          {"hypotheses", r.hypotheses},
+          {"truth", std::move(truth)},
+          {"ospa2", r.ospa2}};
+}
+
+nlohmann::json summary_json(const SimulationSummary& s) {
+  return {{"summary",
+           {{"ospa2_final", s.ospa2_final},
+            {"ospa2_mean", s.ospa2_mean},
+            {"found", s.found},
+            {"truth", s.truth},
+            {"steps", s.steps}}}};
+}
+
+nlohmann::json run_result_json(const RunResult& r) {
+  return {{"scenario", r.scenario}, {"planner", r.planner},         {"run", r.run},
+          {"seed", r.seed},         {"ospa2_final", r.ospa2_final}, {"ospa2_mean", r.ospa2_mean},
+          {"found", r.found},       {"truth", r.truth},             {"seconds", r.seconds},
+          {"ospa2_curve", r.ospa2_curve}};
+}
+
+std::variant<RunResult, ParamError> run_result_from_json(const nlohmann::json& j) {
+  try {
+    RunResult r;
+    r.scenario = j.at("scenario").get<std::string>();
+    r.planner = j.at("planner").get<std::string>();
+    r.run = j.at("run").get<int>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.ospa2_final = j.at("ospa2_final").get<double>();
+    r.ospa2_mean = j.at("ospa2_mean").get<double>();
+    r.found = j.at("found").get<int>();
+    r.truth = j.at("truth").get<int>();
+    r.seconds = j.at("seconds").get<double>();
+    r.ospa2_curve = j.at("ospa2_curve").get<std::vector<double>>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    return ParamError{"", std::string("not a run result: ") + e.what()};
+  }
+}
+
+nlohmann::json aggregate_json(const Aggregate& a) {
+  return {{"scenario", a.scenario},
+          {"planner", a.planner},
+          {"runs", a.runs},
+          {"ospa2_final_mean", a.ospa2_final_mean},
+          {"ospa2_final_ci95", a.ospa2_final_ci95},
+          {"ospa2_curve_mean", a.ospa2_curve_mean},
+          {"ospa2_curve_ci95", a.ospa2_curve_ci95}};
+}
+
+}  // namespace unisat::api

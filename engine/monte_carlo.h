@@ -1,0 +1,44 @@
+// Monte Carlo study bookkeeping: per-run results and their aggregation per
+// (scenario, planner): mean final OSPA(2) with its 95% confidence margin and the mean curve.
+// Aggregation sorts the runs first, so shards merged in any order give the same figures,
+// bit for bit, as one run of the whole study.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace unisat {
+
+struct RunResult {
+  std::string scenario;
+  std::string planner;
+  int run = 0;
+  std::uint64_t seed = 0;
+  double ospa2_final = 0.0;
+  double ospa2_mean = 0.0;
+  int found = 0;
+  int truth = 0;
+  double seconds = 0.0;  ///< wall time of the run (not part of the aggregates)
+  std::vector<double> ospa2_curve;
+};
+
+struct Aggregate {
+  std::string scenario;
+  std::string planner;
+  int runs = 0;
+  double ospa2_final_mean = 0.0;
+  double ospa2_final_ci95 = 0.0;  ///< half-width: t_{0.975, n-1} s / sqrt(n)
+  std::vector<double> ospa2_curve_mean;
+  std::vector<double> ospa2_curve_ci95;
+};
+
+/// Two-sided 97.5% quantile of Student's t with `dof` degrees of freedom.
+double t_quantile_975(int dof);
+
+/// One aggregate per (scenario, planner), in order of first appearance after sorting the runs
+/// by (scenario order given, planner order given, run).
+std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::vector<std::string>& scenario_order,
+                                      const std::vector<std::string>& planner_order);
+
+}  // namespace unisat

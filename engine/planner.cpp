@@ -1,0 +1,57 @@
+#include "engine/planner.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "engine/multiobjective_planner.h"
+#include "engine/simple_planners.h"
+#include "engine/unisat_planner.h"
+
+namespace unisat {
+
+Validation PlannerParams::validate() const {
+  if (horizon < 1 || horizon > 10000) return ParamError{"/horizon", "must be an integer in 1..10000"};
+  if (sample_interval < 1 || sample_interval > horizon)
+    return ParamError{"/sample_interval", "must be an integer in 1..horizon"};
+  if (replan_interval < 1 || replan_interval > 10000)
+    return ParamError{"/replan_interval", "must be an integer in 1..10000"};
+  if (threads < 0 || threads > 256) return ParamError{"/threads", "must be an integer in 0..256"};
+  if (!is_finite(grid_cell_m) || grid_cell_m < 1.0) return ParamError{"/grid_cell", "must be a number >= 1"};
+  if (!is_finite(lane_spacing_m) || lane_spacing_m < 0.0)
+    return ParamError{"/lane_spacing", "must be a number >= 0"};
+  return std::nullopt;
+}
+
+std::unique_ptr<Planner> make_planner(const std::string& name, const Mission& mission,
+                                      const PlannerParams& params, std::uint64_t seed) {
+  if (name == "unisat") return std::make_unique<UnisatPlanner>(mission, params);
+  if (name == "multiobjective") return std::make_unique<MultiObjectivePlanner>(mission, params);
+  if (name == "lawnmower") return std::make_unique<LawnmowerPlanner>(mission, params);
+  if (name == "random") return std::make_unique<RandomPlanner>(mission, params, seed);
+  return nullptr;
+}
+
+void parallel_for(int n, int threads, const std::function<void(int)>& evaluate) {
+  int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::min(workers, n);
+  if (workers <= 1) {
+    for (int k = 0; k < n; ++k) evaluate(k);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (int k = next++; k < n; k = next++) evaluate(k);
+    });
+}
+
+int argmax(const std::vector<PlanCandidate>& c) {
+  int best = 0;
+  for (std::size_t k = 1; k < c.size(); ++k)
+    if (c[k].value > c[static_cast<std::size_t>(best)].value) best = static_cast<int>(k);
+  return best;
+}
+
+}  // namespace unisat

@@ -1,0 +1,180 @@
+// Planners: the UniSaT planner's search and track preferences, the baseline's global
+// criterion, the sanity planners, cancellation and determinism; one shared check runs over
+// every planner.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "engine/glmb_filter.h"
+#include "engine/multiobjective_planner.h"
+#include "engine/occupancy_grid.h"
+#include "engine/planner.h"
+#include "test_support.h"
+
+using namespace unisat;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+struct Belief {
+  Lmb lmb;
+  std::vector<Estimate> est;
+  PlanRequest request(Vec2 agent) const {
+    PlanRequest r;
+    r.agent_m = agent;
+    r.lmb = &lmb;
+    r.estimates = &est;
+    return r;
+  }
+};
+
+Belief belief_of(const Glmb& g) {
+  Belief b;
+  b.lmb = to_lmb(g);
+  b.est = estimate(g, b.lmb);
+  return b;
+}
+
+Mission two_cluster_mission() {
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("east-many", Vec2(850, 600), 40, {0.0, 0.0, 0.1, 0.3, 0.6}));
+  m.prior.clusters.push_back(test::gaussian_cluster("west-few", Vec2(350, 600), 40, {0.7, 0.3}));
+  m.filter.particles = 500;
+  return m;
+}
+
+constexpr Action kStay = 0, kEast = 1, kNorth = 4, kWest = 7;
+
+}  // namespace
+
+TEST_CASE("UniSaT prefers flying over a high-cardinality cluster to empty space", "[planner]") {
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("east", Vec2(850, 600), 40, {0.0, 0.0, 0.2, 0.8}));
+  m.filter.particles = 500;
+  GlmbFilter f(m, 1);
+  const Belief b = belief_of(f.belief());
+  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
+  REQUIRE(r.candidates.size() == 13);
+  CHECK(r.candidates[kEast].value > 0.0);
+  CHECK(r.candidates[kWest].value == 0.0);  // nothing under the sensor
+  CHECK(r.candidates[kEast].value > r.candidates[kNorth].value);
+  CHECK(r.best == kEast);
+}
+
+TEST_CASE("UniSaT prefers the cluster that is expected to hold more objects", "[planner]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 2);
+  const Belief b = belief_of(f.belief());
+  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
+  CHECK(r.candidates[kEast].value > r.candidates[kWest].value);
+  CHECK(r.best == kEast);
+}
+
+TEST_CASE("UniSaT keeps a found uncertain track in view rather than leave it", "[planner]") {
+  Mission m = test::small_mission({0.0, 1.0});
+  Glmb g;
+  Gaussian track;
+  track.mean << 600, 600, 0, 0;
+  track.cov = Vec4(400, 400, 0, 0).asDiagonal();  // 20 m standard deviation
+  g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
+  g.hyps.push_back(Hypothesis{{0}, 0.0});
+  const Belief b = belief_of(g);
+  REQUIRE(b.est.size() == 1);
+  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
+  CHECK(r.candidates[kStay].value > 0.0);
+  for (Action a = 1; a < 13; ++a) CHECK(r.candidates[kStay].value > r.candidates[static_cast<std::size_t>(a)].value);
+  CHECK(r.best == kStay);
+}
+
+TEST_CASE("planning gives the same values on one thread and on several", "[planner]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 3);
+  const Belief b = belief_of(f.belief());
+  PlannerParams one, many;
+  one.threads = 1;
+  many.threads = 4;
+  for (const char* name : {"unisat", "multiobjective"}) {
+    const PlanResult a = make_planner(name, m, one, 1)->plan(b.request(Vec2(500, 620)), nullptr);
+    const PlanResult c = make_planner(name, m, many, 1)->plan(b.request(Vec2(500, 620)), nullptr);
+    REQUIRE(a.candidates.size() == c.candidates.size());
+    for (std::size_t k = 0; k < a.candidates.size(); ++k) CHECK(a.candidates[k].value == c.candidates[k].value);
+    CHECK(a.best == c.best);
+  }
+}
+
+TEST_CASE("a cancelled evaluation says so", "[planner]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 3);
+  const Belief b = belief_of(f.belief());
+  std::atomic<bool> cancel{true};
+  for (const char* name : {"unisat", "multiobjective"}) {
+    const PlanResult r = make_planner(name, m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &cancel);
+    CHECK(r.status == PlanStatus::Cancelled);
+  }
+  std::atomic<bool> go{false};
+  CHECK(make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &go).status == PlanStatus::Ok);
+}
+
+TEST_CASE("every planner offers the 13 actions with paths inside the workspace", "[planner]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 4);
+  const Belief b = belief_of(f.belief());
+  PlannerParams pp;
+  for (const auto& name : planner_names()) {
+    auto p = make_planner(name, m, pp, 9);
+    REQUIRE(p);
+    CHECK(p->name() == name);
+    CHECK(p->replan_interval() >= 1);
+    const PlanResult r = p->plan(b.request(Vec2(5, 1220)), nullptr);  // a corner: paths get clipped
+    REQUIRE(r.candidates.size() == 13);
+    CHECK((r.best >= 0 && r.best < 13));
+    for (std::size_t k = 0; k < 13; ++k) {
+      const auto& c = r.candidates[k];
+      CHECK(c.action == static_cast<Action>(k));
+      REQUIRE(c.path.size() == static_cast<std::size_t>(pp.horizon));
+      for (const auto& q : c.path) CHECK(m.workspace.contains(q));
+      CHECK(std::isfinite(c.value));
+    }
+  }
+  CHECK(make_planner("nope", m, pp, 1) == nullptr);
+}
+
+TEST_CASE("the global criterion picks the candidate nearest the utopia point", "[planner][baseline]") {
+  // Search objective first, track second. Candidate 2 is best on neither but nearest (1, 1).
+  const auto v = global_criterion({{10, 0}, {0, 10}, {8, 8}, {5, 5}});
+  REQUIRE(v.size() == 4);
+  CHECK_THAT(v[0], WithinAbs(-1.0, 1e-12));
+  CHECK_THAT(v[2], WithinAbs(-std::sqrt(0.08), 1e-12));
+  CHECK_THAT(v[3], WithinAbs(-std::sqrt(0.5), 1e-12));
+  CHECK(std::max_element(v.begin(), v.end()) - v.begin() == 2);
+  // An objective that is the same for everyone does not discriminate.
+  const auto w = global_criterion({{1, 3}, {2, 3}});
+  CHECK(w[1] == 0.0);
+  CHECK(w[0] == -1.0);
+}
+
+TEST_CASE("the occupancy grid starts from the prior intensity and loses mass where the sensor looks", "[baseline]") {
+  const Mission m = two_cluster_mission();
+  OccupancyGrid g(m.workspace, m.prior, 20.0);
+  // Small probabilities per cell: the sum is close to the expected count (3.5 + 0.3).
+  CHECK_THAT(g.total(), WithinAbs(3.8, 0.4));
+  const double before = g.discovery(Vec2(850, 600), SensorModel(m.sensor));
+  CHECK(before > g.discovery(Vec2(350, 600), SensorModel(m.sensor)));
+  g.observe(Vec2(850, 600), SensorModel(m.sensor));
+  CHECK(g.discovery(Vec2(850, 600), SensorModel(m.sensor)) < 0.3 * before);
+}
+
+TEST_CASE("the baseline searches where the occupancy is high when it has no tracks", "[baseline]") {
+  const Mission m = two_cluster_mission();
+  Glmb empty;
+  empty.hyps.push_back(Hypothesis{{}, 0.0});
+  const Belief b = belief_of(empty);
+  auto p = make_planner("multiobjective", m, PlannerParams{}, 1);
+  const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
+  CHECK(r.best == kEast);
+  REQUIRE(r.candidates[kEast].objectives.size() == 2);
+  CHECK(r.candidates[kEast].objectives[0] > r.candidates[kWest].objectives[0]);
+}

@@ -1,0 +1,76 @@
+// Simulated missions: the same seed gives the same run; the same seed gives the same world
+// to every planner; the metric and bookkeeping hold together.
+#include <catch2/catch.hpp>
+
+#include "engine/simulation.h"
+#include "test_support.h"
+
+using namespace unisat;
+
+namespace {
+
+SimulationSetup setup(const std::string& planner, std::uint64_t seed, int steps = 60) {
+  SimulationSetup s;
+  s.scenario.name = "test";
+  s.scenario.mission.prior.clusters.push_back(test::gaussian_cluster("a", Vec2(400, 400), 40, {0.2, 0.5, 0.3}));
+  s.scenario.mission.prior.clusters.push_back(test::gaussian_cluster("b", Vec2(800, 800), 40, {0.5, 0.5}));
+  s.scenario.mission.filter.particles = 300;
+  s.scenario.mission.duration_steps = steps;
+  s.scenario.truth = s.scenario.mission.prior;
+  s.planner = planner;
+  s.seed = seed;
+  return s;
+}
+
+std::vector<StepRecord> run(const SimulationSetup& s) {
+  Simulation sim(s);
+  std::vector<StepRecord> out;
+  while (!sim.done()) out.push_back(sim.step());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the same seed gives the same run", "[simulation]") {
+  for (const auto& planner : planner_names()) {
+    const auto a = run(setup(planner, 7)), b = run(setup(planner, 7));
+    REQUIRE(a.size() == 60);
+    REQUIRE(b.size() == 60);
+    for (std::size_t t = 0; t < a.size(); ++t) {
+      CHECK(a[t].agent_m == b[t].agent_m);
+      CHECK(a[t].action == b[t].action);
+      CHECK(a[t].ospa2 == b[t].ospa2);
+      CHECK(a[t].entropy == b[t].entropy);
+      CHECK(a[t].scan.detections_m == b[t].scan.detections_m);
+    }
+  }
+}
+
+TEST_CASE("every planner flies over the same world for a seed", "[simulation]") {
+  const auto a = run(setup("unisat", 11, 2)), b = run(setup("multiobjective", 11, 2));
+  REQUIRE(a[0].truth.size() == b[0].truth.size());
+  for (std::size_t i = 0; i < a[0].truth.size(); ++i) CHECK(a[0].truth[i].state == b[0].truth[i].state);
+  CHECK(a[0].agent_m == b[0].agent_m);  // random start, same draw
+  const auto c = run(setup("unisat", 12, 2));
+  CHECK(c[0].agent_m != a[0].agent_m);
+}
+
+TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
+  Simulation sim(setup("unisat", 3, 40));
+  int replans = 0;
+  while (!sim.done()) {
+    const StepRecord& r = sim.step();
+    CHECK(r.ospa2 >= 0.0);
+    CHECK(r.ospa2 <= 50.0);
+    CHECK(sim.mission().workspace.contains(r.agent_m));
+    replans += r.replanned ? 1 : 0;
+    double s = 0;
+    for (double p : r.cardinality) s += p;
+    CHECK(s == Approx(1.0).margin(1e-9));
+  }
+  CHECK(replans == 4);
+  const SimulationSummary sum = sim.summary();
+  CHECK(sum.steps == 40);
+  CHECK(sum.ospa2_curve.size() == 40);
+  CHECK(sum.ospa2_final == sum.ospa2_curve.back());
+}
