@@ -245,7 +245,7 @@ std::vector<Cluster> read_clusters(const json& v, const std::string& at) {
 Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
   const Obj o(j, "",
-              {"name", "workspace", "clusters", "motion", "survival", "sensor", "birth", "agent",
+              {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor", "birth", "agent",
                "filter", "duration"},
               extra);
   o.opt("name", m.name, str);
@@ -267,6 +267,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return r;
   });
   o.opt("survival", m.survival, num);
+  o.opt("prior_survival", m.prior_survival, num);
   o.opt("sensor", m.sensor, [](const json& v, const std::string& p) {
     Obj s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
     SensorParams r;
@@ -389,6 +390,7 @@ json mission_to_json(const Mission& m) {
         {"dt", mo.dt},
         {"velocity_sigma", mo.velocity_sigma}}},
       {"survival", m.survival},
+      {"prior_survival", m.prior_survival},
       {"sensor",
        {{"p_d", s.p_d},
         {"r_in", s.r_in},

@@ -7,8 +7,13 @@
 namespace unisat {
 
 BeliefRollout::BeliefRollout(const Lmb& lmb, const std::set<Label>& estimated, const MotionModel& motion,
-                             const SensorModel& sensor, double survival, double entropy_cell_m)
-    : motion_(&motion), sensor_(&sensor), survival_(survival), cell_m_(entropy_cell_m) {
+                             const SensorModel& sensor, double survival_gm, double survival_smc,
+                             double entropy_cell_m)
+    : motion_(&motion),
+      sensor_(&sensor),
+      survival_gm_(survival_gm),
+      survival_smc_(survival_smc),
+      cell_m_(entropy_cell_m) {
   comps_.reserve(lmb.components.size());
   for (const auto& c : lmb.components) {
     Component k;
@@ -30,10 +35,11 @@ double BeliefRollout::entropy() const {
 
 void BeliefRollout::predict(int steps) {
   if (steps <= 0) return;
-  const double ps = std::pow(survival_, steps);
+  const double ps_gm = std::pow(survival_gm_, steps), ps_smc = std::pow(survival_smc_, steps);
   for (auto& c : comps_) {
-    c.r *= ps;
-    if (const auto* g = std::get_if<Gaussian>(c.density.get())) {
+    const auto* g = std::get_if<Gaussian>(c.density.get());
+    c.r *= g ? ps_gm : ps_smc;
+    if (g) {
       Gaussian p = *g;
       for (int s = 0; s < steps; ++s) p = motion_->predict(p);
       c.mean_m = p.pos_mean();

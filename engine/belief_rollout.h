@@ -9,8 +9,8 @@
 //   reweighted by 1 - P_D(x) (GM: 1 - P_D(mean)) and
 //       r' = r eta / (1 - r + r eta),  eta = <1 - P_D, p>.
 //
-// Prediction: r' = P_S^k r; GM: P' = F P F' + Q per step; SMC clouds keep their particles
-// (a 40-step random walk of 1 m/step spreads by about 6 m, under the 10 m entropy cell; the
+// Prediction: r' = P_S^k r with the P_S of the track's kind (as in the filter); GM:
+// P' = F P F' + Q per step; SMC clouds keep their particles (a 40-step random walk of 1 m/step spreads by about 6 m, under the 10 m entropy cell; the
 // planner stays deterministic). Densities are shared copy-on-write, so rolling out 13
 // candidates does not copy clouds that never come under the sensor.
 #pragma once
@@ -29,7 +29,7 @@ namespace unisat {
 class BeliefRollout {
  public:
   BeliefRollout(const Lmb& lmb, const std::set<Label>& estimated, const MotionModel& motion,
-                const SensorModel& sensor, double survival, double entropy_cell_m);
+                const SensorModel& sensor, double survival_gm, double survival_smc, double entropy_cell_m);
 
   /// h(X) of the rolled-out LMB.
   double entropy() const;
@@ -53,7 +53,8 @@ class BeliefRollout {
   std::vector<Component> comps_;
   const MotionModel* motion_;
   const SensorModel* sensor_;
-  double survival_;
+  double survival_gm_;
+  double survival_smc_;
   double cell_m_;
 };
 

@@ -157,9 +157,9 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
   for (const auto& tr : glmb_.tracks) pred_density.push_back(predicted(tr.density));
   for (const auto& b : births_) pred_density.push_back(predicted(std::make_shared<TrackDensity>(b.density)));
 
-  const double ps = std::pow(mission_.survival, steps);
-  const double log_ps = safe_log(ps);
-  const double log_die = safe_log(1.0 - ps);
+  // P_S(x, l) by track kind: found objects (GM) and expected ones (SMC) may differ.
+  const double ps_gm = std::pow(mission_.survival, steps);
+  const double ps_smc = std::pow(mission_.prior_survival, steps);
 
   // --- Likelihood terms of every row: table tracks first, then birth candidates.
   const int T = static_cast<int>(glmb_.tracks.size());
@@ -188,8 +188,9 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
       const TrackTerms& tt = terms[static_cast<std::size_t>(src)];
       double lexist, lnot;
       if (src < T) {
-        lexist = log_ps;
-        lnot = log_die;
+        const double ps = std::holds_alternative<ParticleCloud>(*pred_density[static_cast<std::size_t>(src)]) ? ps_smc : ps_gm;
+        lexist = safe_log(ps);
+        lnot = safe_log(1.0 - ps);
       } else {
         const double lr = births_[static_cast<std::size_t>(src - T)].log_r;
         lexist = lr;

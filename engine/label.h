@@ -19,7 +19,9 @@ struct Label {
   static Label birth(int t, int meas) { return {Kind::Birth, t, meas}; }
 
   std::string str() const {
-    return (kind == Kind::Prior ? "c" : "b") + std::to_string(a) + ":" + std::to_string(b);
+    std::string s(1, kind == Kind::Prior ? 'c' : 'b');
+    s.append(std::to_string(a)).append(1, ':').append(std::to_string(b));
+    return s;
   }
   auto operator<=>(const Label&) const = default;
 };

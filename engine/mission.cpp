@@ -9,6 +9,8 @@ Validation Mission::validate() const {
   if (auto e = motion.validate()) return e->prefixed("/motion");
   if (!is_finite(survival) || survival <= 0.0 || survival > 1.0)
     return ParamError{"/survival", "must be in (0, 1]"};
+  if (!is_finite(prior_survival) || prior_survival <= 0.0 || prior_survival > 1.0)
+    return ParamError{"/prior_survival", "must be in (0, 1]"};
   if (auto e = sensor.validate()) return e->prefixed("/sensor");
   if (auto e = birth.validate()) return e->prefixed("/birth");
   if (auto e = agent.validate(workspace)) return e->prefixed("/agent");

@@ -21,7 +21,12 @@ struct Mission {
   Workspace workspace;
   PopulationPrior prior;
   MotionParams motion;
-  double survival = 0.99;  ///< P_S per step
+  double survival = 0.99;  ///< P_S per step of found objects (GM tracks and births)
+  /// P_S per step of objects expected but not yet found (SMC tracks of the prior). 1 by
+  /// default: the prior's cardinality holds for the whole mission, and an expected object
+  /// that is never found fades through negative observations (science brief section 3),
+  /// not through the passing of time.
+  double prior_survival = 1.0;
   SensorParams sensor;
   BirthParams birth;
   AgentParams agent;

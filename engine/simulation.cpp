@@ -98,7 +98,9 @@ const StepRecord& Simulation::step() {
 
   std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts;
   for (const auto& o : objects_) truth_pts.emplace_back(std::to_string(o.id), o.pos());
-  for (const auto& e : rec.estimates) est_pts.emplace_back(e.label.str(), e.moments.pos_mean());
+  for (const auto& e : rec.estimates)
+    if (setup_.ospa_tracks == OspaTracks::All || e.kind == TrackKind::Gm)
+      est_pts.emplace_back(e.label.str(), e.moments.pos_mean());
   ospa_.add_step(t_, truth_pts, est_pts);
   rec.ospa2 = ospa_.value();
   curve_.push_back(rec.ospa2);

@@ -21,11 +21,18 @@
 
 namespace unisat {
 
+/// Which estimates OSPA(2) compares with the truth: every track of the estimate (the
+/// default, as the science brief defines the estimate), SMC tracks of objects still
+/// expected (placed at their cloud's mean) included, or only the found objects (GM tracks,
+/// the track list an operator sees).
+enum class OspaTracks { Found, All };
+
 struct SimulationSetup {
   Scenario scenario;
   std::string planner = "unisat";
   PlannerParams planner_params;
   Ospa2Params ospa;
+  OspaTracks ospa_tracks = OspaTracks::All;
   std::uint64_t seed = 1;
 
   Validation validate() const;

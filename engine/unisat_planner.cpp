@@ -16,7 +16,8 @@ UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params
 PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
   std::set<Label> estimated;
   for (const auto& e : *req.estimates) estimated.insert(e.label);
-  const BeliefRollout start(*req.lmb, estimated, motion_, sensor_, mission_.survival, mission_.filter.entropy_cell_m);
+  const BeliefRollout start(*req.lmb, estimated, motion_, sensor_, mission_.survival, mission_.prior_survival,
+                            mission_.filter.entropy_cell_m);
 
   PlanResult res;
   res.candidates.resize(static_cast<std::size_t>(agent_.num_actions()));

@@ -10,6 +10,8 @@
 #include <set>
 #include <thread>
 
+#include <unistd.h>
+
 #include "api/scenario_json.h"
 #include "api/simulation_json.h"
 #include "server/cli_args.h"
@@ -20,13 +22,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: unisat bench --scenario FILE|NAME... --planners unisat,multiobjective --runs N --seed S\n"
-    "                    [--jobs J] [--shard i/n] [--steps T] [--out results.json] [--svg plot.svg]\n"
+    "                    [--jobs J] [--shard i/n] [--steps T] [--ospa-tracks found|all]\n"
+    "                    [--out results.json] [--svg plot.svg]\n"
     "       unisat bench merge SHARD.json... --out results.json [--svg plot.svg]\n"
     "  Runs the Monte Carlo study: run r of every scenario uses seed S + r for every planner (the\n"
     "  same world for each planner). Prints the table of mean final OSPA(2) with its 95%\n"
     "  confidence margin; --out writes the JSON results (aggregates and every run), --svg the plot\n"
     "  of mean OSPA(2) over time. --shard i/n keeps the runs with r % n == i; `bench merge` joins\n"
-    "  shards into the same result as one run.";
+    "  shards into the same result as one run. --ospa-tracks: OSPA(2) on every estimated track\n"
+    "  (default; SMC tracks of expected objects included) or on the found (GM) tracks only.";
 
 int fail(const std::string& msg) {
   spdlog::error("bench: {}", msg);
@@ -42,6 +46,7 @@ struct Config {
   int jobs = 0;
   int shard_i = 0, shard_n = 1;
   int steps = 0;  // 0: the scenario's duration
+  OspaTracks ospa_tracks = OspaTracks::All;
   std::string out, svg;
 };
 
@@ -198,6 +203,9 @@ int run_bench(const std::vector<std::string>& argv) {
       if (!a || !b || *a >= *b) return fail("--shard must be i/n with 0 <= i < n, got '" + v + "'");
       cfg.shard_i = *a;
       cfg.shard_n = *b;
+    } else if (f == "--ospa-tracks") {
+      if (v != "found" && v != "all") return fail("--ospa-tracks must be found or all, got '" + v + "'");
+      cfg.ospa_tracks = v == "all" ? OspaTracks::All : OspaTracks::Found;
     } else if (f == "--out") {
       cfg.out = v;
     } else if (f == "--svg") {
@@ -257,6 +265,7 @@ int run_bench(const std::vector<std::string>& argv) {
       su.planner = t.planner;
       su.seed = cfg.seed + static_cast<std::uint64_t>(t.run);
       su.planner_params.threads = 1;  // runs are the parallel unit here
+      su.ospa_tracks = cfg.ospa_tracks;
       const auto r0 = std::chrono::steady_clock::now();
       Simulation sim(su);
       while (!sim.done()) sim.step();
@@ -277,9 +286,15 @@ int run_bench(const std::vector<std::string>& argv) {
       const int width = 30;
       const int filled = static_cast<int>(width * done / tasks.size());
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "\rbench [%s%s] %zu/%zu runs, %.0f s", std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                   std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, tasks.size(), el);
-      if (done == tasks.size()) std::fputc('\n', stderr);
+      // On a terminal the bar redraws in place; in a log, one line per tenth of the study.
+      const bool tty = ::isatty(::fileno(stderr)) != 0;
+      const bool tenth = (10 * done / tasks.size()) != (10 * (done - 1) / tasks.size());
+      if (tty || tenth || done == tasks.size())
+        std::fprintf(stderr, "%sbench [%s%s] %zu/%zu runs, %.0f s%s", tty ? "\r" : "",
+                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, tasks.size(), el,
+                     tty ? "" : "\n");
+      if (tty && done == tasks.size()) std::fputc('\n', stderr);
     }
   };
   const int jobs = cfg.jobs > 0 ? cfg.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -293,7 +308,8 @@ int run_bench(const std::vector<std::string>& argv) {
   const auto aggs = aggregate_runs(results, scenario_names, cfg.planners);
   print_table(aggs);
   nlohmann::json config{{"scenarios", scenario_names}, {"planners", cfg.planners}, {"runs", cfg.runs},
-                        {"seed", cfg.seed},           {"steps", cfg.steps}};
+                        {"seed", cfg.seed},           {"steps", cfg.steps},
+                        {"ospa_tracks", cfg.ospa_tracks == OspaTracks::All ? "all" : "found"}};
   if (cfg.shard_n > 1) config["shard"] = std::to_string(cfg.shard_i) + "/" + std::to_string(cfg.shard_n);
   return write_outputs(aggs, results, config, cfg.out, cfg.svg, 50.0);
 }

@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: unisat simulate --scenario FILE|NAME --planner unisat|multiobjective|lawnmower|random --seed N\n"
-    "                       [--steps T]\n"
+    "                       [--steps T] [--ospa-tracks found|all]\n"
     "  Simulates one mission: one JSON line per step (agent, action, candidates with values,\n"
     "  estimates, OSPA(2)), then {\"summary\": {...}}. NAME is one of the built-in scenarios:\n"
     "  base, bimodal, high-variance, overestimate, underestimate, random.";
@@ -34,7 +34,7 @@ void print_line(const nlohmann::json& j) {
 
 int run_simulate(const std::vector<std::string>& argv) {
   std::string err;
-  auto args = parse_args(argv, {"--scenario", "--planner", "--seed", "--steps"}, {"--help"}, err);
+  auto args = parse_args(argv, {"--scenario", "--planner", "--seed", "--steps", "--ospa-tracks"}, {"--help"}, err);
   if (!args) return fail(err);
   if (args->has("--help")) {
     std::printf("%s\n", kUsage);
@@ -49,6 +49,9 @@ int run_simulate(const std::vector<std::string>& argv) {
     if (!v) return fail("--seed must be a non-negative integer, got '" + *s + "'");
     setup.seed = *v;
   }
+  const std::string tracks = args->get("--ospa-tracks").value_or("all");
+  if (tracks != "found" && tracks != "all") return fail("--ospa-tracks must be found or all, got '" + tracks + "'");
+  setup.ospa_tracks = tracks == "all" ? OspaTracks::All : OspaTracks::Found;
   auto loaded = api::load_scenario(*scen);
   if (auto* e = std::get_if<std::string>(&loaded)) return fail(*e);
   setup.scenario = std::get<Scenario>(loaded);

@@ -31,6 +31,13 @@ inline std::filesystem::path scratch_dir() {
   return d;
 }
 
+/// Writes `text` to a file of the scratch folder and returns its path.
+inline std::filesystem::path write_scratch(const std::string& name, const std::string& text) {
+  const auto p = scratch_dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
 inline CliResult run_cli(const std::string& args) {
   const auto d = scratch_dir();
   const std::string cmd = std::string(UNISAT_BINARY) + " " + args + " >" + (d / "out").string() + " 2>" +

@@ -1,8 +1,6 @@
 // `unisat filter` end to end: the real binary on the shipped demo scans and on bad input.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,45 +8,18 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
+using unisat::test::slurp;
+using Result = unisat::test::CliResult;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+Result run(const std::string& args) { return unisat::test::run_cli(args); }
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("unisat_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-Result run(const std::string& args) {
-  const fs::path d = scratch();
-  const std::string cmd = std::string(UNISAT_BINARY) + " " + args + " >" + (d / "out").string() + " 2>" +
-                          (d / "err").string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(d / "out");
-  r.err = slurp(d / "err");
-  return r;
-}
-
-fs::path write(const std::string& name, const std::string& text) {
-  const fs::path p = scratch() / name;
-  std::ofstream(p) << text;
-  return p;
-}
+fs::path write(const std::string& name, const std::string& text) { return unisat::test::write_scratch(name, text); }
 
 const std::string kDemo = std::string(UNISAT_SOURCE_DIR) + "/data/demo/";
 

@@ -13,44 +13,18 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Result = unisat::test::CliResult;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("unisat_cli_ospa2_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-Result run(const std::string& args) {
-  const fs::path d = scratch();
-  const std::string cmd = std::string(UNISAT_BINARY) + " " + args + " >" + (d / "out").string() + " 2>" +
-                          (d / "err").string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(d / "out");
-  r.err = slurp(d / "err");
-  return r;
-}
+Result run(const std::string& args) { return unisat::test::run_cli(args); }
 
 std::string write(const std::string& name, const std::string& text) {
-  const fs::path p = scratch() / name;
-  std::ofstream(p) << text;
-  return p.string();
+  return unisat::test::write_scratch(name, text).string();
 }
 
 // Truth "a" at steps 0..2 on the x axis; the estimate "b" from step 1, 3 m then 4 m off.

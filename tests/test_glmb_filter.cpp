@@ -261,3 +261,29 @@ TEST_CASE("Murty and Gibbs association agree on the scene's cardinality", "[filt
   CHECK(map_cardinality(murty.belief().cardinality()) == map_cardinality(gibbs.belief().cardinality()));
   CHECK(estimate(murty.belief(), to_lmb(murty.belief())).size() == 3);
 }
+
+TEST_CASE("expected objects keep their existence over time, found ones decay by P_S", "[filter]") {
+  // One SMC label (prior) and one GM label (found), the sensor far from both.
+  Mission m = test::small_mission({0.0, 1.0}, 20.0);
+  m.survival = 0.9;
+  m.prior_survival = 1.0;
+  m.birth.enabled = false;
+  GlmbFilter init(m, 2);
+  Glmb g = init.belief();
+  Gaussian found;
+  found.mean << 900, 900, 0, 0;
+  found.cov = Vec4(25, 25, 0, 0).asDiagonal();
+  g.tracks.push_back(Track{Label::birth(0, 0), std::make_shared<TrackDensity>(found)});
+  g.hyps = {Hypothesis{{0, 1}, 0.0}};
+  GlmbFilter f(m, std::move(g), 3);
+  REQUIRE(f.step(scan_at(5, Vec2(100, 100))) == std::nullopt);
+  const Lmb lmb = to_lmb(f.belief());
+  REQUIRE(lmb.components.size() == 2);
+  for (const auto& c : lmb.components) {
+    if (c.kind() == TrackKind::Smc) {
+      CHECK_THAT(c.r, WithinAbs(1.0, 1e-12));
+    } else {
+      CHECK_THAT(c.r, WithinAbs(std::pow(0.9, 5), 1e-9));
+    }
+  }
+}

@@ -28,6 +28,7 @@ const char* kExample = R"({"name": "base",
                "cardinality": [0.1, 0.2, 0.4, 0.3]}],
  "motion": {"model": "random_walk", "sigma": 1.0, "dt": 1.0, "velocity_sigma": 1.0},
  "survival": 0.99,
+ "prior_survival": 1.0,
  "sensor": {"p_d": 0.8825, "r_in": 80, "r_out": 120, "sigma": 5, "clutter_rate": 0.01},
  "birth": {"enabled": true, "r_b": 0.05, "sigma": 0},
  "agent": {"start": [600, 600], "speed": 10, "headings": 12},
@@ -137,6 +138,7 @@ TEST_CASE("mission_from_json fills defaults") {
   CHECK(m.motion.dt == d.motion.dt);
   CHECK(m.motion.velocity_sigma == d.motion.velocity_sigma);
   CHECK(m.survival == d.survival);
+  CHECK(m.prior_survival == d.prior_survival);
   CHECK(m.sensor.p_d == d.sensor.p_d);
   CHECK(m.sensor.r_in == d.sensor.r_in);
   CHECK(m.sensor.r_out == d.sensor.r_out);
@@ -161,7 +163,7 @@ TEST_CASE("mission_from_json fills defaults") {
   const json full = api::mission_to_json(parse_ok(example()));
   CHECK(full == example());
   const json dj = api::mission_to_json(m);
-  for (const char* k : {"name", "workspace", "clusters", "motion", "survival", "sensor", "birth",
+  for (const char* k : {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor", "birth",
                         "agent", "filter", "duration"})
     CHECK(dj.contains(k));
   CHECK(dj["filter"].size() == 7);
@@ -186,6 +188,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
       {"b", GaussianSpatial{Vec2(10, 20), unisat::Mat2::Identity() * 12.5}, {0.0, 1.0}}};
   m.motion = {MotionKind::NearConstantVelocity, 0.123456789012345, 0.7, 2.25};
   m.survival = 0.95 + 1e-15;
+  m.prior_survival = 0.999;
   m.sensor = {0.7, 33.3, 99.9, 4.4, 1e-6};
   m.birth = {false, 0.0123, 7.7};
   m.agent = {Vec2(1.0 / 7.0, 100.0 / 3.0), 12.345, 7};
@@ -203,6 +206,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   CHECK(back2.agent.start_m == m.agent.start_m);
   CHECK(back2.motion.sigma == m.motion.sigma);
   CHECK(back2.survival == m.survival);
+  CHECK(back2.prior_survival == m.prior_survival);
   CHECK(back2.motion.model == MotionKind::NearConstantVelocity);
   CHECK(back2.filter.association == AssociationMethod::Murty);
   CHECK(!back2.birth.enabled);
@@ -367,6 +371,7 @@ TEST_CASE("mission_from_json rejects bad input with the exact pointer") {
       {"particles zero", [](json& j) { j["filter"]["particles"] = 0; }, "/filter/particles"},
       {"NaN survival", [](json& j) { j["survival"] = std::numeric_limits<double>::quiet_NaN(); },
        "/survival"},
+      {"prior_survival above 1", [](json& j) { j["prior_survival"] = 1.5; }, "/prior_survival"},
       {"infinite cov entry",
        [](json& j) { spatial0(j)["cov"][0][1] = std::numeric_limits<double>::infinity(); },
        "/clusters/0/spatial/cov/0/1"},
