@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
-#include "engine/belief_rollout.h"
 
 namespace unisat {
 
@@ -39,36 +37,17 @@ MultiObjectivePlanner::MultiObjectivePlanner(const Mission& mission, const Plann
 void MultiObjectivePlanner::observe(const Scan& scan) { grid_.observe(scan.agent_m, sensor_); }
 
 PlanResult MultiObjectivePlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
-  std::set<Label> estimated;
-  for (const auto& e : *req.estimates) estimated.insert(e.label);
-  const BeliefRollout start(*req.lmb, estimated, motion_, sensor_, mission_.survival, mission_.prior_survival,
-                            mission_.filter.entropy_cell_m);
-  PlanResult res;
-  res.candidates.resize(static_cast<std::size_t>(agent_.num_actions()));
-  std::atomic<bool> stopped{false};
-  parallel_for(agent_.num_actions(), params_.threads, [&](int a) {
-    PlanCandidate& c = res.candidates[static_cast<std::size_t>(a)];
-    c.action = a;
-    c.path = agent_.trajectory(req.agent_m, a, params_.horizon);
-    OccupancyGrid grid = grid_;
-    BeliefRollout b = start;
-    double search = 0.0, track = 0.0;
-    int last = 0;
-    for (int j = params_.sample_interval; j <= params_.horizon; j += params_.sample_interval) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) {
-        stopped = true;
-        return;
-      }
-      const Vec2& u = c.path[static_cast<std::size_t>(j - 1)];
+  const BeliefRollout start = rollout_from(req, mission_, motion_, sensor_);
+  PlanResult res = evaluate_trajectories(agent_, params_, req.agent_m, cancel, [&]() -> PointEvaluator {
+    return [this, grid = grid_, b = start, search = 0.0, track = 0.0](PlanCandidate& c, const Vec2& u,
+                                                                      int steps) mutable {
       search += grid.discovery(u, sensor_);
       grid.observe(u, sensor_);
-      b.predict(j - last);
-      last = j;
+      b.predict(steps);
       track += b.observe_ideal(u);
-    }
-    c.objectives = {search, track};
+      c.objectives = {search, track};
+    };
   });
-  res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
   std::vector<std::vector<double>> obj;
   for (const auto& c : res.candidates) obj.push_back(c.objectives.empty() ? std::vector<double>{0.0, 0.0} : c.objectives);
   const auto v = global_criterion(obj);

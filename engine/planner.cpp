@@ -1,6 +1,7 @@
 #include "engine/planner.h"
 
 #include <algorithm>
+#include <set>
 #include <thread>
 
 #include "engine/multiobjective_planner.h"
@@ -45,6 +46,38 @@ void parallel_for(int n, int threads, const std::function<void(int)>& evaluate) 
     pool.emplace_back([&] {
       for (int k = next++; k < n; k = next++) evaluate(k);
     });
+}
+
+PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
+                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator) {
+  PlanResult res;
+  res.candidates.resize(static_cast<std::size_t>(agent.num_actions()));
+  std::atomic<bool> stopped{false};
+  parallel_for(agent.num_actions(), params.threads, [&](int a) {
+    PlanCandidate& c = res.candidates[static_cast<std::size_t>(a)];
+    c.action = a;
+    c.path = agent.trajectory(start_m, a, params.horizon);
+    PointEvaluator eval = make_evaluator();
+    int last = 0;
+    for (int j = params.sample_interval; j <= params.horizon; j += params.sample_interval) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        stopped = true;
+        return;
+      }
+      eval(c, c.path[static_cast<std::size_t>(j - 1)], j - last);
+      last = j;
+    }
+  });
+  res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
+  return res;
+}
+
+BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,
+                           const SensorModel& sensor) {
+  std::set<Label> estimated;
+  for (const auto& e : *req.estimates) estimated.insert(e.label);
+  return BeliefRollout(*req.lmb, estimated, motion, sensor, mission.survival, mission.prior_survival,
+                       mission.filter.entropy_cell_m);
 }
 
 int argmax(const std::vector<PlanCandidate>& c) {

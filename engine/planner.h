@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/agent_model.h"
+#include "engine/belief_rollout.h"
 #include "engine/estimator.h"
 #include "engine/lmb.h"
 #include "engine/mission.h"
@@ -82,5 +83,22 @@ void parallel_for(int n, int threads, const std::function<void(int)>& evaluate);
 
 /// Index of the largest value (the smallest index on ties).
 int argmax(const std::vector<PlanCandidate>& c);
+
+/// Per-candidate evaluation along a trajectory: called at every sample point in order, with
+/// the agent position there and the steps since the previous point. Holds its own state.
+using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m, int steps)>;
+
+/// Evaluates every action of `agent` along its straight trajectory from `start_m` over the
+/// horizon: each candidate gets its path and a fresh evaluator from `make_evaluator`, which
+/// sees the sample points every `sample_interval` steps. Candidates run on up to
+/// params.threads threads; `cancel` stops the evaluation at the next sample point. The
+/// caller sets the values' meaning and picks `best`.
+PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
+                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator);
+
+/// The LMB rollout a planner starts from: the request's LMB, with the labels of its estimate
+/// as the ones the PIMS detects, and the mission's models.
+BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,
+                           const SensorModel& sensor);
 
 }  // namespace unisat

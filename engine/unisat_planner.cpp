@@ -1,8 +1,5 @@
 #include "engine/unisat_planner.h"
 
-#include <set>
-
-#include "engine/belief_rollout.h"
 
 namespace unisat {
 
@@ -14,31 +11,13 @@ UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params
       sensor_(mission.sensor) {}
 
 PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
-  std::set<Label> estimated;
-  for (const auto& e : *req.estimates) estimated.insert(e.label);
-  const BeliefRollout start(*req.lmb, estimated, motion_, sensor_, mission_.survival, mission_.prior_survival,
-                            mission_.filter.entropy_cell_m);
-
-  PlanResult res;
-  res.candidates.resize(static_cast<std::size_t>(agent_.num_actions()));
-  std::atomic<bool> stopped{false};
-  parallel_for(agent_.num_actions(), params_.threads, [&](int a) {
-    PlanCandidate& c = res.candidates[static_cast<std::size_t>(a)];
-    c.action = a;
-    c.path = agent_.trajectory(req.agent_m, a, params_.horizon);
-    BeliefRollout b = start;
-    int last = 0;
-    for (int j = params_.sample_interval; j <= params_.horizon; j += params_.sample_interval) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) {
-        stopped = true;
-        return;
-      }
-      b.predict(j - last);
-      last = j;
-      c.value += b.observe_ideal(c.path[static_cast<std::size_t>(j - 1)]);
-    }
+  const BeliefRollout start = rollout_from(req, mission_, motion_, sensor_);
+  PlanResult res = evaluate_trajectories(agent_, params_, req.agent_m, cancel, [&]() -> PointEvaluator {
+    return [b = start](PlanCandidate& c, const Vec2& u, int steps) mutable {
+      b.predict(steps);
+      c.value += b.observe_ideal(u);
+    };
   });
-  res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
   res.best = argmax(res.candidates);
   return res;
 }
