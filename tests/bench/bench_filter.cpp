@@ -67,13 +67,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_filter MISSION.json REPORT.json [steps]\n");
     return 2;
   }
-  std::ifstream in(argv[1]);
-  auto parsed = api::mission_from_json(nlohmann::json::parse(in));
-  if (auto* e = std::get_if<ParamError>(&parsed)) {
-    std::fprintf(stderr, "%s: %s: %s\n", argv[1], e->field.c_str(), e->reason.c_str());
-    return 2;
-  }
-  const Mission base = std::get<Mission>(parsed);
+  const auto loaded = bench::load_mission(argv[1]);
+  if (!loaded) return 2;
+  const Mission base = *loaded;
   const int steps = argc > 3 ? std::stoi(argv[3]) : 500;
   const int scale_steps = std::min(steps, 200);
   nlohmann::json report;

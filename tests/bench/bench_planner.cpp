@@ -35,13 +35,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_planner MISSION.json REPORT.json\n");
     return 2;
   }
-  std::ifstream in(argv[1]);
-  auto parsed = api::mission_from_json(nlohmann::json::parse(in));
-  if (auto* e = std::get_if<ParamError>(&parsed)) {
-    std::fprintf(stderr, "%s: %s: %s\n", argv[1], e->field.c_str(), e->reason.c_str());
-    return 2;
-  }
-  const Mission m = std::get<Mission>(parsed);
+  const auto loaded = bench::load_mission(argv[1]);
+  if (!loaded) return 2;
+  const Mission m = *loaded;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   nlohmann::json report;
 

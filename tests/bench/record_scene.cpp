@@ -16,18 +16,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: record_scene MISSION.json STEPS SEED SCANS.jsonl TRUTH.jsonl\n");
     return 2;
   }
-  std::ifstream in(argv[1]);
-  const auto j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) {
-    std::fprintf(stderr, "%s: not valid JSON\n", argv[1]);
-    return 2;
-  }
-  auto parsed = api::mission_from_json(j);
-  if (auto* e = std::get_if<ParamError>(&parsed)) {
-    std::fprintf(stderr, "%s: %s: %s\n", argv[1], e->field.c_str(), e->reason.c_str());
-    return 2;
-  }
-  const auto scene = bench::record_scene(std::get<Mission>(parsed), std::stoi(argv[2]), std::stoull(argv[3]));
+  const auto mission = bench::load_mission(argv[1]);
+  if (!mission) return 2;
+  const auto scene = bench::record_scene(*mission, std::stoi(argv[2]), std::stoull(argv[3]));
   std::ofstream scans(argv[4]), truth(argv[5]);
   for (std::size_t t = 0; t < scene.scans.size(); ++t) {
     scans << api::scan_to_json(scene.scans[t]).dump() << "\n";

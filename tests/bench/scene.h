@@ -2,7 +2,13 @@
 // agent on a lawnmower path, scans from the simulated sensor. Same seed, same scans.
 #pragma once
 
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
+
+#include "api/mission_json.h"
 
 #include "engine/coverage_path.h"
 #include "engine/ground_truth.h"
@@ -15,6 +21,23 @@ struct RecordedScene {
   std::vector<Scan> scans;
   std::vector<std::vector<TruthObject>> truth;  ///< per step
 };
+
+/// Reads and validates a mission file; on error prints "FILE: /pointer: reason" and
+/// returns nothing.
+inline std::optional<Mission> load_mission(const char* path) {
+  std::ifstream in(path);
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) {
+    std::fprintf(stderr, "%s: not valid JSON\n", path);
+    return std::nullopt;
+  }
+  auto parsed = api::mission_from_json(j);
+  if (auto* e = std::get_if<ParamError>(&parsed)) {
+    std::fprintf(stderr, "%s: %s: %s\n", path, e->field.c_str(), e->reason.c_str());
+    return std::nullopt;
+  }
+  return std::get<Mission>(parsed);
+}
 
 inline RecordedScene record_scene(const Mission& m, int steps, std::uint64_t seed) {
   RecordedScene out;
