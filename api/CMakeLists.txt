@@ -43,6 +43,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp"
 
 add_library(unisat_api
   belief_json.cpp
+  json_reader.cpp
   mission_json.cpp
   simulation_json.cpp
   scenario_json.cpp

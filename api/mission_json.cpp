@@ -1,11 +1,9 @@
 #include "api/mission_json.h"
 
-#include <algorithm>
-#include <climits>
-#include <cmath>
-#include <cstdint>
 #include <memory>
 #include <utility>
+
+#include "api/json_reader.h"
 
 namespace unisat::api {
 namespace {
@@ -15,90 +13,31 @@ using json = nlohmann::json;
 // The engine (spatial_density.cpp) rejects mixtures nested deeper than this; the parser stops
 // at the same depth so that hostile input cannot recurse further.
 constexpr int kMaxMixtureDepth = 8;
-constexpr std::size_t kUnbounded = SIZE_MAX;
 
-// Readers throw Bad; the public functions turn it into a ParamError.
-struct Bad {
-  ParamError e;
-};
-[[noreturn]] void fail(std::string at, std::string reason) {
-  throw Bad{{std::move(at), std::move(reason)}};
-}
-
-// One reference token of a JSON pointer (RFC 6901: "~" -> "~0", "/" -> "~1").
-std::string token(const std::string& key) {
-  std::string out;
-  for (char c : key) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
-  return out;
-}
-std::string idx(const std::string& at, std::size_t i) { return at + "/" + std::to_string(i); }
-
-std::string kind(const json& v) {
-  if (v.is_null()) return "null";
-  const std::string t = v.is_number_integer() ? "integer" : v.type_name();
-  return (t == "array" || t == "object" || t == "integer" ? "an " : "a ") + t;
-}
-
-// ---- typed readers: T read(const json& value, const std::string& pointer) ----
-
-double num(const json& v, const std::string& at) {
-  if (!v.is_number()) fail(at, "must be a number, not " + kind(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) fail(at, "must be a finite number");
-  return d;
-}
-
-int integer(const json& v, const std::string& at) {
-  const std::string range =
-      "must be an integer in " + std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX);
-  if (v.is_number_unsigned()) {
-    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) fail(at, range);
-  } else if (v.is_number_integer()) {
-    const auto i = v.get<std::int64_t>();
-    if (i < INT_MIN || i > INT_MAX) fail(at, range);
-  } else {
-    // Integral floats (1000.0, 1e3) are accepted; 1.5 is not.
-    const double d = num(v, at);
-    if (d != std::floor(d)) fail(at, "must be an integer, not " + v.dump());
-    if (d < INT_MIN || d > INT_MAX) fail(at, range);
-    return static_cast<int>(d);
-  }
-  return v.get<int>();
-}
-
-bool boolean(const json& v, const std::string& at) {
-  if (!v.is_boolean()) fail(at, "must be true or false, not " + kind(v));
-  return v.get<bool>();
-}
-
-std::string str(const json& v, const std::string& at) {
-  if (!v.is_string()) fail(at, "must be a string, not " + kind(v));
-  return v.get<std::string>();
-}
+// The readers (api/json_reader.h) throw Bad; the public functions turn it into a ParamError.
+using json_reader::at_index;
+using json_reader::Bad;
+using json_reader::boolean;
+using json_reader::fail;
+using json_reader::integer;
+using json_reader::kind;
+using json_reader::kUnbounded;
+using json_reader::list;
+using json_reader::num;
+using json_reader::Object;
+using json_reader::str;
 
 Vec2 vec2(const json& v, const std::string& at) {
   if (!v.is_array() || v.size() != 2) fail(at, "must be an array of two numbers [x, y]");
-  return {num(v[0], idx(at, 0)), num(v[1], idx(at, 1))};
+  return {num(v[0], at_index(at, 0)), num(v[1], at_index(at, 1))};
 }
 
 Mat2 mat2(const json& v, const std::string& at) {
   if (!v.is_array() || v.size() != 2) fail(at, "must be a 2x2 matrix [[a, b], [c, d]]");
   Mat2 m;
-  m.row(0) = vec2(v[0], idx(at, 0)).transpose();
-  m.row(1) = vec2(v[1], idx(at, 1)).transpose();
+  m.row(0) = vec2(v[0], at_index(at, 0)).transpose();
+  m.row(1) = vec2(v[1], at_index(at, 1)).transpose();
   return m;
-}
-
-/// An array of at most `max` elements, each read with `read`.
-template <class Read>
-auto list(const json& v, const std::string& at, std::size_t max, Read read) {
-  using T = decltype(read(v, at));
-  if (!v.is_array()) fail(at, "must be an array, not " + kind(v));
-  if (v.size() > max) fail(at, "has more than " + std::to_string(max) + " elements");
-  std::vector<T> out;
-  out.reserve(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(read(v[i], idx(at, i)));
-  return out;
 }
 
 std::vector<double> nums(const json& v, const std::string& at) {
@@ -134,43 +73,6 @@ const char* name_of(const Names<E>& names, E e) {
   return "?";
 }
 
-/// An object whose keys must all be known (or listed in `extra`, which are skipped).
-class Obj {
- public:
-  Obj(const json& j, std::string at, std::initializer_list<const char*> known,
-      const std::vector<std::string>& extra = {})
-      : j_(j), at_(std::move(at)) {
-    if (!j.is_object()) fail(at_, "must be an object, not " + kind(j));
-    for (const auto& item : j.items()) {
-      const std::string& key = item.key();
-      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }) &&
-          std::find(extra.begin(), extra.end(), key) == extra.end())
-        fail(ptr(key), "is not a known field");
-    }
-  }
-  std::string ptr(const std::string& key) const { return at_ + "/" + token(key); }
-  const json* find(const char* key) const {
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  /// A required field, read with `read`.
-  template <class Read>
-  auto req(const char* key, Read read) const {
-    const json* v = find(key);
-    if (!v) fail(ptr(key), "is required");
-    return read(*v, ptr(key));
-  }
-  /// An optional field: `out` keeps its default when the field is absent.
-  template <class T, class Read>
-  void opt(const char* key, T& out, Read read) const {
-    if (const json* v = find(key)) out = read(*v, ptr(key));
-  }
-
- private:
-  const json& j_;
-  std::string at_;
-};
-
 // ---- mission ----
 
 SpatialDensity spatial(const json& j, const std::string& at, int depth);
@@ -184,17 +86,17 @@ SpatialDensity spatial(const json& j, const std::string& at, int depth) {
   if (!j.contains("type")) fail(at + "/type", "is required");
   const std::string type = str(j.at("type"), at + "/type");
   if (type == "gaussian") {
-    Obj o(j, at, {"type", "mean", "cov"});
+    Object o(j, at, {"type", "mean", "cov"});
     return GaussianSpatial{o.req("mean", vec2), o.req("cov", mat2)};
   }
   if (type == "uniform_polygon") {
-    Obj o(j, at, {"type", "vertices"});
+    Object o(j, at, {"type", "vertices"});
     return UniformPolygonSpatial{o.req("vertices", [](const json& v, const std::string& p) {
       return list(v, p, kUnbounded, vec2);
     })};
   }
   if (type == "grid") {
-    Obj o(j, at, {"type", "origin", "cell", "weights"});
+    Object o(j, at, {"type", "origin", "cell", "weights"});
     GridSpatial g;
     o.opt("origin", g.origin_m, vec2);
     o.opt("cell", g.cell_m, num);
@@ -206,11 +108,11 @@ SpatialDensity spatial(const json& j, const std::string& at, int depth) {
   if (type == "mixture") {
     if (depth > kMaxMixtureDepth)
       fail(at, "mixtures nest deeper than " + std::to_string(kMaxMixtureDepth));
-    Obj o(j, at, {"type", "components"});
+    Object o(j, at, {"type", "components"});
     auto m = std::make_shared<MixtureSpatial>();
     m->components = o.req("components", [depth](const json& v, const std::string& p) {
       return list(v, p, kUnbounded, [depth](const json& c, const std::string& cp) {
-        Obj co(c, cp, {"weight", "spatial"});
+        Object co(c, cp, {"weight", "spatial"});
         MixtureComponent mc;
         co.opt("weight", mc.weight, num);
         mc.density = co.req("spatial", spatial_at(depth + 1));
@@ -225,7 +127,7 @@ SpatialDensity spatial(const json& j, const std::string& at, int depth) {
 }
 
 Cluster cluster(const json& j, const std::string& at, std::size_t i) {
-  Obj o(j, at, {"name", "spatial", "cardinality"});
+  Object o(j, at, {"name", "spatial", "cardinality"});
   Cluster c;
   c.name = "cluster" + std::to_string(i);
   o.opt("name", c.name, str);
@@ -244,13 +146,13 @@ std::vector<Cluster> read_clusters(const json& v, const std::string& at) {
 
 Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
-  const Obj o(j, "",
-              {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor", "birth", "agent",
-               "filter", "duration"},
-              extra);
+  const Object o(j, "",
+                 {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor",
+                  "birth", "agent", "filter", "duration"},
+                 extra);
   o.opt("name", m.name, str);
   m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
-    Obj w(v, p, {"width", "height"});
+    Object w(v, p, {"width", "height"});
     Workspace ws;
     w.opt("width", ws.width_m, num);
     w.opt("height", ws.height_m, num);
@@ -258,7 +160,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   });
   m.prior.clusters = o.req("clusters", read_clusters);
   o.opt("motion", m.motion, [](const json& v, const std::string& p) {
-    Obj s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
+    Object s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
     MotionParams r;
     s.opt("model", r.model, choice(kMotionNames));
     s.opt("sigma", r.sigma, num);
@@ -269,7 +171,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   o.opt("survival", m.survival, num);
   o.opt("prior_survival", m.prior_survival, num);
   o.opt("sensor", m.sensor, [](const json& v, const std::string& p) {
-    Obj s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
+    Object s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
     SensorParams r;
     s.opt("p_d", r.p_d, num);
     s.opt("r_in", r.r_in, num);
@@ -279,7 +181,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return r;
   });
   o.opt("birth", m.birth, [](const json& v, const std::string& p) {
-    Obj s(v, p, {"enabled", "r_b", "sigma"});
+    Object s(v, p, {"enabled", "r_b", "sigma"});
     BirthParams r;
     s.opt("enabled", r.enabled, boolean);
     s.opt("r_b", r.r_b, num);
@@ -287,7 +189,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return r;
   });
   o.opt("agent", m.agent, [](const json& v, const std::string& p) {
-    Obj s(v, p, {"start", "speed", "headings"});
+    Object s(v, p, {"start", "speed", "headings"});
     AgentParams r;
     s.opt("start", r.start_m, vec2);
     s.opt("speed", r.speed_mps, num);
@@ -295,9 +197,9 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return r;
   });
   o.opt("filter", m.filter, [](const json& v, const std::string& p) {
-    Obj s(v, p,
-          {"particles", "max_hypotheses", "association", "prune_threshold", "gm_threshold",
-           "resample_ess_ratio", "entropy_cell"});
+    Object s(v, p,
+             {"particles", "max_hypotheses", "association", "prune_threshold", "gm_threshold",
+              "resample_ess_ratio", "entropy_cell"});
     FilterParams r;
     s.opt("particles", r.particles, integer);
     s.opt("max_hypotheses", r.max_hypotheses, integer);
@@ -354,7 +256,7 @@ std::variant<Mission, ParamError> mission_from_json(const json& j,
   try {
     return read_mission(j, extra_keys);
   } catch (const Bad& b) {
-    return b.e;
+    return b.error;
   }
 }
 
@@ -363,7 +265,7 @@ std::variant<std::vector<Cluster>, ParamError> clusters_from_json(const json& j,
   try {
     return read_clusters(j, at);
   } catch (const Bad& b) {
-    return b.e;
+    return b.error;
   }
 }
 
@@ -415,11 +317,11 @@ json mission_to_json(const Mission& m) {
 
 std::variant<Scan, ParamError> scan_from_json(const json& j) {
   try {
-    const Obj o(j, "", {"t", "agent", "detections"});
+    const Object o(j, "", {"t", "agent", "detections"});
     Scan s;
     s.t = o.req("t", integer);
     s.agent_m = o.req("agent", [](const json& v, const std::string& p) {
-      Obj a(v, p, {"x", "y"});
+      Object a(v, p, {"x", "y"});
       return Vec2{a.req("x", num), a.req("y", num)};  // braces: x is read first
     });
     o.opt("detections", s.detections_m,
@@ -427,7 +329,7 @@ std::variant<Scan, ParamError> scan_from_json(const json& j) {
     if (auto e = s.validate()) return *e;
     return s;
   } catch (const Bad& b) {
-    return b.e;
+    return b.error;
   }
 }
 

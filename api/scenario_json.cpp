@@ -1,14 +1,12 @@
 #include "api/scenario_json.h"
 
-#include <algorithm>
-#include <climits>
-#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
 
+#include "api/json_reader.h"
 #include "api/mission_json.h"
 
 namespace unisat::api {
@@ -26,88 +24,33 @@ using json = nlohmann::json;
 
 const char* const kScenarioKeys[] = {"truth", "random_start", "random_clusters"};
 
-// Readers of the scenario-only fields; they throw Bad, scenario_from_json returns its error.
-struct Bad {
-  ParamError e;
-};
-[[noreturn]] void fail(std::string at, std::string reason) {
-  throw Bad{{std::move(at), std::move(reason)}};
-}
-
-std::string kind(const json& v) {
-  if (v.is_null()) return "null";
-  const std::string t = v.is_number_integer() ? "integer" : v.type_name();
-  return (t == "array" || t == "object" || t == "integer" ? "an " : "a ") + t;
-}
-
-// One reference token of a JSON pointer (RFC 6901: "~" -> "~0", "/" -> "~1").
-std::string token(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
-}
-
-void require_object(const json& v, const std::string& at,
-                    std::initializer_list<const char*> known) {
-  if (!v.is_object()) fail(at, "must be an object, not " + kind(v));
-  for (const auto& item : v.items())
-    if (std::none_of(known.begin(), known.end(),
-                     [&](const char* k) { return item.key() == k; }))
-      fail(at + "/" + token(item.key()), "is not a known field");
-}
-
-double num(const json& v, const std::string& at) {
-  if (!v.is_number()) fail(at, "must be a number, not " + kind(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) fail(at, "must be a finite number");
-  return d;
-}
-
-int integer(const json& v, const std::string& at) {
-  const double d = num(v, at);
-  if (d != std::floor(d)) fail(at, "must be an integer, not " + v.dump());
-  if (d < INT_MIN || d > INT_MAX)
-    fail(at, "must be an integer in " + std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX));
-  return static_cast<int>(d);
-}
-
-bool boolean(const json& v, const std::string& at) {
-  if (!v.is_boolean()) fail(at, "must be true or false, not " + kind(v));
-  return v.get<bool>();
-}
-
-template <class T, class Read>
-void opt(const json& obj, const char* key, const std::string& at, T& out, Read read) {
-  if (auto it = obj.find(key); it != obj.end()) out = read(*it, at + "/" + key);
-}
+// The readers (api/json_reader.h) of the scenario-only fields throw Bad; scenario_from_json
+// returns its error.
+using json_reader::Bad;
+using json_reader::boolean;
+using json_reader::fail;
+using json_reader::integer;
+using json_reader::num;
+using json_reader::Object;
 
 RandomClusters read_random_clusters(const json& v, const std::string& at) {
-  require_object(v, at,
+  const Object o(v, at,
                  {"min_clusters", "max_clusters", "buffer", "min_sigma", "max_sigma",
                   "max_correlation", "max_cardinality"});
   RandomClusters r;
-  opt(v, "min_clusters", at, r.min_clusters, integer);
-  opt(v, "max_clusters", at, r.max_clusters, integer);
-  opt(v, "buffer", at, r.buffer_m, num);
-  opt(v, "min_sigma", at, r.min_sigma_m, num);
-  opt(v, "max_sigma", at, r.max_sigma_m, num);
-  opt(v, "max_correlation", at, r.max_correlation, num);
-  opt(v, "max_cardinality", at, r.max_cardinality, integer);
+  o.opt("min_clusters", r.min_clusters, integer);
+  o.opt("max_clusters", r.max_clusters, integer);
+  o.opt("buffer", r.buffer_m, num);
+  o.opt("min_sigma", r.min_sigma_m, num);
+  o.opt("max_sigma", r.max_sigma_m, num);
+  o.opt("max_correlation", r.max_correlation, num);
+  o.opt("max_cardinality", r.max_cardinality, integer);
   return r;
 }
 
 PopulationPrior read_truth(const json& v, const std::string& at) {
-  require_object(v, at, {"clusters"});
-  auto it = v.find("clusters");
-  if (it == v.end()) fail(at + "/clusters", "is required");
-  auto clusters = clusters_from_json(*it, at + "/clusters");
+  const Object o(v, at, {"clusters"});
+  auto clusters = clusters_from_json(o.field("clusters"), o.ptr("clusters"));
   if (auto* e = std::get_if<ParamError>(&clusters)) throw Bad{*e};
   return PopulationPrior{std::get<std::vector<Cluster>>(std::move(clusters))};
 }
@@ -148,7 +91,8 @@ Scenario read_scenario(const json& j) {
     if (random) fail("/truth", "cannot be combined with random_clusters (prior = truth, drawn per run)");
     s.truth = read_truth(*it, "/truth");
   }
-  opt(j, "random_start", "", s.random_start, boolean);
+  if (auto it = j.find("random_start"); it != j.end())
+    s.random_start = boolean(*it, "/random_start");
   if (random) s.random_clusters = read_random_clusters(j.at("random_clusters"), "/random_clusters");
   if (auto e = s.validate()) throw Bad{*e};
   return s;
@@ -162,7 +106,7 @@ std::variant<Scenario, ParamError> scenario_from_json(const json& j) {
   try {
     return read_scenario(j);
   } catch (const Bad& b) {
-    return b.e;
+    return b.error;
   }
 }
 

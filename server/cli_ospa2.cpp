@@ -4,11 +4,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -16,6 +13,7 @@
 #include <utility>
 #include <variant>
 
+#include "api/json_reader.h"
 #include "engine/ospa2.h"
 #include "server/cli_args.h"
 
@@ -41,112 +39,47 @@ int fail(const std::string& msg) {
   return 2;
 }
 
-// Readers throw Bad (a JSON pointer and a reason); read_tracks turns it into a ParamError.
-struct Bad {
-  ParamError e;
-};
-[[noreturn]] void bad(std::string at, std::string reason) { throw Bad{{std::move(at), std::move(reason)}}; }
-
-// One reference token of a JSON pointer (RFC 6901: "~" -> "~0", "/" -> "~1").
-std::string token(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
-}
-
-std::string at_index(const std::string& at, std::size_t i) {
-  std::string out = at;
-  out += '/';
-  out += std::to_string(i);
-  return out;
-}
-
-std::string at_key(const std::string& at, const std::string& key) {
-  std::string out = at;
-  out += '/';
-  out += token(key);
-  return out;
-}
-
-std::string kind(const json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_number_integer()) return "an integer";
-  const std::string t = v.type_name();
-  return (t == "array" || t == "object" ? "an " : "a ") + t;
-}
-
-/// An object with exactly the `required` keys (no others).
-const json& object(const json& v, const std::string& at, std::initializer_list<const char*> required) {
-  if (!v.is_object()) bad(at, "must be an object, not " + kind(v));
-  for (const auto& [key, value] : v.items()) {
-    if (std::none_of(required.begin(), required.end(), [&key](const char* k) { return key == k; }))
-      bad(at_key(at, key), "unknown field");
-  }
-  for (const char* k : required)
-    if (!v.contains(k)) bad(at_key(at, k), "is required");
-  return v;
-}
-
-double number(const json& v, const std::string& at) {
-  if (!v.is_number()) bad(at, "must be a number, not " + kind(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) bad(at, "must be a finite number");
-  return d;
-}
+// The readers (api/json_reader.h) throw Bad (a JSON pointer and a reason); read_tracks turns it
+// into the message. A key a track file does not know is reported as an "unknown field".
+using api::json_reader::array;
+using api::json_reader::at_index;
+using api::json_reader::Bad;
+using api::json_reader::num;
+using api::json_reader::Object;
+using api::json_reader::str;
+constexpr const char* kUnknownField = "unknown field";
 
 int time_step(const json& v, const std::string& at) {
-  const std::string range = "must be an integer in 0.." + std::to_string(kMaxTime);
-  if (v.is_number_unsigned()) {
-    if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxTime)) bad(at, range);
-    return static_cast<int>(v.get<std::uint64_t>());
-  }
-  if (v.is_number_integer()) {
-    const auto i = v.get<std::int64_t>();
-    if (i < 0 || i > kMaxTime) bad(at, range);
-    return static_cast<int>(i);
-  }
-  // Integral floats (3.0) are accepted, as elsewhere in the wire format; 1.5 is not.
-  const double d = number(v, at);
-  if (d != std::floor(d)) bad(at, "must be an integer, not " + v.dump());
-  if (d < 0.0 || d > kMaxTime) bad(at, range);
-  return static_cast<int>(d);
+  return api::json_reader::integer_in(v, at, 0, kMaxTime);
 }
 
 std::vector<TrackHistory> tracks_from_json(const json& root) {
-  object(root, "", {"tracks"});
-  const json& list = root.at("tracks");
-  const std::string list_at = "/tracks";
-  if (!list.is_array()) bad(list_at, "must be an array, not " + kind(list));
+  const Object file = Object::exactly(root, "", {"tracks"}, kUnknownField);
+  const std::string list_at = file.ptr("tracks");
+  const json& list = array(file.field("tracks"), list_at);
   std::vector<TrackHistory> out;
   out.reserve(list.size());
   std::map<std::string, std::size_t> id_seen;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string tr_at = at_index(list_at, i);
-    const json& tr = object(list[i], tr_at, {"id", "states"});
+    const Object tr =
+        Object::exactly(list[i], at_index(list_at, i), {"id", "states"}, kUnknownField);
     TrackHistory h;
-    const json& id = tr.at("id");
-    if (!id.is_string()) bad(tr_at + "/id", "must be a string, not " + kind(id));
-    h.id = id.get<std::string>();
+    h.id = tr.req("id", str);
     if (const auto [it, fresh] = id_seen.emplace(h.id, i); !fresh)
-      bad(tr_at + "/id", "duplicates the id of " + at_index(list_at, it->second));
-    const json& states = tr.at("states");
-    const std::string states_at = tr_at + "/states";
-    if (!states.is_array()) bad(states_at, "must be an array, not " + kind(states));
+      api::json_reader::fail(tr.ptr("id"), "duplicates the id of " + at_index(list_at, it->second));
+    const std::string states_at = tr.ptr("states");
+    const json& states = array(tr.field("states"), states_at);
     std::map<int, std::size_t> t_seen;
     for (std::size_t k = 0; k < states.size(); ++k) {
-      const std::string s_at = at_index(states_at, k);
-      const json& s = object(states[k], s_at, {"t", "x", "y"});
-      const int t = time_step(s.at("t"), s_at + "/t");
+      const Object s =
+          Object::exactly(states[k], at_index(states_at, k), {"t", "x", "y"}, kUnknownField);
+      const int t = s.req("t", time_step);
       if (const auto [it, fresh] = t_seen.emplace(t, k); !fresh)
-        bad(s_at + "/t", "duplicates the time of " + at_index(states_at, it->second));
-      h.points.push_back(TrackPoint{t, Vec2(number(s.at("x"), s_at + "/x"), number(s.at("y"), s_at + "/y"))});
+        api::json_reader::fail(s.ptr("t"),
+                               "duplicates the time of " + at_index(states_at, it->second));
+      const double x = s.req("x", num);  // x first: a bad x is reported before a bad y
+      const double y = s.req("y", num);
+      h.points.push_back(TrackPoint{t, Vec2(x, y)});
     }
     std::sort(h.points.begin(), h.points.end(), [](const TrackPoint& a, const TrackPoint& b) { return a.t < b.t; });
     out.push_back(std::move(h));
@@ -163,7 +96,7 @@ std::variant<std::vector<TrackHistory>, std::string> read_tracks(const std::stri
   try {
     return tracks_from_json(j);
   } catch (const Bad& b) {
-    return path + ": " + (b.e.field.empty() ? "/" : b.e.field) + ": " + b.e.reason;
+    return path + ": " + (b.error.field.empty() ? "/" : b.error.field) + ": " + b.error.reason;
   }
 }
 
