@@ -287,3 +287,40 @@ TEST_CASE("expected objects keep their existence over time, found ones decay by 
     }
   }
 }
+
+TEST_CASE("every prior kind and the near-constant-velocity model run through the filter", "[filter]") {
+  Mission m;
+  m.motion.model = MotionKind::NearConstantVelocity;
+  m.motion.sigma = 0.5;
+  m.filter.particles = 300;
+  Cluster poly;
+  poly.spatial = UniformPolygonSpatial{{{500, 500}, {700, 500}, {700, 650}, {500, 650}}};
+  poly.cardinality = {0.5, 0.5};
+  Cluster grid;
+  grid.spatial = GridSpatial{Vec2(100, 100), 20.0, {{1, 2, 1}, {0, 3, 0}}};
+  grid.cardinality = {0.3, 0.7};
+  auto mix = std::make_shared<MixtureSpatial>();
+  mix->components.push_back({0.5, GaussianSpatial{Vec2(900, 900), Mat2::Identity() * 400}});
+  mix->components.push_back({0.5, poly.spatial});
+  Cluster mixture;
+  mixture.spatial = mix;
+  mixture.cardinality = {0.2, 0.3, 0.5};
+  m.prior.clusters = {poly, grid, mixture};
+  REQUIRE(!m.validate());
+  GlmbFilter f(m, 8);
+  Rng rng(1);
+  SensorModel sensor(m.sensor);
+  std::vector<Vec2> truth{{600, 560}, {130, 110}};
+  for (int t = 0; t < 20; ++t) {
+    const Vec2 agent(560 + 5.0 * t, 560);
+    REQUIRE(f.step(simulate_scan(t, agent, truth, sensor, rng).scan) == std::nullopt);
+    CHECK_THAT(f.belief().total_weight(), WithinAbs(1.0, 1e-9));
+  }
+  const Lmb lmb = to_lmb(f.belief());
+  CHECK(std::isfinite(lmb_entropy(lmb, m.filter.entropy_cell_m)));
+  // The object under the sensor has been found.
+  bool found = false;
+  for (const auto& c : lmb.components)
+    found = found || (c.kind() == TrackKind::Gm && c.r > 0.5 && (c.moments().pos_mean() - truth[0]).norm() < 15.0);
+  CHECK(found);
+}
