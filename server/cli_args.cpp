@@ -1,6 +1,9 @@
 #include "server/cli_args.h"
 
+#include <spdlog/spdlog.h>
+
 #include <charconv>
+#include <cstdio>
 
 namespace unisat::cli {
 
@@ -27,6 +30,12 @@ std::optional<Args> parse_args(const std::vector<std::string>& argv, const std::
     }
   }
   return a;
+}
+
+int usage_error(const char* command, const char* usage, const std::string& msg) {
+  spdlog::error("{}: {}", command, msg);
+  std::fprintf(stderr, "%s\n", usage);
+  return 2;
 }
 
 std::optional<unsigned long long> parse_seed(const std::string& s) {

@@ -27,6 +27,10 @@ struct Args {
 std::optional<Args> parse_args(const std::vector<std::string>& argv, const std::set<std::string>& with_value,
                                const std::set<std::string>& switches, std::string& error);
 
+/// Reports a usage error of a subcommand (the message through spdlog, then the usage text on
+/// stderr) and returns the exit status for it, 2.
+int usage_error(const char* command, const char* usage, const std::string& msg);
+
 /// Parses a non-negative integer seed; nullopt when the text is not one.
 std::optional<unsigned long long> parse_seed(const std::string& s);
 

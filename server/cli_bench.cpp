@@ -32,11 +32,7 @@ constexpr const char* kUsage =
     "  shards into the same result as one run. --ospa-tracks: OSPA(2) on every estimated track\n"
     "  (default; SMC tracks of expected objects included) or on the found (GM) tracks only.";
 
-int fail(const std::string& msg) {
-  spdlog::error("bench: {}", msg);
-  std::fprintf(stderr, "%s\n", kUsage);
-  return 2;
-}
+int fail(const std::string& msg) { return usage_error("bench", kUsage, msg); }
 
 struct Config {
   std::vector<std::string> scenario_args;

@@ -23,11 +23,7 @@ constexpr const char* kUsage =
     "  Runs the UniSaT GLMB filter over recorded scans and writes one JSON line per scan\n"
     "  to stdout (--format summary: one human-readable line per scan instead).";
 
-int fail(const std::string& msg) {
-  spdlog::error("filter: {}", msg);
-  std::fprintf(stderr, "%s\n", kUsage);
-  return 2;
-}
+int fail(const std::string& msg) { return usage_error("filter", kUsage, msg); }
 
 std::string summary_line(const Glmb& g, const std::vector<Estimate>& est, double h, const StepSummary& s) {
   const auto pmf = g.cardinality();

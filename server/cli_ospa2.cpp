@@ -33,11 +33,7 @@ constexpr const char* kUsage =
 /// Largest accepted time step: the output has one value per step up to it.
 constexpr int kMaxTime = 10'000'000;
 
-int fail(const std::string& msg) {
-  spdlog::error("ospa2: {}", msg);
-  std::fprintf(stderr, "%s\n", kUsage);
-  return 2;
-}
+int fail(const std::string& msg) { return usage_error("ospa2", kUsage, msg); }
 
 // The readers (api/json_reader.h) throw Bad (a JSON pointer and a reason); read_tracks turns it
 // into the message. A key a track file does not know is reported as an "unknown field".

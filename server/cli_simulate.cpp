@@ -18,11 +18,7 @@ constexpr const char* kUsage =
     "  estimates, OSPA(2)), then {\"summary\": {...}}. NAME is one of the built-in scenarios:\n"
     "  base, bimodal, high-variance, overestimate, underestimate, random.";
 
-int fail(const std::string& msg) {
-  spdlog::error("simulate: {}", msg);
-  std::fprintf(stderr, "%s\n", kUsage);
-  return 2;
-}
+int fail(const std::string& msg) { return usage_error("simulate", kUsage, msg); }
 
 void print_line(const nlohmann::json& j) {
   const std::string s = j.dump();
