@@ -14,6 +14,7 @@ add_library(unisat_engine
   glmb_filter.cpp
   label.cpp
   lmb.cpp
+  measurement_update.cpp
   log_math.cpp
   mission.cpp
   monte_carlo.cpp

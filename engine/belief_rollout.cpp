@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/log_math.h"
+#include "engine/measurement_update.h"
 
 namespace unisat {
 
@@ -51,7 +52,6 @@ void BeliefRollout::predict(int steps) {
 
 double BeliefRollout::observe_ideal(const Vec2& agent) {
   const SensorModel& s = *sensor_;
-  const double r_out2 = s.params().r_out * s.params().r_out;
   double reduction = 0.0;
   for (auto& c : comps_) {
     const double before = c.h();
@@ -60,11 +60,7 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
     if (const auto* g = std::get_if<Gaussian>(c.density.get())) {
       if (pd_mean <= 0.0) continue;
       if (detect) {
-        Gaussian post = *g;
-        const Mat2 S = g->pos_cov() + s.R();
-        const Eigen::Matrix<double, 4, 2> PHt = g->cov.leftCols<2>();
-        post.cov = g->cov - PHt * S.inverse() * PHt.transpose();
-        post.cov = 0.5 * (post.cov + post.cov.transpose());
+        Gaussian post = kalman_update(*g, g->pos_mean(), s);  // ideal: z at the mean
         c.H = gaussian_entropy(post.pos_cov());
         c.density = std::make_shared<const TrackDensity>(std::move(post));
         c.r = 1.0;
@@ -74,37 +70,22 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
       }
     } else {
       const auto& cloud = std::get<ParticleCloud>(*c.density);
-      // Particles under the sensor and their P_D.
-      std::vector<std::pair<std::size_t, double>> in_view;
-      const double ax = agent.x(), ay = agent.y();
-      for (std::size_t i = 0; i < cloud.size(); ++i) {
-        const double dx = cloud.px[i] - ax, dy = cloud.py[i] - ay;
-        const double d2 = dx * dx + dy * dy;
-        if (d2 >= r_out2) continue;
-        const double pd = s.p_d_at_distance(std::sqrt(d2));
-        if (pd > 0.0) in_view.emplace_back(i, pd);
-      }
+      const ParticlesInView in_view = particles_in_view(cloud, agent, s);
       if (in_view.empty()) continue;
       ParticleCloud post;
       if (detect) {
-        post.resize(in_view.size());
-        for (std::size_t k = 0; k < in_view.size(); ++k) {
-          const auto [i, pd] = in_view[k];
-          post.px[k] = cloud.px[i];
-          post.py[k] = cloud.py[i];
-          post.vx[k] = cloud.vx[i];
-          post.vy[k] = cloud.vy[i];
-          post.log_w[k] = cloud.log_w[i] + std::log(pd) +
-                          s.log_likelihood(c.mean_m.x(), c.mean_m.y(), cloud.px[i], cloud.py[i]);
-        }
+        std::vector<double> log_pd(in_view.size());
+        for (std::size_t k = 0; k < in_view.size(); ++k) log_pd[k] = std::log(in_view.p_d[k]);
+        post = detected_particles(cloud, in_view, log_pd, c.mean_m, s);  // ideal: z at the mean
         if (post.normalise() == kNegInf) continue;
         c.r = 1.0;
       } else {
         post = cloud;
         double detect_mass = 0.0;
-        for (const auto& [i, pd] : in_view) {
-          detect_mass += std::exp(cloud.log_w[i]) * pd;
-          post.log_w[i] += safe_log(1.0 - pd);
+        for (std::size_t k = 0; k < in_view.size(); ++k) {
+          const auto i = static_cast<std::size_t>(in_view.index[k]);
+          detect_mass += std::exp(cloud.log_w[i]) * in_view.p_d[k];
+          post.log_w[i] += safe_log(1.0 - in_view.p_d[k]);
         }
         if (post.normalise() == kNegInf) {
           // Every particle was certainly seen: the label cannot exist.

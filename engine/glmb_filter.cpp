@@ -8,6 +8,7 @@
 
 #include "engine/association.h"
 #include "engine/log_math.h"
+#include "engine/measurement_update.h"
 
 namespace unisat {
 namespace {
@@ -16,7 +17,7 @@ namespace {
 struct TrackTerms {
   double log_miss = 0.0;        // log <1 - P_D, p>
   std::vector<double> log_det;  // log <P_D g(z_j | .), p> - log kappa(z_j)
-  std::vector<int> in_view;     // SMC: particles with P_D > 0
+  ParticlesInView in_view;      // SMC: particles with P_D > 0
   std::vector<double> log_pd;   // SMC: log P_D of those particles
 };
 
@@ -24,18 +25,12 @@ TrackTerms cloud_terms(const ParticleCloud& c, const Scan& scan, const SensorMod
   TrackTerms tt;
   const std::size_t m = scan.detections_m.size();
   tt.log_det.assign(m, kNegInf);
-  const double r2 = s.params().r_out * s.params().r_out;
-  const double ax = scan.agent_m.x(), ay = scan.agent_m.y();
+  tt.in_view = particles_in_view(c, scan.agent_m, s);
   double detect_mass = 0.0;  // <P_D, p>
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const double dx = c.px[i] - ax, dy = c.py[i] - ay;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= r2) continue;
-    const double pd = s.p_d_at_distance(std::sqrt(d2));
-    if (pd <= 0.0) continue;
-    tt.in_view.push_back(static_cast<int>(i));
+  for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
+    const double pd = tt.in_view.p_d[k];
     tt.log_pd.push_back(std::log(pd));
-    detect_mass += std::exp(c.log_w[i]) * pd;
+    detect_mass += std::exp(c.log_w[static_cast<std::size_t>(tt.in_view.index[k])]) * pd;
   }
   tt.log_miss = safe_log(std::max(0.0, 1.0 - detect_mass));
   if (tt.in_view.empty() || m == 0) return tt;
@@ -43,7 +38,7 @@ TrackTerms cloud_terms(const ParticleCloud& c, const Scan& scan, const SensorMod
   for (std::size_t j = 0; j < m; ++j) {
     const Vec2& z = scan.detections_m[j];
     for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
-      const auto i = static_cast<std::size_t>(tt.in_view[k]);
+      const auto i = static_cast<std::size_t>(tt.in_view.index[k]);
       terms[k] = c.log_w[i] + tt.log_pd[k] + s.log_likelihood(z.x(), z.y(), c.px[i], c.py[i]);
     }
     tt.log_det[j] = log_sum_exp(terms) - s.log_kappa();
@@ -77,18 +72,6 @@ TrackTerms gaussian_terms(const Gaussian& g, const Scan& scan, const SensorModel
 TrackTerms terms_of(const TrackDensity& d, const Scan& scan, const SensorModel& s) {
   if (const auto* c = std::get_if<ParticleCloud>(&d)) return cloud_terms(*c, scan, s);
   return gaussian_terms(std::get<Gaussian>(d), scan, s);
-}
-
-/// Kalman update of a Gaussian track with position measurement z.
-Gaussian kalman_update(const Gaussian& g, const Vec2& z, const SensorModel& s) {
-  const Mat2 S = g.pos_cov() + s.R();
-  const Eigen::Matrix<double, 4, 2> PHt = g.cov.leftCols<2>();
-  const Eigen::Matrix<double, 4, 2> K = PHt * S.inverse();
-  Gaussian out;
-  out.mean = g.mean + K * (z - g.pos_mean());
-  out.cov = g.cov - K * PHt.transpose();
-  out.cov = 0.5 * (out.cov + out.cov.transpose());
-  return out;
 }
 
 /// Moment-matched conversion of a concentrated particle cloud into a Gaussian track.
@@ -280,7 +263,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
       } else if (g == 0) {
         ParticleCloud nc = *c;
         for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
-          const auto i = static_cast<std::size_t>(tt.in_view[k]);
+          const auto i = static_cast<std::size_t>(tt.in_view.index[k]);
           nc.log_w[i] += safe_log(-std::expm1(tt.log_pd[k]));  // 1 - P_D(x_i)
         }
         nc.normalise();
@@ -291,16 +274,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
         // Only particles under the sensor can explain a detection; the posterior is
         // resampled back to N particles.
         const Vec2& z = scan.detections_m[static_cast<std::size_t>(g - 1)];
-        ParticleCloud nc;
-        nc.resize(tt.in_view.size());
-        for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
-          const auto i = static_cast<std::size_t>(tt.in_view[k]);
-          nc.px[k] = c->px[i];
-          nc.py[k] = c->py[i];
-          nc.vx[k] = c->vx[i];
-          nc.vy[k] = c->vy[i];
-          nc.log_w[k] = c->log_w[i] + tt.log_pd[k] + sensor_.log_likelihood(z.x(), z.y(), c->px[i], c->py[i]);
-        }
+        ParticleCloud nc = detected_particles(*c, tt.in_view, tt.log_pd, z, sensor_);
         nc.normalise();
         nc.resample(static_cast<std::size_t>(fp.particles), rng_);
         post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);

@@ -21,12 +21,10 @@ Lmb to_lmb(const Glmb& g) {
   for (const auto& [label, ts] : by_label) {
     LmbComponent c;
     c.label = label;
-    bool all_smc = true, all_gm = true;
+    bool all_smc = true;
     for (int t : ts) {
       c.r += track_w[static_cast<std::size_t>(t)];
-      const bool smc = g.tracks[static_cast<std::size_t>(t)].kind() == TrackKind::Smc;
-      all_smc = all_smc && smc;
-      all_gm = all_gm && !smc;
+      all_smc = all_smc && g.tracks[static_cast<std::size_t>(t)].kind() == TrackKind::Smc;
     }
     if (ts.size() == 1) {
       c.density = *g.tracks[static_cast<std::size_t>(ts.front())].density;
@@ -45,7 +43,6 @@ Lmb to_lmb(const Glmb& g) {
       c.density = std::move(pooled);
     } else {
       // Moment matching of the mixture: mean = sum pi m, cov = sum pi (P + (m - mean)(m - mean)').
-      (void)all_gm;
       Gaussian mm;
       mm.mean.setZero();
       std::vector<Gaussian> parts;
