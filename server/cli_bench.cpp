@@ -241,12 +241,12 @@ int run_bench(const std::vector<std::string>& argv) {
       if (r % cfg.shard_n == cfg.shard_i)
         for (const auto& p : cfg.planners) tasks.push_back({s, p, r});
 
-  for (const auto& t : tasks) {
+  // Every scenario is checked before any run starts (the planners were checked above).
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
     SimulationSetup su;
-    su.scenario = scenarios[t.scenario];
-    su.planner = t.planner;
-    if (auto e = su.validate()) return fail(scenario_names[t.scenario] + ": " + e->field + ": " + e->reason);
-    break;
+    su.scenario = scenarios[s];
+    su.planner = cfg.planners.front();
+    if (auto e = su.validate()) return fail(scenario_names[s] + ": " + e->field + ": " + e->reason);
   }
 
   std::vector<RunResult> results(tasks.size());
