@@ -27,6 +27,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(api)
+add_subdirectory(db)
 add_subdirectory(server)
 
 include(CTest)

@@ -17,9 +17,11 @@ configure: setup $(BUILD)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# Until the server exists: the filter over the shipped recorded scans, with a summary per scan.
+# The mission server on the embedded database, with a demo mission (Base Config, simulated)
+# running; it prints the URL. PORT=8081 make run for another port. Ctrl-C stops it cleanly.
+PORT ?= 8080
 run: build
-	$(BUILD)/unisat filter --mission data/demo/mission.json --scans data/demo/scans.jsonl --format summary
+	$(BUILD)/unisat serve --port $(PORT) --db $(BUILD)/unisat.db --demo
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -36,6 +38,8 @@ bench: build
 	@mkdir -p $(BUILD)/bench
 	$(BUILD)/bench_filter data/missions/base.json $(BUILD)/bench/filter.json
 	$(BUILD)/bench_planner data/missions/base.json $(BUILD)/bench/planner.json
+	$(BUILD)/bench_stream 50 30 $(BUILD)/bench/stream.json
+	bash scripts/bench_rest.sh $(BUILD) $(BUILD)/bench/rest.json 20 64
 	$(BUILD)/unisat bench --scenario base --planners unisat,multiobjective --runs 100 --seed 1 \
 	  --out $(BUILD)/bench/study-base.json --svg $(BUILD)/bench/study-base.svg
 

@@ -70,10 +70,11 @@ json placeholder_cluster(const json& j) {
           {"cardinality", json::array({1.0})}};
 }
 
-Scenario read_scenario(const json& j) {
+Scenario read_scenario(const json& j, const std::vector<std::string>& extra_keys) {
   const bool random = j.is_object() && j.contains("random_clusters");
   std::variant<Mission, ParamError> mission;
-  const std::vector<std::string> extra(std::begin(kScenarioKeys), std::end(kScenarioKeys));
+  std::vector<std::string> extra(std::begin(kScenarioKeys), std::end(kScenarioKeys));
+  extra.insert(extra.end(), extra_keys.begin(), extra_keys.end());
   if (random && !j.contains("clusters")) {
     json with = j;
     with["clusters"] = json::array({placeholder_cluster(j)});
@@ -102,9 +103,9 @@ std::string where(const ParamError& e) { return e.field.empty() ? "/" : e.field;
 
 }  // namespace
 
-std::variant<Scenario, ParamError> scenario_from_json(const json& j) {
+std::variant<Scenario, ParamError> scenario_from_json(const json& j, const std::vector<std::string>& extra_keys) {
   try {
-    return read_scenario(j);
+    return read_scenario(j, extra_keys);
   } catch (const Bad& b) {
     return b.error;
   }

@@ -30,8 +30,10 @@
 
 namespace unisat::api {
 
-/// Parses a scenario and validates it as a whole (Scenario::validate()).
-std::variant<Scenario, ParamError> scenario_from_json(const nlohmann::json& j);
+/// Parses a scenario and validates it as a whole (Scenario::validate()). Top-level keys in
+/// `extra_keys` are ignored (the server's mission request adds its own).
+std::variant<Scenario, ParamError> scenario_from_json(const nlohmann::json& j,
+                                                      const std::vector<std::string>& extra_keys = {});
 /// The full scenario with every default filled in ("truth" always, except with
 /// "random_clusters"); scenario_from_json(scenario_to_json(s)) gives back s when s.name equals
 /// s.mission.name (and, with random_clusters, s.truth equals s.mission.prior).

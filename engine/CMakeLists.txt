@@ -15,6 +15,7 @@ add_library(unisat_engine
   label.cpp
   lmb.cpp
   measurement_update.cpp
+  mission_engine.cpp
   log_math.cpp
   mission.cpp
   monte_carlo.cpp

@@ -33,13 +33,6 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
   return m;
 }
 
-/// The baseline's tracker knows nothing of the prior: it starts empty and grows by birth.
-Glmb empty_belief() {
-  Glmb g;
-  g.hyps.push_back(Hypothesis{{}, 0.0});
-  return g;
-}
-
 }  // namespace
 
 Simulation::Simulation(const SimulationSetup& setup)
@@ -54,12 +47,7 @@ Simulation::Simulation(const SimulationSetup& setup)
       duration_(mission_.duration_steps),
       ospa_(setup.ospa) {
   assert(!setup.validate());
-  const std::uint64_t filter_seed = Rng(setup.seed).split(2).next_u64();
-  if (setup.planner == "multiobjective")
-    filter_ = std::make_unique<GlmbFilter>(mission_, empty_belief(), filter_seed);
-  else
-    filter_ = std::make_unique<GlmbFilter>(mission_, filter_seed);
-  planner_ = make_planner(setup.planner, mission_, setup.planner_params, Rng(setup.seed).split(3).next_u64());
+  engine_ = std::make_unique<MissionEngine>(mission_, setup.planner, setup.planner_params, setup.seed);
   objects_ = draw_truth(truth_prior_, motion_, mission_.workspace, truth_rng_);
 }
 
@@ -73,27 +61,16 @@ const StepRecord& Simulation::step() {
   }
   rec.agent_m = agent_pos_;
   rec.scan = simulate_scan(t_, agent_pos_, positions(objects_), sensor_, sensor_rng_).scan;
-  StepSummary fs;
-  [[maybe_unused]] const auto err = filter_->step(rec.scan, &fs);
+  [[maybe_unused]] const auto err = engine_->step(rec.scan, engine_step_);
   assert(!err);
-  planner_->observe(rec.scan);
-  const Lmb lmb = to_lmb(filter_->belief());
-  rec.estimates = estimate(filter_->belief(), lmb);
-  rec.cardinality = filter_->belief().cardinality();
-  rec.entropy = lmb_entropy(lmb, mission_.filter.entropy_cell_m);
-  rec.hypotheses = static_cast<int>(filter_->belief().hyps.size());
-  if (t_ % planner_->replan_interval() == 0) {
-    PlanRequest req;
-    req.t = t_;
-    req.agent_m = agent_pos_;
-    req.lmb = &lmb;
-    req.estimates = &rec.estimates;
-    plan_ = planner_->plan(req, nullptr);
-    action_ = plan_.best;
-    rec.replanned = true;
-  }
+  rec.estimates = engine_step_.estimates;
+  rec.cardinality = engine_step_.cardinality;
+  rec.entropy = engine_step_.entropy;
+  rec.hypotheses = engine_step_.hypotheses;
+  rec.replanned = engine_step_.replanned;
+  action_ = engine_step_.action;
   rec.action = action_;
-  rec.plan = plan_;
+  rec.plan = engine_step_.plan;
   rec.truth = objects_;
 
   std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts;

@@ -13,6 +13,7 @@
 
 #include "engine/entropy.h"
 #include "engine/glmb_filter.h"
+#include "engine/mission_engine.h"
 #include "engine/ground_truth.h"
 #include "engine/ospa2.h"
 #include "engine/planner.h"
@@ -76,7 +77,9 @@ class Simulation {
 
   const Mission& mission() const { return mission_; }
   const AgentModel& agent_model() const { return agent_; }
-  const GlmbFilter& filter() const { return *filter_; }
+  const GlmbFilter& filter() const { return engine_->filter(); }
+  /// The last step's LMB and the rest of what the engine computed for it.
+  const EngineStep& engine_step() const { return engine_step_; }
   const PopulationPrior& truth_prior() const { return truth_prior_; }
 
  private:
@@ -87,12 +90,11 @@ class Simulation {
   SensorModel sensor_;
   AgentModel agent_;
   Rng truth_rng_, sensor_rng_;
-  std::unique_ptr<GlmbFilter> filter_;
-  std::unique_ptr<Planner> planner_;
+  std::unique_ptr<MissionEngine> engine_;
+  EngineStep engine_step_;
   std::vector<TruthObject> objects_;
   Vec2 agent_pos_;
   Action action_ = 0;
-  PlanResult plan_;
   int t_ = 0;
   int duration_ = 0;
   Ospa2Accumulator ospa_;

@@ -3,7 +3,8 @@
 # Used by `make build`, `make run` and `make test`, so a fresh Debian 12 machine works.
 set -euo pipefail
 
-packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2)
+packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libboost-dev
+          libsqlite3-dev sqlite3 wrk curl)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -16,4 +17,23 @@ if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Node.js and npm for the browser app and the API tooling (web/package-lock.json). The
+# machines come with Node 20; a machine without it gets Debian's.
+if ! command -v npm >/dev/null 2>&1; then
+  echo "setup: installing Node.js and npm from Debian"
+  sudo_cmd=""
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd="sudo"; fi
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+
+# npm packages exactly as locked, reinstalled when the lock file changed since the last install.
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+stamp="$here/web/node_modules/.unisat-lock"
+if [ ! -f "$stamp" ] || ! cmp -s "$here/web/package-lock.json" "$stamp"; then
+  echo "setup: installing npm packages in web/ (npm ci)"
+  (cd "$here/web" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$here/web/package-lock.json" "$stamp"
 fi

@@ -1,15 +1,35 @@
-# The `unisat` executable (subcommands; the HTTP/WebSocket server comes later).
+# The `unisat` executable: the subcommands and the mission server (`unisat serve`).
+find_package(Boost 1.74 REQUIRED)
 add_library(unisat_cli
+  auth.cpp
   cli_args.cpp
   cli_bench.cpp
   cli_filter.cpp
   cli_ospa2.cpp
+  cli_serve.cpp
   cli_simulate.cpp
+  metrics.cpp
+  mission_manager.cpp
+  mission_session.cpp
   svg_plot.cpp
 )
 target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(unisat_cli PUBLIC unisat_api spdlog::spdlog PRIVATE unisat_warnings)
+# unisat_net (the Beast front) is defined below.
+target_link_libraries(unisat_cli PUBLIC unisat_api unisat_db unisat_net Boost::headers spdlog::spdlog
+                                 PRIVATE unisat_warnings)
 
 add_executable(unisat main.cpp)
 target_link_libraries(unisat PRIVATE unisat_cli unisat_warnings)
 set_target_properties(unisat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The network front (Boost.Beast): HTTP/1.1 and WebSocket on one port (server/http_server.h).
+find_package(Boost 1.74 REQUIRED)
+add_library(unisat_net
+  http_server.cpp
+  http_session.cpp
+  server_core.cpp
+  ws_session.cpp
+)
+target_include_directories(unisat_net PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(unisat_net PUBLIC unisat_api Boost::headers Threads::Threads spdlog::spdlog
+                                 PRIVATE unisat_warnings)

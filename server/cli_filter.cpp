@@ -13,6 +13,7 @@
 #include "engine/estimator.h"
 #include "engine/glmb_filter.h"
 #include "engine/lmb.h"
+#include "engine/mission_engine.h"
 #include "server/cli_args.h"
 
 namespace unisat::cli {
@@ -21,7 +22,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: unisat filter --mission MISSION.json --scans SCANS.jsonl [--seed N] [--format json|summary]\n"
     "  Runs the UniSaT GLMB filter over recorded scans and writes one JSON line per scan\n"
-    "  to stdout (--format summary: one human-readable line per scan instead).";
+    "  to stdout (--format summary: one human-readable line per scan instead). The filter\n"
+    "  draws from the same stream as a server mission with seed N (default 1).";
 
 int fail(const std::string& msg) { return usage_error("filter", kUsage, msg); }
 
@@ -73,7 +75,7 @@ int run_filter(const std::vector<std::string>& argv) {
   std::ifstream sf(*scans_path);
   if (!sf) return fail("cannot open scans file '" + *scans_path + "'");
 
-  GlmbFilter filter(mission, seed);
+  GlmbFilter filter(mission, filter_seed(seed));
   spdlog::info("filter: mission '{}', {} clusters, {} initial hypotheses (cap dropped {:.3g} of the prior mass), seed {}",
                mission.name, mission.prior.clusters.size(), filter.belief().hyps.size(),
                filter.init_info().dropped_mass, seed);

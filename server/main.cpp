@@ -9,6 +9,7 @@
 #include "server/cli_filter.h"
 #include "server/cli_bench.h"
 #include "server/cli_ospa2.h"
+#include "server/cli_serve.h"
 #include "server/cli_simulate.h"
 
 namespace {
@@ -20,6 +21,7 @@ constexpr const char* kUsage =
     "  simulate one simulated mission of a scenario (unisat simulate --help)\n"
     "  bench    the Monte Carlo study of planners on scenarios (unisat bench --help)\n"
     "  ospa2    OSPA(2) tracking error between true and estimated tracks (unisat ospa2 --help)\n"
+    "  serve    the mission server: REST API, WebSocket stream, SQLite store (unisat serve --help)\n"
     "  version  print the version\n";
 
 }  // namespace
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   if (cmd == "ospa2") return unisat::cli::run_ospa2(rest);
   if (cmd == "simulate") return unisat::cli::run_simulate(rest);
   if (cmd == "bench") return unisat::cli::run_bench(rest);
+  if (cmd == "serve") return unisat::cli::run_serve(rest);
   if (cmd == "version" || cmd == "--version") {
     std::puts("unisat 0.1.0");
     return 0;

@@ -22,18 +22,26 @@ foreach(t
     test_cli_ospa2
     test_entropy
     test_glmb_filter
+    test_http_server
     test_lmb
     test_mission_json
+    test_mission_request
     test_models
     test_murty
+    test_openapi
     test_planner
     test_ospa2
+    test_router
     test_scenario_json
+    test_server
     test_simulation
     test_spatial_density
+    test_store
   )
   unisat_test(${t})
 endforeach()
+target_link_libraries(test_store PRIVATE unisat_db)
+target_link_libraries(test_http_server PRIVATE unisat_net)
 
 # Benchmarks and tools (not tests): `make bench` runs them.
 add_executable(bench_filter bench/bench_filter.cpp)
@@ -47,3 +55,9 @@ set_target_properties(record_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 add_executable(bench_planner bench/bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE unisat_api unisat_warnings)
 set_target_properties(bench_planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The server benchmarks run a real `unisat serve` (tests/server_process.h).
+add_executable(bench_stream bench/bench_stream.cpp)
+target_link_libraries(bench_stream PRIVATE unisat_cli unisat_warnings)
+target_compile_definitions(bench_stream PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>")
+set_target_properties(bench_stream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,160 @@
+#include "api/mission_request.h"
+
+#include <algorithm>
+
+#include "api/json_reader.h"
+#include "api/scenario_json.h"
+
+namespace unisat::api {
+namespace {
+
+using json = nlohmann::json;
+using json_reader::Bad;
+using json_reader::fail;
+using json_reader::Object;
+
+const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name"};
+constexpr std::uint64_t kMaxSeed = 1ull << 53;  // exact in a JSON double
+
+std::uint64_t read_seed(const json& v, const std::string& at) {
+  if (v.is_number_unsigned()) {
+    const auto s = v.get<std::uint64_t>();
+    if (s <= kMaxSeed) return s;
+  } else if (v.is_number_integer() && v.get<std::int64_t>() >= 0) {
+    return static_cast<std::uint64_t>(v.get<std::int64_t>());
+  } else if (v.is_number_float()) {
+    const double d = v.get<double>();
+    if (d >= 0 && d <= static_cast<double>(kMaxSeed) && d == static_cast<double>(static_cast<std::uint64_t>(d)))
+      return static_cast<std::uint64_t>(d);
+  }
+  fail(at, "must be an integer in 0..9007199254740992");
+}
+
+double read_speed(const json& v, const std::string& at) {
+  const double s = json_reader::num(v, at);
+  if (s < 0 || s > kMaxSpeed) fail(at, "must be a number in 0..1000 (ticks per second; 0 = as fast as possible)");
+  return s;
+}
+
+std::string read_planner(const json& v, const std::string& at) {
+  std::string p = json_reader::str(v, at);
+  const auto& names = planner_names();
+  if (std::find(names.begin(), names.end(), p) == names.end())
+    fail(at, "must be one of unisat, multiobjective, lawnmower, random");
+  return p;
+}
+
+PlannerParams read_planner_params(const json& v, const std::string& at) {
+  const Object o(v, at, {"horizon", "sample_interval", "replan_interval", "grid_cell", "lane_spacing"});
+  PlannerParams p;
+  p.threads = 0;
+  o.opt("horizon", p.horizon, json_reader::integer);
+  o.opt("sample_interval", p.sample_interval, json_reader::integer);
+  o.opt("replan_interval", p.replan_interval, json_reader::integer);
+  o.opt("grid_cell", p.grid_cell_m, json_reader::num);
+  o.opt("lane_spacing", p.lane_spacing_m, json_reader::num);
+  if (auto e = p.validate()) throw Bad{e->prefixed(at)};
+  return p;
+}
+
+/// The server fields common to both forms.
+void read_server_fields(const json& j, MissionRequest& r) {
+  if (auto it = j.find("planner"); it != j.end()) r.planner = read_planner(*it, "/planner");
+  if (auto it = j.find("planner_params"); it != j.end()) r.planner_params = read_planner_params(*it, "/planner_params");
+  if (auto it = j.find("seed"); it != j.end()) r.seed = read_seed(*it, "/seed");
+  if (auto it = j.find("speed"); it != j.end()) r.speed = read_speed(*it, "/speed");
+}
+
+MissionRequest read_builtin(const json& j) {
+  const Object o(j, "", {"scenario", "seed", "planner", "planner_params", "speed", "name", "source"},
+                 {}, "is not allowed with \"scenario\" (a built-in scenario is used as it is)");
+  MissionRequest r;
+  r.scenario_name = o.req("scenario", json_reader::str);
+  if (auto it = j.find("source"); it != j.end() && json_reader::str(*it, "/source") != "simulated")
+    fail("/source", "a built-in scenario is simulated: must be \"simulated\"");
+  const char* text = builtin_scenario_text(r.scenario_name);
+  if (!text) {
+    std::string known;
+    for (const auto& n : builtin_scenario_names()) known += (known.empty() ? "" : ", ") + n;
+    fail("/scenario", "must be a built-in scenario: one of " + known);
+  }
+  auto s = scenario_from_json(json::parse(text));
+  if (auto* e = std::get_if<ParamError>(&s)) fail("/scenario", "built-in scenario is invalid: " + e->field + ": " + e->reason);
+  r.scenario = std::get<Scenario>(std::move(s));
+  if (auto it = j.find("name"); it != j.end()) {
+    r.scenario.name = json_reader::str(*it, "/name");
+    r.scenario.mission.name = r.scenario.name;
+  }
+  read_server_fields(j, r);
+  return r;
+}
+
+MissionRequest read_definition(const json& j) {
+  MissionRequest r;
+  if (auto it = j.find("source"); it != j.end()) {
+    const std::string s = json_reader::str(*it, "/source");
+    if (s == "live")
+      r.source = MissionSource::Live;
+    else if (s != "simulated")
+      fail("/source", "must be \"simulated\" or \"live\"");
+  }
+  if (r.source == MissionSource::Live) {
+    for (const char* k : {"truth", "random_clusters", "random_start"})
+      if (j.contains(k)) fail(std::string("/") + k, "is only for simulated missions (source \"live\" takes its scans from the API)");
+  }
+  json def = j;
+  if (!def.contains("random_start")) def["random_start"] = false;
+  auto s = scenario_from_json(def, kServerKeys);
+  if (auto* e = std::get_if<ParamError>(&s)) throw Bad{*e};
+  r.scenario = std::get<Scenario>(std::move(s));
+  if (auto it = j.find("scenario_name"); it != j.end()) r.scenario_name = json_reader::str(*it, "/scenario_name");
+  read_server_fields(j, r);
+  return r;
+}
+
+}  // namespace
+
+const char* source_name(MissionSource s) { return s == MissionSource::Live ? "live" : "simulated"; }
+
+std::variant<MissionRequest, ParamError> mission_request_from_json(const json& j) {
+  try {
+    if (!j.is_object()) fail("", "must be an object (a mission definition or {\"scenario\": NAME})");
+    if (j.contains("scenario")) return read_builtin(j);
+    return read_definition(j);
+  } catch (const Bad& b) {
+    return b.error;
+  }
+}
+
+json planner_params_to_json(const PlannerParams& p) {
+  return {{"horizon", p.horizon},
+          {"sample_interval", p.sample_interval},
+          {"replan_interval", p.replan_interval},
+          {"grid_cell", p.grid_cell_m},
+          {"lane_spacing", p.lane_spacing_m}};
+}
+
+std::variant<PlannerParams, ParamError> planner_params_from_json(const json& j, const std::string& at) {
+  try {
+    return read_planner_params(j, at);
+  } catch (const Bad& b) {
+    return b.error;
+  }
+}
+
+json mission_request_to_json(const MissionRequest& r) {
+  json j = scenario_to_json(r.scenario);
+  if (r.source == MissionSource::Live) {
+    j.erase("truth");
+    j.erase("random_start");
+  }
+  j["source"] = source_name(r.source);
+  j["planner"] = r.planner;
+  j["planner_params"] = planner_params_to_json(r.planner_params);
+  j["seed"] = r.seed;
+  j["speed"] = r.speed;
+  if (!r.scenario_name.empty()) j["scenario_name"] = r.scenario_name;
+  return j;
+}
+
+}  // namespace unisat::api

@@ -1,0 +1,32 @@
+// The REST API and the WebSocket stream under /api/v1, bound to a MissionService:
+// request parsing and validation (body, query, content type), then the service's answer in
+// the wire format. See the OpenAPI document (api/openapi.json, served at
+// /api/v1/openapi.json) for every route, and README.md for the conventions.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "api/mission_service.h"
+#include "api/router.h"
+
+namespace unisat::api {
+
+/// Deepest JSON nesting a request body may have (deeper bodies are 400 before any parse
+/// result exists, so nothing recursive ever sees them).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses a request body as JSON: nullopt and `err` filled (400 malformed, 415 wrong media
+/// type) when it is not acceptable.
+std::optional<nlohmann::json> parse_body(const HttpRequest& req, HttpResponse& err);
+
+/// Adds every /api/v1 route (and / and /api/v1/openapi.json) to `router`.
+void add_mission_routes(Router& router, MissionService& service);
+
+/// The OpenAPI 3.1 document (embedded from api/openapi.json at build time).
+const char* openapi_document();
+
+/// The page served at / until the browser app exists: every route of `router`.
+std::string index_page(const Router& router);
+
+}  // namespace unisat::api

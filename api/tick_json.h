@@ -1,0 +1,61 @@
+// Wire format of a mission's ticks: the message the WebSocket stream sends per tick, which is
+// also what the database stores and what /tracks, /belief and /plan slice, and the particle
+// frames. Nothing here reads a clock: the same seed gives the same messages byte for byte.
+//
+// Tick message:
+//   {"type": "tick", "t", "agent": {"x", "y"}, "action", "action_name",
+//    "replanned", "plan": <plan>, "detections": [[x, y], ...], "estimates": [<estimate>],
+//    "lmb": [<component>], "cardinality": [p0, ...], "entropy", "hypotheses",
+//    "truth"?: [{"id", "x", "y"}], "ospa2"?}              (truth and ospa2 when simulated)
+// Plan: {"planned_at", "from": [x, y], "best", "action_name", "waypoints": [[x, y], ...]
+//        (the chosen trajectory, one point per step after "from"), "candidates": [{"action",
+//        "action_name", "value", "objectives"?, "path": [[x, y], ...] ("from", then the
+//        trajectory at its sample points and its end)}]}
+// Particle frame: {"type": "particles", "t", "labels": [{"label", "r",
+//   "points": [[x, y, w], ...]}]} with at most `max` points per label.
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/agent_model.h"
+#include "engine/ground_truth.h"
+#include "engine/mission_engine.h"
+
+namespace unisat::api {
+
+struct TickContext {
+  const AgentModel& agent;
+  int sample_interval = 10;  ///< the planner's: candidate paths are sent at these points
+};
+
+nlohmann::json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan,
+                         const std::vector<TruthObject>* truth, std::optional<double> ospa2);
+
+/// One label's downsampled cloud: float32 x, y, w triples, little-endian (the database's
+/// blob format), weights normalised to sum 1.
+struct ParticleSample {
+  std::string label;
+  double r = 0.0;
+  int count = 0;
+  std::string blob;
+};
+
+/// The SMC components' clouds, each cut to at most `max` points: all of them when the cloud
+/// is small enough, otherwise a systematic resample with a fixed offset (no random draw), each
+/// point then weighing 1/max. GM components have no cloud and are left out.
+std::vector<ParticleSample> sample_particles(const Lmb& lmb, std::size_t max);
+/// The same cut applied to a stored sample (a sample already within `max` comes back as it is).
+ParticleSample cut_sample(const ParticleSample& s, std::size_t max);
+nlohmann::json particles_json(int t, const std::vector<ParticleSample>& labels);
+
+/// The views of a tick message: {"t", "cardinality", "entropy", "hypotheses", "lmb"},
+/// {"t", "tracks": estimates}, {"t", "agent", "action", "action_name", "plan"}.
+nlohmann::json belief_view(const nlohmann::json& tick);
+nlohmann::json tracks_view(const nlohmann::json& tick);
+nlohmann::json plan_view(const nlohmann::json& tick);
+
+}  // namespace unisat::api

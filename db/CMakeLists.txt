@@ -1,0 +1,11 @@
+# The SQLite mission store (db/store.h). Depends on SQLite (and spdlog for logging) only: not
+# on the engine, the api or the server.
+find_package(SQLite3 REQUIRED)
+
+add_library(unisat_db
+  migrations.cpp
+  store.cpp
+)
+target_include_directories(unisat_db PUBLIC ${PROJECT_SOURCE_DIR})
+# PUBLIC: db/migrations.h takes a sqlite3*, and the tests open files directly.
+target_link_libraries(unisat_db PUBLIC SQLite::SQLite3 PRIVATE spdlog::spdlog unisat_warnings)

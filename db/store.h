@@ -1,0 +1,142 @@
+// The mission store: one SQLite file in WAL mode with versioned migrations. It holds every
+// mission's inputs (definition, seed, scans) and outputs (ticks, particle snapshots,
+// events) as rows; JSON documents are stored as text and never parsed here. db/ depends
+// on SQLite only (not on the engine or the api).
+//
+// Durability: every write is one transaction; write_tick() writes a tick with its scan,
+// particles, events and the mission's tick count together, so a crash loses at most the
+// tick being written. Opening a file that is not a SQLite database, a corrupt one, or one
+// migrated by a newer binary fails with a clear message and changes nothing.
+// Thread-safety: every method may be called from any thread (one connection behind a
+// mutex; WAL lets other processes read meanwhile).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace unisat::db {
+
+/// Schema version this binary migrates to.
+int current_schema_version();
+
+struct MissionRow {
+  std::string id;               ///< "m-..." (chosen by the caller)
+  std::string name;
+  std::string state;            ///< draft, running, paused, finished, stopped, failed, interrupted
+  std::string source;           ///< simulated | live
+  std::string planner;
+  std::uint64_t seed = 0;
+  std::string scenario;         ///< built-in scenario name, or ""
+  std::string definition_json;  ///< the full create request (with defaults filled in)
+  double speed = 0.0;           ///< ticks per second, 0 = as fast as possible
+  std::int64_t created_ms = 0;  ///< Unix milliseconds
+  std::int64_t updated_ms = 0;
+  int ticks = 0;                ///< ticks stored
+  std::string error;            ///< why it failed, or ""
+};
+
+struct ScanRow {
+  int t = 0;
+  std::string json;  ///< {"t", "agent", "detections"}
+};
+
+struct ParticleRow {
+  std::string label;  ///< "c0:1"
+  int count = 0;      ///< points in `blob`
+  std::string blob;   ///< float32 little-endian x, y, w triples (3 * 4 * count bytes)
+};
+
+struct EventRow {
+  std::int64_t id = 0;   ///< assigned by the store
+  int t = -1;            ///< tick it belongs to, -1 when none
+  std::int64_t at_ms = 0;
+  std::string kind;      ///< "state", "error", ...
+  std::string json;
+};
+
+struct TickRow {
+  int t = 0;
+  std::int64_t at_ms = 0;
+  double agent_x = 0.0, agent_y = 0.0;
+  int action = 0;
+  double entropy = 0.0;
+  std::optional<double> ospa2;  ///< when truth is known
+  int estimates = 0;            ///< number of estimated tracks
+  std::string json;             ///< the tick message as the stream sent it
+};
+
+/// What one tick writes, in one transaction.
+struct TickWrite {
+  std::string mission_id;
+  TickRow tick;
+  std::optional<ScanRow> scan;          ///< the scan the tick consumed
+  std::vector<ParticleRow> particles;   ///< downsampled clouds, one row per label
+  std::vector<EventRow> events;
+};
+
+struct MissionFilter {
+  std::optional<std::string> state;
+  /// Pagination: rows strictly after this (created_ms, id) in (created_ms, id) order.
+  std::optional<std::pair<std::int64_t, std::string>> after;
+  int limit = 50;
+};
+
+class Store {
+ public:
+  /// Opens (creating and migrating when needed) the database at `path`, or ":memory:".
+  /// Error text names the file and the reason ("not a SQLite database", "schema version 7
+  /// is newer than this binary's 1", "database disk image is malformed").
+  static std::variant<std::unique_ptr<Store>, std::string> open(const std::string& path);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  int schema_version() const;
+  const std::string& path() const;
+  /// True when the file could only be opened for reading (e.g. mode 0444): every write then
+  /// returns an error ("attempt to write a readonly database").
+  bool read_only() const;
+
+  // Every write returns "" or the SQLite error text (disk full, read-only, ...); a failed
+  // write changes nothing.
+  std::string insert_mission(const MissionRow& m);
+  /// Sets state, updated_ms and error. "" when done; "no such mission" when absent.
+  std::string update_mission_state(const std::string& id, const std::string& state, std::int64_t updated_ms,
+                                   const std::string& error = "");
+  std::string update_mission_speed(const std::string& id, double speed, std::int64_t updated_ms);
+  /// Deletes the mission and all its rows in one transaction; false when absent.
+  bool delete_mission(const std::string& id);
+  std::optional<MissionRow> mission(const std::string& id) const;
+  /// Missions in (created_ms, id) order, filtered; at most filter.limit rows.
+  std::vector<MissionRow> missions(const MissionFilter& filter) const;
+  /// Marks every mission in `from_state` as `to_state` (start-up: running -> interrupted);
+  /// returns the ids changed.
+  std::vector<std::string> transition_all(const std::string& from_state, const std::string& to_state,
+                                          std::int64_t at_ms);
+
+  /// Writes one tick: tick row, scan, particle rows, events, and missions.ticks = t + 1,
+  /// updated_ms = tick.at_ms. A tick t that already exists for the mission is an error.
+  std::string write_tick(const TickWrite& w);
+  std::string add_event(const std::string& mission_id, const EventRow& e);
+
+  /// Ticks with from <= t <= to in t order, at most `limit`.
+  std::vector<TickRow> ticks(const std::string& mission_id, int from, int to, int limit) const;
+  std::optional<TickRow> tick(const std::string& mission_id, int t) const;
+  std::vector<ScanRow> scans(const std::string& mission_id) const;
+  std::vector<ParticleRow> particles(const std::string& mission_id, int t) const;
+  std::vector<EventRow> events(const std::string& mission_id) const;
+
+  /// Rows per table (missions, ticks, scans, particles, events), for tests and metrics.
+  std::vector<std::pair<std::string, std::int64_t>> row_counts() const;
+
+ private:
+  Store();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace unisat::db

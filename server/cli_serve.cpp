@@ -1,0 +1,179 @@
+#include "server/cli_serve.h"
+
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdio>
+#include <memory>
+
+#include "api/mission_routes.h"
+#include "api/router.h"
+#include "db/store.h"
+#include "server/auth.h"
+#include "server/cli_args.h"
+#include "server/http_server.h"
+#include "server/metrics.h"
+#include "server/mission_manager.h"
+
+namespace unisat::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: unisat serve [--host 127.0.0.1] [--port 8080] [--db PATH] [--threads N] [--workers N]\n"
+    "                    [--tokens FILE] [--particles N] [--max-missions N] [--demo] [--log-level LEVEL]\n"
+    "  Starts the mission server: REST API and WebSocket stream under /api/v1 on one port.\n"
+    "  --host          address to bind (default 127.0.0.1; another address needs --tokens)\n"
+    "  --port          TCP port (default 8080; 0 = any free port, printed at start)\n"
+    "  --db            SQLite database file, created and migrated on first start (default unisat.db)\n"
+    "  --threads       I/O threads (default 2)\n"
+    "  --workers       mission worker threads (default: the number of cores)\n"
+    "  --tokens        bearer tokens file: {\"tokens\": [{\"name\", \"token\", \"role\"}]}, roles\n"
+    "                  viewer, operator, admin; without it the server is loopback only, no auth\n"
+    "  --particles     particle points stored per label per tick, the stream's cap (default 256)\n"
+    "  --max-missions  missions in draft, running or paused at once (default 64)\n"
+    "  --demo          create and start a simulated Base Config mission at start\n"
+    "  --log-level     trace, debug, info (default), warn, error\n"
+    "  SIGINT or SIGTERM: running missions finish their tick, are stored and marked interrupted.";
+
+int fail(const std::string& msg) { return usage_error("serve", kUsage, msg); }
+
+bool parse_int(const std::optional<std::string>& v, long lo, long hi, long& out) {
+  if (!v) return true;
+  std::size_t used = 0;
+  try {
+    const long x = std::stol(*v, &used);
+    if (used != v->size() || x < lo || x > hi) return false;
+    out = x;
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+int run_serve(const std::vector<std::string>& argv) {
+  std::string err;
+  auto args = parse_args(argv,
+                         {"--host", "--port", "--db", "--threads", "--workers", "--tokens", "--particles",
+                          "--max-missions", "--log-level"},
+                         {"--help", "--demo"}, err);
+  if (!args) return fail(err);
+  if (args->has("--help")) {
+    std::fprintf(stdout, "%s\n", kUsage);
+    return 0;
+  }
+  server::HttpServerOptions http_opts;
+  http_opts.host = args->get("--host").value_or("127.0.0.1");
+  long port = 8080, threads = 2, workers = 0, particles = 256, max_missions = 64;
+  if (!parse_int(args->get("--port"), 0, 65535, port)) return fail("--port must be an integer in 0..65535");
+  if (!parse_int(args->get("--threads"), 1, 64, threads)) return fail("--threads must be an integer in 1..64");
+  if (!parse_int(args->get("--workers"), 0, 256, workers)) return fail("--workers must be an integer in 0..256");
+  if (!parse_int(args->get("--particles"), 0, 5000, particles)) return fail("--particles must be an integer in 0..5000");
+  if (!parse_int(args->get("--max-missions"), 1, 10000, max_missions))
+    return fail("--max-missions must be an integer in 1..10000");
+  http_opts.port = static_cast<std::uint16_t>(port);
+  http_opts.threads = static_cast<int>(threads);
+  if (auto lvl = args->get("--log-level")) {
+    const auto level = spdlog::level::from_str(*lvl);
+    if (level == spdlog::level::off && *lvl != "off")
+      return fail("--log-level must be trace, debug, info, warn, error or off");
+    spdlog::set_level(level);
+  }
+
+  server::TokenTable tokens;
+  if (auto path = args->get("--tokens")) {
+    auto t = server::TokenTable::load(*path);
+    if (auto* e = std::get_if<std::string>(&t)) return fail(*e);
+    tokens = std::get<server::TokenTable>(std::move(t));
+    spdlog::info("auth: {} bearer tokens from {}", tokens.size(), *path);
+  } else if (!server::is_loopback(http_opts.host)) {
+    return fail("--host " + http_opts.host + " is not a loopback address: give --tokens so that clients authenticate");
+  } else {
+    spdlog::warn("auth: no --tokens given: the server answers loopback clients only, without authentication");
+  }
+
+  // SIGINT and SIGTERM are taken by this thread with sigwait; every thread started below
+  // inherits the mask, so none of them is interrupted by the signal.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  const std::string db_path = args->get("--db").value_or("unisat.db");
+  auto opened = db::Store::open(db_path);
+  if (auto* e = std::get_if<std::string>(&opened)) {
+    spdlog::error("serve: {}", *e);
+    return 1;
+  }
+  std::unique_ptr<db::Store> store = std::get<std::unique_ptr<db::Store>>(std::move(opened));
+  for (const char* st : {"running", "paused"}) {
+    const auto ids = store->transition_all(st, "interrupted", server::now_ms());
+    for (const auto& id : ids) spdlog::warn("mission {} was {} when the server last stopped: now interrupted", id, st);
+  }
+  spdlog::info("database {} (schema version {})", db_path, store->schema_version());
+
+  server::Metrics metrics;
+  server::ManagerOptions mopts;
+  mopts.limits.stored_particles = static_cast<std::size_t>(particles);
+  mopts.max_active = static_cast<std::size_t>(max_missions);
+  mopts.workers = static_cast<int>(workers);
+  server::MissionManager missions(*store, metrics, mopts);
+
+  api::Router router;
+  api::add_mission_routes(router, missions);
+
+  auto on_http = [&](api::HttpRequest req, api::Responder respond) {
+    std::string who;
+    req.role = tokens.role_of(req, &who);
+    spdlog::debug("{} {} {} ({})", req.request_id, req.method, req.target, who);
+    router.dispatch(req, [&metrics, respond = std::move(respond), id = req.request_id](api::HttpResponse r) {
+      metrics.count_response(r.status);
+      if (r.status >= 500) spdlog::warn("{} answered {}", id, r.status);
+      respond(std::move(r));
+    });
+  };
+  auto on_upgrade = [&](const api::HttpRequest& r) {
+    api::HttpRequest req = r;
+    req.role = tokens.role_of(req);
+    spdlog::debug("{} WebSocket {}", req.request_id, req.target);
+    return router.upgrade(req);
+  };
+  server::HttpServer http(http_opts, on_http, on_upgrade);
+  if (auto e = http.start(); !e.empty()) {
+    spdlog::error("serve: cannot listen on {}:{}: {}", http_opts.host, port, e);
+    missions.shutdown();
+    return 1;
+  }
+  missions.set_net_stats({[&http] { return http.connections(); }, [&http] { return http.websockets(); },
+                          [&http] { return http.dropped_frames(); }});
+
+  if (args->has("--demo")) {
+    auto req = api::mission_request_from_json({{"scenario", "base"}, {"seed", 1}, {"name", "demo: Base Config"}});
+    auto created = missions.create(std::get<api::MissionRequest>(req));
+    if (auto* m = std::get_if<nlohmann::json>(&created)) {
+      missions.act(m->at("id").get<std::string>(), api::MissionAction::Start, std::nullopt, [](api::JsonResult r) {
+        if (auto* e = std::get_if<api::ApiError>(&r)) spdlog::error("demo mission did not start: {}", e->detail);
+      });
+    } else {
+      spdlog::error("demo mission not created: {}", std::get<api::ApiError>(created).detail);
+    }
+  }
+
+  const std::string host = http_opts.host.find(':') != std::string::npos ? "[" + http_opts.host + "]" : http_opts.host;
+  std::printf("UniSaT Mission Server: http://%s:%u/  (API http://%s:%u/api/v1, database %s)\n", host.c_str(),
+              static_cast<unsigned>(http.port()), host.c_str(), static_cast<unsigned>(http.port()), db_path.c_str());
+  std::fflush(stdout);
+
+  int sig = 0;
+  sigwait(&signals, &sig);
+  spdlog::info("serve: {} received: finishing the ticks in progress", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  missions.shutdown();
+  http.stop();
+  spdlog::info("serve: stopped");
+  return 0;
+}
+
+}  // namespace unisat::cli

@@ -1,0 +1,11 @@
+// `unisat serve`: the HTTP/WebSocket mission server (see README.md "Server").
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace unisat::cli {
+
+int run_serve(const std::vector<std::string>& argv);
+
+}  // namespace unisat::cli

@@ -1,0 +1,319 @@
+#include "server/mission_manager.h"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <condition_variable>
+#include <random>
+#include <thread>
+
+namespace unisat::server {
+
+using json = nlohmann::json;
+using api::ApiError;
+
+namespace {
+
+const char* const kStates[] = {"draft", "running", "paused", "finished", "stopped", "failed", "interrupted"};
+
+bool is_active(const std::string& state) { return state == "draft" || state == "running" || state == "paused"; }
+
+ApiError not_found(const std::string& id) { return ApiError{404, "no mission with id '" + id + "'", ""}; }
+
+/// Mission ids are not part of a mission's ticks, so they may come from the OS's entropy.
+std::string new_id() {
+  static std::mutex m;
+  static std::mt19937_64 gen{std::random_device{}()};
+  std::lock_guard lock(m);
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "m-%016llx", static_cast<unsigned long long>(gen()));
+  return buf;
+}
+
+std::string cursor_of(const db::MissionRow& r) { return std::to_string(r.created_ms) + "_" + r.id; }
+
+std::optional<std::pair<std::int64_t, std::string>> parse_cursor(const std::string& c) {
+  const auto us = c.find('_');
+  if (us == std::string::npos || us == 0) return std::nullopt;
+  std::int64_t ms = 0;
+  const auto [p, ec] = std::from_chars(c.data(), c.data() + us, ms);
+  if (ec != std::errc() || p != c.data() + us) return std::nullopt;
+  return std::make_pair(ms, c.substr(us + 1));
+}
+
+int stored_duration(const db::MissionRow& row) {
+  const json d = json::parse(row.definition_json, nullptr, false);
+  if (d.is_object() && d.contains("duration") && d["duration"].is_number_integer()) return d["duration"].get<int>();
+  return 0;
+}
+
+}  // namespace
+
+MissionManager::MissionManager(db::Store& store, Metrics& metrics, ManagerOptions options)
+    : store_(store),
+      metrics_(metrics),
+      options_(options),
+      pool_(static_cast<std::size_t>(options.workers > 0 ? options.workers
+                                                         : std::max(1u, std::thread::hardware_concurrency()))) {}
+
+MissionManager::~MissionManager() { shutdown(); }
+
+void MissionManager::set_net_stats(NetStats s) {
+  std::lock_guard lock(m_);
+  net_ = std::move(s);
+}
+
+void MissionManager::shutdown() {
+  std::vector<std::shared_ptr<MissionSession>> all;
+  {
+    std::lock_guard lock(m_);
+    if (shut_down_) return;
+    shut_down_ = true;
+    for (auto& [id, s] : sessions_) all.push_back(s);
+  }
+  std::mutex dm;
+  std::condition_variable cv;
+  std::size_t left = all.size();
+  for (auto& s : all)
+    s->shutdown([&] {
+      std::lock_guard lock(dm);
+      if (--left == 0) cv.notify_all();
+    });
+  {
+    std::unique_lock lock(dm);
+    cv.wait(lock, [&] { return left == 0; });
+  }
+  pool_.join();
+  std::lock_guard lock(m_);
+  sessions_.clear();
+  spdlog::info("missions: {} sessions shut down", all.size());
+}
+
+std::shared_ptr<MissionSession> MissionManager::find(const std::string& id, ApiError& err) {
+  std::lock_guard lock(m_);
+  if (shut_down_) {
+    err = ApiError{503, "the server is shutting down", ""};
+    return nullptr;
+  }
+  if (auto it = sessions_.find(id); it != sessions_.end()) return it->second;
+  auto row = store_.mission(id);
+  if (!row) {
+    err = not_found(id);
+    return nullptr;
+  }
+  const json def = json::parse(row->definition_json, nullptr, false);
+  auto req = def.is_discarded() ? std::variant<api::MissionRequest, ParamError>(ParamError{"", "not JSON"})
+                                : api::mission_request_from_json(def);
+  if (auto* e = std::get_if<ParamError>(&req)) {
+    spdlog::error("mission {}: stored definition unreadable: {}: {}", id, e->field, e->reason);
+    err = ApiError{500, "the stored definition of mission '" + id + "' cannot be read", ""};
+    return nullptr;
+  }
+  auto s = std::make_shared<MissionSession>(std::move(*row), std::get<api::MissionRequest>(std::move(req)),
+                                            pool_.get_executor(), store_, metrics_, options_.limits);
+  sessions_.emplace(id, s);
+  return s;
+}
+
+api::JsonResult MissionManager::create(const api::MissionRequest& req) {
+  {
+    std::lock_guard lock(m_);
+    if (shut_down_) return ApiError{503, "the server is shutting down", ""};
+    std::size_t active = 0;
+    for (const auto& [id, s] : sessions_) active += is_active(s->state()) ? 1 : 0;
+    if (active >= options_.max_active)
+      return ApiError{409, "the server already has " + std::to_string(active) +
+                               " active missions (its limit); stop or finish one first", ""};
+  }
+  db::MissionRow row;
+  row.name = req.scenario.name;
+  row.state = "draft";
+  row.source = api::source_name(req.source);
+  row.planner = req.planner;
+  row.seed = req.seed;
+  row.scenario = req.scenario_name;
+  row.definition_json = api::mission_request_to_json(req).dump();
+  row.speed = req.speed;
+  row.created_ms = row.updated_ms = now_ms();
+  std::string err;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    row.id = new_id();
+    err = store_.insert_mission(row);
+    if (err.empty()) break;
+  }
+  if (!err.empty()) {
+    spdlog::error("creating a mission failed: {}", err);
+    return ApiError{503, "the mission could not be stored (database error); nothing was created", ""};
+  }
+  auto s = std::make_shared<MissionSession>(row, req, pool_.get_executor(), store_, metrics_, options_.limits);
+  {
+    std::lock_guard lock(m_);
+    sessions_.emplace(row.id, s);
+  }
+  spdlog::info("mission {} created: '{}', {} planner, {} source, seed {}", row.id, row.name, row.planner, row.source,
+               row.seed);
+  return s->resource();
+}
+
+api::JsonResult MissionManager::list(const api::MissionListQuery& q) {
+  db::MissionFilter f;
+  f.state = q.state;
+  f.limit = q.limit + 1;
+  if (q.cursor) {
+    f.after = parse_cursor(*q.cursor);
+    if (!f.after) return ApiError{422, "query parameter cursor is not a cursor this server gave out", "?cursor"};
+  }
+  auto rows = store_.missions(f);
+  json out{{"missions", json::array()}, {"next", nullptr}};
+  const std::size_t n = std::min(rows.size(), static_cast<std::size_t>(q.limit));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::shared_ptr<MissionSession> live;
+    {
+      std::lock_guard lock(m_);
+      if (auto it = sessions_.find(rows[i].id); it != sessions_.end()) live = it->second;
+    }
+    out["missions"].push_back(live ? live->resource() : mission_resource(rows[i], stored_duration(rows[i])));
+  }
+  if (rows.size() > n) out["next"] = cursor_of(rows[n - 1]);
+  return out;
+}
+
+api::JsonResult MissionManager::get(const std::string& id) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  return s->resource();
+}
+
+api::JsonResult MissionManager::remove(const std::string& id) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  const std::string st = s->state();
+  if (st == "running" || st == "paused")
+    return ApiError{409, "mission '" + id + "' is " + st + ": stop it before deleting it", ""};
+  json before = s->resource();
+  if (!store_.delete_mission(id)) return not_found(id);
+  {
+    std::lock_guard lock(m_);
+    sessions_.erase(id);
+  }
+  s->close_streams();
+  spdlog::info("mission {} deleted", id);
+  return before;
+}
+
+void MissionManager::act(const std::string& id, api::MissionAction a, std::optional<double> speed,
+                         api::JsonDone done) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return done(err);
+  if (a == api::MissionAction::Start) {
+    std::lock_guard lock(m_);
+    std::size_t running = 0;
+    for (const auto& [k, v] : sessions_) running += v->state() == "running" || v->state() == "paused" ? 1 : 0;
+    if (running >= options_.max_active)
+      return done(ApiError{409, "the server already runs " + std::to_string(running) + " missions (its limit)", ""});
+  }
+  s->act(a, speed, std::move(done));
+}
+
+api::JsonResult MissionManager::view(const std::string& id, api::MissionView v) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  return s->view(v);
+}
+
+api::JsonResult MissionManager::ticks(const std::string& id, int from, int to, int limit) {
+  ApiError err;
+  if (!find(id, err)) return err;
+  auto rows = store_.ticks(id, from, to, limit + 1);
+  json out{{"ticks", json::array()}, {"next", nullptr}};
+  const std::size_t n = std::min(rows.size(), static_cast<std::size_t>(limit));
+  for (std::size_t i = 0; i < n; ++i) out["ticks"].push_back(json::parse(rows[i].json));
+  if (rows.size() > n) out["next"] = rows[n].t;
+  return out;
+}
+
+api::JsonResult MissionManager::particles(const std::string& id, std::optional<int> tick, std::size_t max) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  if (!tick) {
+    if (auto p = s->latest_particles(max)) return *p;
+    return ApiError{404, "mission '" + id + "' has no ticks yet", "?tick"};
+  }
+  auto row = store_.tick(id, *tick);
+  if (!row)
+    return ApiError{404, "mission '" + id + "' has no tick " + std::to_string(*tick) + " (it has " +
+                             std::to_string(s->ticks()) + ")", "?tick"};
+  const json tj = json::parse(row->json);
+  std::vector<api::ParticleSample> cut;
+  for (const auto& r : store_.particles(id, *tick)) {
+    api::ParticleSample ps{r.label, 0.0, r.count, r.blob};
+    for (const auto& c : tj.at("lmb"))
+      if (c.at("label") == r.label) ps.r = c.at("r").get<double>();
+    cut.push_back(api::cut_sample(ps, max));
+  }
+  return api::particles_json(*tick, cut);
+}
+
+void MissionManager::post_scan(const std::string& id, const Scan& scan, api::JsonDone done) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return done(err);
+  s->post_scan(scan, std::move(done));
+}
+
+api::WsUpgrade MissionManager::stream(const std::string& id, std::size_t particles) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return api::problem(err.status, err.detail, err.pointer);
+  return s->stream(particles);
+}
+
+bool MissionManager::ready(std::string& why) const {
+  std::lock_guard lock(m_);
+  if (shut_down_) {
+    why = "the server is shutting down";
+    return false;
+  }
+  if (store_.schema_version() != db::current_schema_version()) {
+    why = "the database is not migrated";
+    return false;
+  }
+  return true;
+}
+
+std::string MissionManager::metrics() const {
+  std::map<std::string, int> by_state;
+  for (const char* k : kStates) by_state[k] = 0;
+  NetStats net;
+  {
+    std::lock_guard lock(m_);
+    for (const auto& [id, s] : sessions_) ++by_state[s->state()];
+    net = net_;
+  }
+  std::string out;
+  out += metric_line("unisat_ticks_total", "counter", "Ticks run and stored", static_cast<double>(metrics_.ticks.load()));
+  out += metric_line("unisat_tick_failures_total", "counter", "Ticks that could not be stored",
+                     static_cast<double>(metrics_.tick_failures.load()));
+  out += metrics_.tick_seconds.render("unisat_tick_seconds", "Whole tick: engine, database and broadcast");
+  out += metrics_.engine_seconds.render("unisat_engine_seconds", "Filter and planner time per tick");
+  out += metrics_.db_write_seconds.render("unisat_db_write_seconds", "Database write per tick");
+  out += "# HELP unisat_missions Missions loaded in this process, by state\n# TYPE unisat_missions gauge\n";
+  for (const auto& [k, v] : by_state) out += "unisat_missions{state=\"" + k + "\"} " + std::to_string(v) + "\n";
+  out += "# HELP unisat_http_responses_total HTTP responses by status class\n# TYPE unisat_http_responses_total counter\n";
+  for (int c = 1; c <= 5; ++c)
+    out += "unisat_http_responses_total{class=\"" + std::to_string(c) + "xx\"} " +
+           std::to_string(metrics_.http_by_class[static_cast<std::size_t>(c)].load()) + "\n";
+  if (net.connections) out += metric_line("unisat_http_connections", "gauge", "Open connections", static_cast<double>(net.connections()));
+  if (net.websockets) out += metric_line("unisat_websocket_clients", "gauge", "Open WebSocket clients", static_cast<double>(net.websockets()));
+  if (net.dropped_frames)
+    out += metric_line("unisat_dropped_frames_total", "counter", "Stream frames coalesced away for slow clients",
+                       static_cast<double>(net.dropped_frames()));
+  return out;
+}
+
+}  // namespace unisat::server

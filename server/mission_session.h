@@ -1,0 +1,123 @@
+// One mission in the server: its state machine, its engine (a Simulation for simulated
+// missions, a MissionEngine fed by posted scans for live ones), its pacing, its subscribers,
+// and the latest tick's views. Every change runs on the mission's strand of the worker pool
+// (never on an I/O thread); readers (views, resource) take a short lock on cached strings.
+//
+// States: draft -> running <-> paused -> finished | stopped | failed | interrupted.
+//   start  draft -> running          pause  running -> paused
+//   resume paused -> running         stop   draft | running | paused -> stopped
+//   step   draft | paused -> paused, one tick (simulated only)
+// A live mission ticks once per posted scan while running. A tick that cannot be stored
+// fails the mission (event "error"); other missions go on.
+#pragma once
+
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/mission_service.h"
+#include "api/tick_json.h"
+#include "db/store.h"
+#include "engine/mission_engine.h"
+#include "engine/simulation.h"
+#include "server/metrics.h"
+
+namespace unisat::server {
+
+struct SessionLimits {
+  std::size_t stored_particles = 256;  ///< points per label in the database and the stream's cap
+  std::size_t clients = 128;           ///< WebSocket subscribers per mission
+};
+
+/// Unix milliseconds now.
+std::int64_t now_ms();
+/// "2026-12-13T12:35:19.123Z".
+std::string iso_time(std::int64_t ms);
+/// The mission resource of a stored row (api/mission_service.h); `duration` in steps.
+nlohmann::json mission_resource(const db::MissionRow& row, int duration);
+
+class MissionSession : public std::enable_shared_from_this<MissionSession> {
+ public:
+  using Executor = boost::asio::thread_pool::executor_type;
+
+  /// `row` as stored; `req` parsed from row.definition_json.
+  MissionSession(db::MissionRow row, api::MissionRequest req, Executor ex, db::Store& store, Metrics& metrics,
+                 SessionLimits limits);
+  ~MissionSession();
+
+  const std::string& id() const { return id_; }
+  /// The mission resource (api/mission_service.h).
+  nlohmann::json resource() const;
+  std::string state() const;
+
+  void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
+  void post_scan(const Scan& scan, api::JsonDone done);
+  api::WsUpgrade stream(std::size_t particles);
+  /// The latest tick's view; 404-free: a mission without ticks gives {"t": null, ...}.
+  api::JsonResult view(api::MissionView v) const;
+  /// The latest tick's particle frame cut to `max`, or nullopt before the first tick.
+  std::optional<nlohmann::json> latest_particles(std::size_t max) const;
+  int ticks() const;
+
+  /// Tells every stream client the mission is gone and closes it (after a delete).
+  void close_streams();
+
+  /// Lets the tick in progress finish and be stored, stops pacing, and marks a running or
+  /// paused mission interrupted; then calls `done` (from the strand).
+  void shutdown(std::function<void()> done);
+
+ private:
+  struct Latest {
+    int t = -1;
+    std::string tick_text;  ///< the tick message
+    std::string belief, tracks, plan;
+    std::vector<api::ParticleSample> particles;
+  };
+  struct Subscriber {
+    std::shared_ptr<api::WsConnection> conn;  ///< held until the socket closes
+    std::size_t particles = 0;
+  };
+
+  // On the strand.
+  void set_state(const std::string& to, const std::string& reason, const std::string& error = "");
+  bool ensure_engine(std::string& error);
+  void run_ticks();  ///< starts a running simulated mission's pacing
+  void pace(std::uint64_t epoch);
+  /// One simulated tick; false when the mission can no longer tick (failed or finished).
+  bool tick_simulated();
+  /// Stores and publishes a tick; false (mission failed) when storing failed.
+  bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
+               std::optional<double> ospa2);
+  void broadcast_event(const std::string& text);
+  void finish_if_done(int t);
+
+  const std::string id_;
+  const api::MissionRequest req_;
+  boost::asio::strand<Executor> strand_;
+  boost::asio::steady_timer timer_;
+  db::Store& store_;
+  Metrics& metrics_;
+  const SessionLimits limits_;
+
+  // Engine, only touched on the strand.
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<MissionEngine> live_;
+  std::unique_ptr<AgentModel> agent_;
+  std::chrono::steady_clock::time_point next_due_;
+  std::uint64_t pacing_epoch_ = 0;  ///< bumps when pacing restarts, so a stale timer does nothing
+  bool shutting_down_ = false;
+
+  mutable std::mutex m_;  // guards row_, latest_, subs_
+  db::MissionRow row_;
+  Latest latest_;
+  std::vector<Subscriber> subs_;
+};
+
+}  // namespace unisat::server

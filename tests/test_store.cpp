@@ -1,0 +1,765 @@
+// The SQLite mission store (db/store.h) on real database files in the scratch folder.
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_runner.h"
+#include "db/migrations.h"
+#include "db/store.h"
+
+namespace fs = std::filesystem;
+namespace db = unisat::db;
+
+namespace {
+
+using Counts = std::vector<std::pair<std::string, std::int64_t>>;
+
+/// A database path of the scratch folder, removed (with -wal and -shm) before and after.
+struct TempDb {
+  explicit TempDb(const std::string& name) : path((unisat::test::scratch_dir() / name).string()) {
+    remove();
+  }
+  ~TempDb() { remove(); }
+  void remove() const {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path + suffix);
+  }
+  std::string path;
+};
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::unique_ptr<db::Store> open_ok(const std::string& path) {
+  auto r = db::Store::open(path);
+  if (auto* e = std::get_if<std::string>(&r)) FAIL("open failed: " << *e);
+  return std::move(std::get<std::unique_ptr<db::Store>>(r));
+}
+
+std::string open_error(const std::string& path) {
+  auto r = db::Store::open(path);
+  REQUIRE(std::holds_alternative<std::string>(r));
+  return std::get<std::string>(r);
+}
+
+/// A raw SQLite connection, to look at the file behind the store's back.
+struct Raw {
+  explicit Raw(const std::string& path) { REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK); }
+  ~Raw() { sqlite3_close(db); }
+  void exec(const std::string& sql) const {
+    char* msg = nullptr;
+    const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg);
+    const std::string error = msg ? msg : "";
+    sqlite3_free(msg);
+    INFO(sql << ": " << error);
+    REQUIRE(rc == SQLITE_OK);
+  }
+  std::string text(const std::string& sql) const {
+    sqlite3_stmt* s = nullptr;
+    REQUIRE(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK);
+    std::string out;
+    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0))
+      out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    sqlite3_finalize(s);
+    return out;
+  }
+  std::int64_t integer(const std::string& sql) const { return std::stoll(text(sql)); }
+  sqlite3* db = nullptr;
+};
+
+db::MissionRow mission_row(const std::string& id, std::int64_t created_ms,
+                           const std::string& state = "draft") {
+  db::MissionRow m;
+  m.id = id;
+  m.name = "mission " + id;
+  m.state = state;
+  m.source = "simulated";
+  m.planner = "unisat";
+  m.seed = 42;
+  m.scenario = "base";
+  m.definition_json = R"({"scenario": "base", "planner": "unisat"})";
+  m.speed = 10.0;
+  m.created_ms = created_ms;
+  m.updated_ms = created_ms;
+  return m;
+}
+
+/// `n` particles of deterministic float bytes (every byte value occurs, NULs included).
+db::ParticleRow particle_row(const std::string& label, int n, int salt) {
+  db::ParticleRow p;
+  p.label = label;
+  p.count = n;
+  p.blob.resize(12 * static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < p.blob.size(); ++i)
+    p.blob[i] = static_cast<char>((i * 7 + salt) & 0xff);
+  return p;
+}
+
+db::TickWrite tick_write(const std::string& mission, int t, bool with_children = true) {
+  db::TickWrite w;
+  w.mission_id = mission;
+  w.tick.t = t;
+  w.tick.at_ms = 1000 + t;
+  w.tick.agent_x = 100.5 + t;
+  w.tick.agent_y = 880.25 - t;
+  w.tick.action = t % 12;
+  w.tick.entropy = 61.3 - 0.1 * t;
+  if (t % 2 == 0) w.tick.ospa2 = 12.5 + t;
+  w.tick.estimates = t % 3;
+  w.tick.json = R"({"type": "tick", "t": )" + std::to_string(t) + "}";
+  if (with_children) {
+    w.scan = db::ScanRow{
+        t, R"({"t": )" + std::to_string(t) + R"(, "agent": {"x": 1, "y": 2}, "detections": []})"};
+    w.particles = {particle_row("c0:0", 5, t), particle_row("c0:1", 3, t + 1)};
+    w.events = {db::EventRow{0, t, 1000 + t, "state", R"({"tick": )" + std::to_string(t) + "}"}};
+  }
+  return w;
+}
+
+std::int64_t count_of(const Counts& counts, const std::string& table) {
+  for (const auto& [name, n] : counts)
+    if (name == table) return n;
+  FAIL("no table " << table);
+  return -1;
+}
+
+std::vector<std::string> ids(const std::vector<db::MissionRow>& rows) {
+  std::vector<std::string> out;
+  for (const auto& r : rows) out.push_back(r.id);
+  return out;
+}
+
+/// A store file with one mission and `n` ticks, closed again.
+void make_db(const std::string& path, int n) {
+  auto s = open_ok(path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  for (int t = 0; t < n; ++t) {
+    auto w = tick_write("m-1", t);
+    w.tick.json += std::string(400, 'x');
+    REQUIRE(s->write_tick(w).empty());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a new file is created, migrated to the current schema and put in WAL mode", "[db]") {
+  TempDb f("new.db");
+  REQUIRE(!fs::exists(f.path));
+  {
+    auto s = open_ok(f.path);
+    CHECK(s->path() == f.path);
+    CHECK(s->schema_version() == db::current_schema_version());
+    CHECK(db::current_schema_version() >= 1);
+    CHECK(!s->read_only());
+    REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+    CHECK(fs::exists(f.path + "-wal"));  // the write went to the write-ahead log
+    Raw raw(f.path);                     // another connection reads meanwhile
+    CHECK(raw.text("PRAGMA journal_mode") == "wal");
+    CHECK(raw.integer("PRAGMA user_version") == db::current_schema_version());
+    CHECK(raw.integer("PRAGMA application_id") == db::kApplicationId);
+    CHECK(raw.integer("SELECT count(*) FROM missions") == 1);
+    for (const char* table : {"missions", "ticks", "scans", "particles", "events"})
+      CHECK(
+          raw.integer(
+              std::string("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = '") +
+              table + "'") == 1);
+    CHECK(raw.integer("SELECT count(*) FROM sqlite_master WHERE type = 'index' AND name LIKE "
+                      "'missions_by_%'") == 2);
+  }
+  // Closed: checkpointed into the file, the log removed, and WAL recorded in the header.
+  CHECK(!fs::exists(f.path + "-wal"));
+  const std::string bytes = read_bytes(f.path);
+  REQUIRE(bytes.size() >= 100);
+  CHECK(bytes.substr(0, 16) == std::string("SQLite format 3\0", 16));
+  CHECK(bytes[18] == 2);  // file format write version 2 = WAL
+  CHECK(bytes[19] == 2);
+}
+
+TEST_CASE("reopening a store keeps its data", "[db]") {
+  TempDb f("reopen.db");
+  auto m = mission_row("m-keep", 5, "running");
+  m.seed = UINT64_MAX;  // the full uint64 range survives the signed column
+  m.error = "";
+  {
+    auto s = open_ok(f.path);
+    REQUIRE(s->insert_mission(m).empty());
+    REQUIRE(s->write_tick(tick_write("m-keep", 0)).empty());
+  }
+  auto s = open_ok(f.path);
+  CHECK(s->schema_version() == db::current_schema_version());
+  const auto got = s->mission("m-keep");
+  REQUIRE(got);
+  CHECK(got->seed == UINT64_MAX);
+  CHECK(got->state == "running");
+  CHECK(got->ticks == 1);
+  CHECK(s->tick("m-keep", 0));
+  CHECK(s->scans("m-keep").size() == 1);
+}
+
+TEST_CASE("an in-memory store works", "[db]") {
+  auto s = open_ok(":memory:");
+  CHECK(s->schema_version() == db::current_schema_version());
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  CHECK(s->mission("m-1"));
+}
+
+TEST_CASE("insert_mission and mission round-trip every field, and a duplicate id is refused", "[db]") {
+  TempDb f("missions.db");
+  auto s = open_ok(f.path);
+  db::MissionRow m = mission_row("m-all", 1700000000123, "failed");
+  m.name = "Hikers \"north\" ridge, ünïcode";
+  m.source = "live";
+  m.planner = "multiobjective";
+  m.seed = 0x8000000000000001ULL;
+  m.scenario = "";
+  m.definition_json = std::string(R"({"a": "with a NUL )") + '\0' + R"( inside"})";
+  m.speed = 0.25;
+  m.updated_ms = 1700000000999;
+  m.ticks = 7;
+  m.error = "engine: diverged";
+  REQUIRE(s->insert_mission(m).empty());
+  const auto got = s->mission("m-all");
+  REQUIRE(got);
+  CHECK(got->id == m.id);
+  CHECK(got->name == m.name);
+  CHECK(got->state == m.state);
+  CHECK(got->source == m.source);
+  CHECK(got->planner == m.planner);
+  CHECK(got->seed == m.seed);
+  CHECK(got->scenario == m.scenario);
+  CHECK(got->definition_json == m.definition_json);
+  CHECK(got->speed == m.speed);
+  CHECK(got->created_ms == m.created_ms);
+  CHECK(got->updated_ms == m.updated_ms);
+  CHECK(got->ticks == m.ticks);
+  CHECK(got->error == m.error);
+
+  CHECK(!s->mission("m-none"));
+  const Counts before = s->row_counts();
+  auto dup = mission_row("m-all", 2);
+  const std::string e = s->insert_mission(dup);
+  CHECK(e == "mission m-all already exists");
+  CHECK(s->row_counts() == before);
+  CHECK(s->mission("m-all")->name == m.name);
+}
+
+TEST_CASE("missions lists in (created_ms, id) order with a state filter and cursor pages", "[db]") {
+  TempDb f("list.db");
+  auto s = open_ok(f.path);
+  // Inserted out of order, with ties in created_ms.
+  const std::vector<std::tuple<std::string, std::int64_t, std::string>> rows = {
+      {"m-c", 100, "running"}, {"m-a", 100, "draft"}, {"m-b", 100, "running"},
+      {"m-e", 300, "running"}, {"m-d", 200, "draft"}, {"m-f", 200, "running"},
+      {"m-0", 300, "draft"}};
+  for (const auto& [id, created, state] : rows)
+    REQUIRE(s->insert_mission(mission_row(id, created, state)).empty());
+
+  db::MissionFilter all;
+  CHECK(ids(s->missions(all)) ==
+        std::vector<std::string>{"m-a", "m-b", "m-c", "m-d", "m-f", "m-0", "m-e"});
+
+  SECTION("limit") {
+    all.limit = 3;
+    CHECK(ids(s->missions(all)) == std::vector<std::string>{"m-a", "m-b", "m-c"});
+    all.limit = 0;
+    CHECK(s->missions(all).empty());
+  }
+  SECTION("state filter") {
+    db::MissionFilter running;
+    running.state = "running";
+    CHECK(ids(s->missions(running)) == std::vector<std::string>{"m-b", "m-c", "m-f", "m-e"});
+    running.state = "paused";
+    CHECK(s->missions(running).empty());
+  }
+  SECTION("cursor pages of 2, across the ties, with and without the state filter") {
+    for (const std::optional<std::string>& state :
+         {std::optional<std::string>(), std::optional<std::string>("running")}) {
+      db::MissionFilter page;
+      page.state = state;
+      page.limit = 2;
+      std::vector<std::string> seen;
+      int pages = 0;
+      for (;;) {
+        const auto got = s->missions(page);
+        REQUIRE(got.size() <= 2);
+        if (got.empty()) break;
+        ++pages;
+        for (const auto& r : got) seen.push_back(r.id);
+        page.after = std::make_pair(got.back().created_ms, got.back().id);
+        REQUIRE(pages < 10);
+      }
+      db::MissionFilter unpaged;
+      unpaged.state = state;
+      CHECK(seen == ids(s->missions(unpaged)));
+      CHECK(pages == (state ? 2 : 4));
+    }
+  }
+  SECTION("after a cursor inside a tie") {
+    db::MissionFilter page;
+    page.after = std::make_pair(std::int64_t{100}, std::string("m-a"));
+    CHECK(ids(s->missions(page)) ==
+          std::vector<std::string>{"m-b", "m-c", "m-d", "m-f", "m-0", "m-e"});
+    page.after =
+        std::make_pair(std::int64_t{200}, std::string("m-zzz"));  // an id that does not exist
+    CHECK(ids(s->missions(page)) == std::vector<std::string>{"m-0", "m-e"});
+  }
+}
+
+TEST_CASE("update_mission_state and update_mission_speed", "[db]") {
+  TempDb f("update.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 2)).empty());
+
+  CHECK(s->update_mission_state("m-1", "failed", 50, "engine: diverged").empty());
+  auto m = s->mission("m-1");
+  CHECK(m->state == "failed");
+  CHECK(m->updated_ms == 50);
+  CHECK(m->error == "engine: diverged");
+  CHECK(s->update_mission_state("m-1", "running", 60).empty());
+  m = s->mission("m-1");
+  CHECK(m->state == "running");
+  CHECK(m->error.empty());
+
+  CHECK(s->update_mission_speed("m-1", 2.5, 70).empty());
+  m = s->mission("m-1");
+  CHECK(m->speed == 2.5);
+  CHECK(m->updated_ms == 70);
+  CHECK(s->mission("m-2")->state == "draft");  // the other mission is untouched
+  CHECK(s->mission("m-2")->speed == 10.0);
+
+  CHECK(s->update_mission_state("m-none", "running", 1) == "no such mission");
+  CHECK(s->update_mission_speed("m-none", 1.0, 1) == "no such mission");
+}
+
+TEST_CASE("write_tick writes the tick, scan, particles and events together and counts the tick",
+          "[db]") {
+  TempDb f("tick.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  const auto w = tick_write("m-1", 0);
+  REQUIRE(s->write_tick(w).empty());
+
+  const Counts c = s->row_counts();
+  CHECK(c == Counts{{"missions", 1}, {"ticks", 1}, {"scans", 1}, {"particles", 2}, {"events", 1}});
+  const auto m = s->mission("m-1");
+  CHECK(m->ticks == 1);
+  CHECK(m->updated_ms == w.tick.at_ms);
+
+  const auto t = s->tick("m-1", 0);
+  REQUIRE(t);
+  CHECK(t->t == 0);
+  CHECK(t->at_ms == w.tick.at_ms);
+  CHECK(t->agent_x == w.tick.agent_x);
+  CHECK(t->agent_y == w.tick.agent_y);
+  CHECK(t->action == w.tick.action);
+  CHECK(t->entropy == w.tick.entropy);
+  CHECK(t->ospa2 == w.tick.ospa2);
+  CHECK(t->estimates == w.tick.estimates);
+  CHECK(t->json == w.tick.json);
+  const auto sc = s->scans("m-1");
+  REQUIRE(sc.size() == 1);
+  CHECK(sc[0].t == 0);
+  CHECK(sc[0].json == w.scan->json);
+  const auto ev = s->events("m-1");
+  REQUIRE(ev.size() == 1);
+  CHECK(ev[0].id > 0);
+  CHECK(ev[0].t == 0);
+  CHECK(ev[0].kind == "state");
+  CHECK(ev[0].json == w.events[0].json);
+
+  // A tick without scan, particles or events, and with no OSPA(2).
+  auto bare = tick_write("m-1", 1, false);
+  bare.tick.ospa2.reset();
+  REQUIRE(s->write_tick(bare).empty());
+  CHECK(!s->tick("m-1", 1)->ospa2);
+  CHECK(s->mission("m-1")->ticks == 2);
+  CHECK(count_of(s->row_counts(), "ticks") == 2);
+  CHECK(count_of(s->row_counts(), "scans") == 1);
+}
+
+TEST_CASE("a failed write_tick changes nothing", "[db]") {
+  TempDb f("tick_fail.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->write_tick(tick_write("m-1", 0)).empty());
+  REQUIRE(s->write_tick(tick_write("m-1", 1)).empty());
+  const Counts before = s->row_counts();
+  const auto mission_before = s->mission("m-1");
+
+  SECTION("a tick t that already exists") {
+    auto again = tick_write("m-1", 1);
+    again.tick.json = "changed";
+    again.scan->t = 99;  // would be new: must be rolled back with the rest
+    CHECK(s->write_tick(again) == "tick 1 already exists");
+    CHECK(s->tick("m-1", 1)->json == tick_write("m-1", 1).tick.json);
+  }
+  SECTION("an earlier tick again") {
+    CHECK(s->write_tick(tick_write("m-1", 0)) == "tick 0 already exists");
+  }
+  SECTION("a scan that already exists, after the tick row went in") {
+    auto w = tick_write("m-1", 2);
+    w.scan->t = 0;
+    CHECK(s->write_tick(w) == "scan 0 already exists");
+    CHECK(!s->tick("m-1", 2));
+  }
+  SECTION("a label given twice") {
+    auto w = tick_write("m-1", 2);
+    w.particles.push_back(w.particles[0]);
+    CHECK(s->write_tick(w) == "particles c0:0 of tick 2 given twice");
+  }
+  SECTION("a blob whose size does not match its count") {
+    auto w = tick_write("m-1", 2);
+    w.particles[1].blob.pop_back();
+    CHECK(s->write_tick(w) == "particles c0:1: blob is 35 bytes, not 12 * count (3)");
+  }
+  SECTION("a mission that does not exist") {
+    CHECK(s->write_tick(tick_write("m-none", 0)) == "no such mission");
+  }
+  CHECK(s->row_counts() == before);
+  const auto mission_after = s->mission("m-1");
+  CHECK(mission_after->ticks == mission_before->ticks);
+  CHECK(mission_after->updated_ms == mission_before->updated_ms);
+}
+
+TEST_CASE("ticks(from, to, limit) are in t order within the bounds", "[db]") {
+  TempDb f("ticks.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 2)).empty());
+  for (int t : {5, 0, 3, 1, 4, 2, 9, 7})
+    REQUIRE(s->write_tick(tick_write("m-1", t, false)).empty());
+  REQUIRE(s->write_tick(tick_write("m-2", 3, false)).empty());
+  auto ts = [&](int from, int to, int limit) {
+    std::vector<int> out;
+    for (const auto& r : s->ticks("m-1", from, to, limit)) out.push_back(r.t);
+    return out;
+  };
+  CHECK(ts(0, 100, 100) == std::vector<int>{0, 1, 2, 3, 4, 5, 7, 9});
+  CHECK(ts(2, 5, 100) == std::vector<int>{2, 3, 4, 5});  // both bounds included
+  CHECK(ts(2, 5, 3) == std::vector<int>{2, 3, 4});
+  CHECK(ts(6, 6, 10).empty());
+  CHECK(ts(6, 8, 10) == std::vector<int>{7});
+  CHECK(ts(5, 2, 10).empty());
+  CHECK(ts(0, 100, 0).empty());
+  CHECK(s->ticks("m-2", 0, 100, 100).size() == 1);
+  CHECK(s->ticks("m-none", 0, 100, 100).empty());
+  CHECK(s->mission("m-1")->ticks == 8);  // t + 1 of the last write (t = 7)
+}
+
+TEST_CASE("particle blobs round-trip byte-exact", "[db]") {
+  TempDb f("blobs.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  auto w = tick_write("m-1", 0, false);
+  w.particles = {particle_row("c0:1", 1000, 3), particle_row("b9:0", 1, 0),
+                 particle_row("c1:0", 0, 0)};
+  // float32 specials: NaN, -0, infinity, a denormal.
+  const std::uint32_t specials[3] = {0x7fc00001u, 0x80000000u, 0x7f800000u};
+  for (int i = 0; i < 3; ++i)
+    for (int b = 0; b < 4; ++b)
+      w.particles[1].blob[4 * i + b] = static_cast<char>((specials[i] >> (8 * b)) & 0xff);
+  REQUIRE(s->write_tick(w).empty());
+  const auto got = s->particles("m-1", 0);
+  REQUIRE(got.size() == 3);  // ordered by label
+  CHECK(got[0].label == "b9:0");
+  CHECK(got[0].count == 1);
+  CHECK(got[0].blob == w.particles[1].blob);
+  CHECK(got[1].label == "c0:1");
+  CHECK(got[1].count == 1000);
+  CHECK(got[1].blob.size() == 12000);
+  CHECK(got[1].blob == w.particles[0].blob);
+  CHECK(got[2].label == "c1:0");
+  CHECK(got[2].count == 0);
+  CHECK(got[2].blob.empty());
+  CHECK(s->particles("m-1", 1).empty());
+}
+
+TEST_CASE("delete_mission removes every row of that mission and only those", "[db]") {
+  TempDb f("delete.db");
+  auto s = open_ok(f.path);
+  for (const char* id : {"m-1", "m-2"}) {
+    REQUIRE(s->insert_mission(mission_row(id, 1)).empty());
+    for (int t = 0; t < 3; ++t) REQUIRE(s->write_tick(tick_write(id, t)).empty());
+    REQUIRE(s->add_event(id, db::EventRow{0, -1, 5, "note", "{}"}).empty());
+  }
+  const Counts both = s->row_counts();
+  CHECK(both ==
+        Counts{{"missions", 2}, {"ticks", 6}, {"scans", 6}, {"particles", 12}, {"events", 8}});
+  CHECK(s->delete_mission("m-1"));
+  CHECK(s->row_counts() ==
+        Counts{{"missions", 1}, {"ticks", 3}, {"scans", 3}, {"particles", 6}, {"events", 4}});
+  CHECK(!s->mission("m-1"));
+  CHECK(s->ticks("m-1", 0, 10, 10).empty());
+  CHECK(s->scans("m-1").empty());
+  CHECK(s->particles("m-1", 0).empty());
+  CHECK(s->events("m-1").empty());
+  CHECK(s->mission("m-2")->ticks == 3);
+  CHECK(s->ticks("m-2", 0, 10, 10).size() == 3);
+  CHECK(s->particles("m-2", 2).size() == 2);
+  CHECK(s->events("m-2").size() == 4);
+  CHECK(!s->delete_mission("m-1"));
+  CHECK(!s->delete_mission("m-none"));
+}
+
+TEST_CASE("add_event keeps events in order, with t = -1 for none", "[db]") {
+  TempDb f("events.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(
+      s->add_event("m-1", db::EventRow{12345, -1, 10, "state", R"({"state": "running"})"}).empty());
+  REQUIRE(s->write_tick(tick_write("m-1", 0)).empty());
+  REQUIRE(s->add_event("m-1", db::EventRow{0, 0, 30, "error", R"({"message": "x"})"}).empty());
+  const auto ev = s->events("m-1");
+  REQUIRE(ev.size() == 3);
+  CHECK(ev[0].id < ev[1].id);
+  CHECK(ev[1].id < ev[2].id);
+  CHECK(ev[0].id != 12345);  // assigned by the store
+  CHECK(ev[0].t == -1);
+  CHECK(ev[0].at_ms == 10);
+  CHECK(ev[0].kind == "state");
+  CHECK(ev[0].json == R"({"state": "running"})");
+  CHECK(ev[1].t == 0);
+  CHECK(ev[2].kind == "error");
+  const Counts before = s->row_counts();
+  CHECK(s->add_event("m-none", db::EventRow{0, -1, 1, "state", "{}"}) == "no such mission");
+  CHECK(s->row_counts() == before);
+  CHECK(s->events("m-none").empty());
+}
+
+TEST_CASE("transition_all marks every running mission interrupted", "[db]") {
+  TempDb f("transition.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-3", 30, "running")).empty());
+  REQUIRE(s->insert_mission(mission_row("m-1", 10, "running")).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 20, "paused")).empty());
+  REQUIRE(s->insert_mission(mission_row("m-4", 40, "finished")).empty());
+  CHECK(s->transition_all("running", "interrupted", 999) == std::vector<std::string>{"m-1", "m-3"});
+  for (const char* id : {"m-1", "m-3"}) {
+    CHECK(s->mission(id)->state == "interrupted");
+    CHECK(s->mission(id)->updated_ms == 999);
+  }
+  CHECK(s->mission("m-2")->state == "paused");
+  CHECK(s->mission("m-2")->updated_ms == 20);
+  CHECK(s->mission("m-4")->state == "finished");
+  CHECK(s->transition_all("running", "interrupted", 1000).empty());
+}
+
+TEST_CASE("a file that is not a SQLite database is refused and left unchanged", "[db]") {
+  TempDb f("text.db");
+  for (const std::string& text :
+       {std::string("hello\n"), std::string(5000, 'x') + "\nnot a database at all\n"}) {
+    write_bytes(f.path, text);
+    const std::string e = open_error(f.path);
+    CHECK(e == f.path + ": not a SQLite database");
+    CHECK(read_bytes(f.path) == text);
+    CHECK(!fs::exists(f.path + "-wal"));
+    CHECK(!fs::exists(f.path + "-journal"));
+  }
+}
+
+TEST_CASE("a database file of another application is refused and left unchanged", "[db]") {
+  TempDb f("other.db");
+  {
+    Raw raw(f.path);
+    raw.exec("CREATE TABLE notes (x TEXT); INSERT INTO notes VALUES ('mine')");
+  }
+  const std::string bytes = read_bytes(f.path);
+  const std::string e = open_error(f.path);
+  CHECK(e == f.path + ": not a UniSaT mission database (application_id 0, 1 schema objects)");
+  CHECK(read_bytes(f.path) == bytes);
+}
+
+TEST_CASE("a database migrated by a newer binary is refused and left unchanged", "[db]") {
+  TempDb f("newer.db");
+  make_db(f.path, 2);
+  const int newer = db::current_schema_version() + 6;
+  {
+    Raw raw(f.path);
+    raw.exec("PRAGMA user_version = " + std::to_string(newer));
+  }
+  const std::string bytes = read_bytes(f.path);
+  const std::string e = open_error(f.path);
+  CHECK(e == f.path + ": schema version " + std::to_string(newer) +
+                 " is newer than this binary's " + std::to_string(db::current_schema_version()));
+  CHECK(read_bytes(f.path) == bytes);
+  Raw raw(f.path);
+  CHECK(raw.integer("PRAGMA user_version") == newer);
+}
+
+TEST_CASE("a corrupt database is refused with a clear error", "[db]") {
+  TempDb f("corrupt.db");
+  make_db(f.path, 200);
+  std::string bytes = read_bytes(f.path);
+  const std::size_t page = 4096;
+  REQUIRE(bytes.size() >= 20 * page);
+  const std::size_t at = (bytes.size() / page / 2) * page;  // a page in the middle
+  const std::string prefix = f.path + ": database disk image is malformed";
+  SECTION("garbage over two pages (SQLite itself reports the corruption)") {
+    for (std::size_t i = at; i < at + 2 * page; ++i)
+      bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
+    write_bytes(f.path, bytes);
+    CHECK(open_error(f.path) == prefix);
+  }
+  SECTION("a broken cell pointer (quick_check reports it)") {
+    bytes[at + 8] = static_cast<char>(bytes[at + 8] ^ 0xff);
+    bytes[at + 9] = static_cast<char>(bytes[at + 9] ^ 0x0f);
+    write_bytes(f.path, bytes);
+    const std::string e = open_error(f.path);
+    INFO(e);
+    CHECK(e.rfind(prefix + " (quick_check: ", 0) == 0);
+    CHECK(e.find('\n') == std::string::npos);
+  }
+  CHECK(read_bytes(f.path) == bytes);
+  {
+    Raw raw(f.path);  // the header is still readable: the store did not mark the file
+    CHECK(raw.integer("PRAGMA user_version") == db::current_schema_version());
+  }
+  CHECK(read_bytes(f.path) == bytes);
+}
+
+TEST_CASE("a missing folder gives a clear error", "[db]") {
+  const std::string path = (unisat::test::scratch_dir() / "no-such-folder" / "x.db").string();
+  CHECK(open_error(path) == path + ": unable to open database file");
+  CHECK(!fs::exists(path));
+}
+
+namespace {
+
+/// Opens the read-only store and tries every write: 0 when all behave, else which failed.
+int probe_read_only(const std::string& path) {
+  auto r = db::Store::open(path);
+  if (!std::holds_alternative<std::unique_ptr<db::Store>>(r)) return 10;
+  auto& s = std::get<std::unique_ptr<db::Store>>(r);
+  if (!s->read_only()) return 11;
+  if (!s->mission("m-1")) return 12;  // reads work
+  const auto before = s->row_counts();
+  if (s->insert_mission(mission_row("m-2", 2)).find("readonly") == std::string::npos) return 13;
+  if (s->update_mission_state("m-1", "running", 5).find("readonly") == std::string::npos) return 14;
+  if (s->update_mission_speed("m-1", 1.0, 5).find("readonly") == std::string::npos) return 15;
+  if (s->write_tick(tick_write("m-1", 7)).find("readonly") == std::string::npos) return 16;
+  if (s->add_event("m-1", db::EventRow{0, -1, 1, "state", "{}"}).find("readonly") ==
+      std::string::npos)
+    return 17;
+  if (s->delete_mission("m-1")) return 18;
+  if (!s->transition_all("draft", "running", 5).empty()) return 19;
+  if (s->row_counts() != before || s->mission("m-1")->state != "draft") return 20;
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("writes to a read-only file return an error and change nothing", "[db]") {
+  const fs::path dir = unisat::test::scratch_dir() / "readonly";
+  fs::create_directories(dir);
+  // The -shm file of a read-only WAL reader is created next to the database.
+  fs::permissions(dir, fs::perms::all);
+  TempDb f("readonly/ro.db");
+  make_db(f.path, 3);
+  fs::permissions(f.path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const std::string bytes = read_bytes(f.path);
+
+  int code = -1;
+  if (::geteuid() != 0) {
+    code = probe_read_only(f.path);
+  } else {
+    // root writes through mode 0444: probe in a child that drops to nobody.
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(77);
+      ::_exit(probe_read_only(f.path));
+    }
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    code = WEXITSTATUS(status);
+  }
+  if (code == 77) {
+    WARN("running as root and cannot drop privileges: read-only file not tested");
+  } else {
+    INFO("probe_read_only returned " << code);
+    CHECK(code == 0);
+  }
+  CHECK(read_bytes(f.path) == bytes);
+  fs::permissions(f.path, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST_CASE("two threads write ticks to different missions concurrently", "[db]") {
+  TempDb f("threads.db");
+  auto s = open_ok(f.path);
+  const int n = 150;
+  REQUIRE(s->insert_mission(mission_row("m-a", 1, "running")).empty());
+  REQUIRE(s->insert_mission(mission_row("m-b", 2, "running")).empty());
+  std::atomic<int> failures{0};
+  std::atomic<bool> done{false};
+  auto writer = [&](const std::string& id) {
+    for (int t = 0; t < n; ++t)
+      if (!s->write_tick(tick_write(id, t)).empty()) ++failures;
+  };
+  std::thread reader([&] {  // reads meanwhile must see whole ticks only
+    while (!done) {
+      for (const char* id : {"m-a", "m-b"}) {
+        const int ticks = s->mission(id)->ticks;
+        const auto rows = s->ticks(id, 0, n, n);
+        const auto scans = s->scans(id);
+        if (static_cast<int>(rows.size()) < ticks || scans.size() < rows.size()) ++failures;
+      }
+    }
+  });
+  std::thread a(writer, "m-a"), b(writer, "m-b");
+  a.join();
+  b.join();
+  done = true;
+  reader.join();
+  CHECK(failures == 0);
+  CHECK(s->row_counts() == Counts{{"missions", 2},
+                                  {"ticks", 2 * n},
+                                  {"scans", 2 * n},
+                                  {"particles", 4 * n},
+                                  {"events", 2 * n}});
+  for (const char* id : {"m-a", "m-b"}) {
+    CHECK(s->mission(id)->ticks == n);
+    const auto rows = s->ticks(id, 0, n, 2 * n);
+    REQUIRE(rows.size() == static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t) CHECK(rows[static_cast<std::size_t>(t)].t == t);
+  }
+}
+
+TEST_CASE("each migration runs in its own transaction", "[db]") {
+  TempDb f("migrate.db");
+  Raw raw(f.path);
+  const std::vector<const char*> scripts = {
+      "CREATE TABLE a (x INTEGER);",
+      "CREATE TABLE b (y INTEGER); INSERT INTO no_such_table VALUES (1);"};
+  const std::string e = db::apply_migrations(raw.db, scripts);
+  CHECK(e == "migration to version 2: no such table: no_such_table");
+  CHECK(raw.integer("PRAGMA user_version") == 1);  // the first one stays
+  CHECK(raw.integer("SELECT count(*) FROM sqlite_master WHERE name = 'a'") == 1);
+  CHECK(raw.integer("SELECT count(*) FROM sqlite_master WHERE name = 'b'") == 0);
+
+  const std::vector<const char*> fixed = {scripts[0], "CREATE TABLE b (y INTEGER);"};
+  CHECK(db::apply_migrations(raw.db, fixed).empty());
+  CHECK(raw.integer("PRAGMA user_version") == 2);
+  CHECK(db::apply_migrations(raw.db, fixed).empty());  // nothing left to do
+  CHECK(db::apply_migrations(raw.db, {fixed[0]}) ==
+        "schema version 2 is newer than this binary's 1");
+}
