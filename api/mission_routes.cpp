@@ -231,7 +231,9 @@ void add_mission_routes(Router& router, MissionService& svc) {
                [s, v](const HttpRequest& req, const PathParams& p, Responder respond) {
                  HttpResponse err;
                  if (!known_params(req, {}, err)) return respond(std::move(err));
-                 answer(respond, s->view(p.at("id"), v));
+                 auto r = s->view(p.at("id"), v);
+                 if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+                 respond(json_response(200, std::get<std::string>(std::move(r))));
                });
   }
 

@@ -53,7 +53,8 @@ class MissionService {
   /// The mission resource after the action (Step: {"mission", "tick"}). `speed` with
   /// Start/Resume changes the pace.
   virtual void act(const std::string& id, MissionAction a, std::optional<double> speed, JsonDone done) = 0;
-  virtual JsonResult view(const std::string& id, MissionView v) = 0;
+  /// The view as JSON text (kept rendered: the hot read path does not parse or dump).
+  virtual Result<std::string> view(const std::string& id, MissionView v) = 0;
   /// {"ticks": [...], "next": T or null}
   virtual JsonResult ticks(const std::string& id, int from, int to, int limit) = 0;
   /// A particle frame (api/tick_json.h) of tick `tick` (the latest when absent).

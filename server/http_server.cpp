@@ -57,8 +57,9 @@ struct HttpServer::Impl {
 };
 
 void HttpServer::Impl::accept() {
-  acceptor.async_accept(net::make_strand(ioc),
-                        [this](error_code ec, tcp::socket socket) { on_accept(ec, std::move(socket)); });
+  acceptor.async_accept(net::make_strand(ioc), [this](error_code ec, tcp::socket socket) {
+    on_accept(ec, std::move(socket));
+  });
 }
 
 void HttpServer::Impl::on_accept(error_code ec, tcp::socket socket) {
@@ -162,7 +163,8 @@ void HttpServer::stop() {
   });
   for (const auto& c : m.core.stop_accepting()) c->shutdown();
   if (!m.core.wait_empty(std::chrono::steady_clock::now() + kStopWait))
-    spdlog::warn("http: {} connections still open after {} ms; closing them", m.core.connections(), kStopWait.count());
+    spdlog::warn("http: {} connections still open after {} ms; closing them", m.core.connections(),
+                 kStopWait.count());
   m.work.reset();
   m.ioc.stop();
   for (auto& t : m.threads) t.join();
@@ -176,6 +178,8 @@ void HttpServer::stop() {
 std::size_t HttpServer::connections() const { return impl_->core.connections(); }
 std::size_t HttpServer::websockets() const { return impl_->core.websockets.load(); }
 std::uint64_t HttpServer::dropped_frames() const { return impl_->core.dropped_frames.load(); }
-std::size_t HttpServer::ws_frame_backlog_peak() const { return impl_->core.frame_backlog_peak.load(); }
+std::size_t HttpServer::ws_frame_backlog_peak() const {
+  return impl_->core.frame_backlog_peak.load();
+}
 
 }  // namespace unisat::server

@@ -25,11 +25,14 @@ using tcp = net::ip::tcp;
 constexpr std::chrono::milliseconds kLinger{500};
 
 bool is_token_char(unsigned char c) {
-  return std::isalnum(c) != 0 || std::string_view("!#$%&'*+-.^_`|~").find(static_cast<char>(c)) != std::string_view::npos;
+  return std::isalnum(c) != 0 ||
+         std::string_view("!#$%&'*+-.^_`|~").find(static_cast<char>(c)) != std::string_view::npos;
 }
 
 bool valid_header(const std::string& name, const std::string& value) {
-  if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return is_token_char(static_cast<unsigned char>(c)); }))
+  if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) {
+        return is_token_char(static_cast<unsigned char>(c));
+      }))
     return false;
   return value.find_first_of(std::string_view("\r\n\0", 3)) == std::string::npos;
 }
@@ -41,8 +44,8 @@ std::string lower(beast::string_view s) {
 }
 
 // A handler's answer as a Beast message for the request of `slot`.
-http::response<http::string_body> to_beast(const std::string& request_id, unsigned version, bool keep_alive,
-                                           bool head, api::HttpResponse r) {
+http::response<http::string_body> to_beast(const std::string& request_id, unsigned version,
+                                           bool keep_alive, bool head, api::HttpResponse r) {
   if (r.status < 100 || r.status > 999) {
     spdlog::error("{}: the handler answered with the invalid status {}", request_id, r.status);
     r = api::problem(500, "internal error");
@@ -58,7 +61,8 @@ http::response<http::string_body> to_beast(const std::string& request_id, unsign
       spdlog::error("{}: dropped the invalid response header '{}'", request_id, name);
       continue;
     }
-    if (lower(name) == "connection" && lower(value).find("close") != std::string::npos) keep_alive = false;
+    if (lower(name) == "connection" && lower(value).find("close") != std::string::npos)
+      keep_alive = false;
     res.insert(name, value);
   }
   res.keep_alive(keep_alive);
@@ -87,7 +91,8 @@ struct ResponderState {
 
   void answer(api::HttpResponse r) {
     if (called.exchange(true)) {
-      spdlog::warn("{}: the handler answered more than once; the later answer is ignored", request_id);
+      spdlog::warn("{}: the handler answered more than once; the later answer is ignored",
+                   request_id);
       return;
     }
     deliver(std::move(r));
@@ -102,8 +107,12 @@ struct ResponderState {
   ~ResponderState() {
     if (called) return;
     try {
+      std::lock_guard lock(gate->m);
+      if (!gate->open) return;  // dropped at shutdown: nobody waits any more
+      auto s = session.lock();
+      if (!s) return;
       spdlog::error("{}: the handler dropped its Responder without answering", request_id);
-      deliver(api::problem(500, "internal error"));
+      s->deliver(seq, api::problem(500, "internal error"));
     } catch (...) {
     }
   }
@@ -140,13 +149,15 @@ void HttpSession::deliver(std::uint64_t seq, api::HttpResponse response) {
 void HttpSession::do_read() {
   if (finished_ || closing_ || reading_ || read_done_ || pending_.size() >= kMaxPipeline) return;
   parser_.emplace();
-  parser_->header_limit(static_cast<std::uint32_t>(std::min<std::size_t>(core_.options.max_header_bytes, UINT32_MAX)));
+  parser_->header_limit(static_cast<std::uint32_t>(
+      std::min<std::size_t>(core_.options.max_header_bytes, UINT32_MAX)));
   parser_->body_limit(static_cast<std::uint64_t>(core_.options.max_body_bytes));
   reading_ = true;
   if (pending_.empty()) arm_deadline(core_.options.read_timeout);
   stream_.expires_never();  // the read deadline is deadline_, see the header
-  http::async_read(stream_, buffer_, *parser_,
-                   [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  http::async_read(
+      stream_, buffer_, *parser_,
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
 }
 
 void HttpSession::on_read(beast::error_code ec) {
@@ -190,12 +201,14 @@ void HttpSession::on_read_error(beast::error_code ec) {
   if (status == 0) return close_now();  // reset, timeout, or the client left mid-request
   Slot& slot = push_slot(core_.next_request_id(), 11, false, false);
   spdlog::info("{}: {} from {}: {}", slot.request_id, status, remote_, detail);
-  slot.response = to_beast(slot.request_id, slot.version, false, false, api::problem(status, detail));
+  slot.response =
+      to_beast(slot.request_id, slot.version, false, false, api::problem(status, detail));
   disarm_deadline();
   do_write();
 }
 
-HttpSession::Slot& HttpSession::push_slot(std::string request_id, unsigned version, bool keep_alive, bool head) {
+HttpSession::Slot& HttpSession::push_slot(std::string request_id, unsigned version, bool keep_alive,
+                                          bool head) {
   Slot& s = pending_.emplace_back();
   s.seq = next_seq_++;
   s.request_id = std::move(request_id);
@@ -211,7 +224,8 @@ void HttpSession::dispatch() {
   r.method = std::string(req.method_string());
   r.target = std::string(req.target());
   for (const auto& field : req) {
-    auto [it, fresh] = r.headers.try_emplace(lower(field.name_string()), std::string(field.value()));
+    auto [it, fresh] =
+        r.headers.try_emplace(lower(field.name_string()), std::string(field.value()));
     if (!fresh) it->second.append(", ").append(field.value().data(), field.value().size());
   }
   r.body = std::move(req.body());
@@ -226,8 +240,9 @@ void HttpSession::dispatch() {
   spdlog::debug("{}: {} {} from {}", r.request_id, r.method, r.target, remote_);
 
   if (!api::split_target(r.target, r.path, r.query)) {
-    slot.response = to_beast(slot.request_id, slot.version, slot.keep_alive, head,
-                             api::problem(400, "the request target has an invalid percent-encoding"));
+    slot.response =
+        to_beast(slot.request_id, slot.version, slot.keep_alive, head,
+                 api::problem(400, "the request target has an invalid percent-encoding"));
     return;
   }
   if (upgrade) {
@@ -278,7 +293,8 @@ void HttpSession::call_upgrade(api::HttpRequest request, std::uint64_t seq) {
     }
     if (!answer) answer = api::problem(500, "internal error");
   }
-  if (auto* refusal = std::get_if<api::HttpResponse>(&*answer)) return on_response(seq, std::move(*refusal));
+  if (auto* refusal = std::get_if<api::HttpResponse>(&*answer))
+    return on_response(seq, std::move(*refusal));
   Slot& slot = pending_.back();  // dispatch() just pushed it
   slot.upgrade = std::move(std::get<api::WsHandlers>(*answer));
   read_done_ = true;
@@ -293,7 +309,8 @@ void HttpSession::on_response(std::uint64_t seq, api::HttpResponse response) {
   Slot& slot = pending_[static_cast<std::size_t>(seq - first)];
   if (slot.response || slot.written || slot.upgrade) return;
   spdlog::debug("{}: answered {}", slot.request_id, response.status);
-  slot.response = to_beast(slot.request_id, slot.version, slot.keep_alive, slot.head, std::move(response));
+  slot.response =
+      to_beast(slot.request_id, slot.version, slot.keep_alive, slot.head, std::move(response));
   do_write();
 }
 
@@ -309,9 +326,10 @@ void HttpSession::do_write() {
   slot.keep_alive = slot.keep_alive && message->keep_alive();
   slot.written = true;
   stream_.expires_after(core_.options.read_timeout);
-  http::async_write(stream_, *message, [self = shared_from_this(), message](beast::error_code ec, std::size_t) {
-    self->on_write(ec);
-  });
+  http::async_write(stream_, *message,
+                    [self = shared_from_this(), message](beast::error_code ec, std::size_t) {
+                      self->on_write(ec);
+                    });
 }
 
 void HttpSession::on_write(beast::error_code ec) {
@@ -344,7 +362,8 @@ void HttpSession::hand_over() {
 
 void HttpSession::arm_deadline(std::chrono::steady_clock::duration d) {
   deadline_.expires_after(d);
-  deadline_.async_wait([self = shared_from_this()](beast::error_code ec) { self->on_deadline(ec); });
+  deadline_.async_wait(
+      [self = shared_from_this()](beast::error_code ec) { self->on_deadline(ec); });
 }
 
 void HttpSession::disarm_deadline() { deadline_.expires_at(net::steady_timer::time_point::max()); }
@@ -372,9 +391,9 @@ void HttpSession::close_gracefully() {
 void HttpSession::drain() {
   stream_.expires_never();
   reading_ = true;
-  stream_.async_read_some(net::buffer(discard_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-    self->on_read(ec);
-  });
+  stream_.async_read_some(
+      net::buffer(discard_),
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
 }
 
 void HttpSession::close_now() {

@@ -8,13 +8,17 @@
 // read_timeout to send a whole request, counted from when the wait began, not per byte; while
 // answers are pending the client waits for us and no read deadline runs. A write must complete
 // within read_timeout too.
+//
+// Closing after a last answer (Connection: close, 413, 431, 400): our side is shut down and
+// what the client still sends is discarded for a short linger, so that it reads the answer
+// rather than a reset.
 #pragma once
 
+#include <array>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
-#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>

@@ -218,7 +218,7 @@ void MissionManager::act(const std::string& id, api::MissionAction a, std::optio
   s->act(a, speed, std::move(done));
 }
 
-api::JsonResult MissionManager::view(const std::string& id, api::MissionView v) {
+api::Result<std::string> MissionManager::view(const std::string& id, api::MissionView v) {
   ApiError err;
   auto s = find(id, err);
   if (!s) return err;

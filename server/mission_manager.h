@@ -45,7 +45,7 @@ class MissionManager : public api::MissionService {
   api::JsonResult get(const std::string& id) override;
   api::JsonResult remove(const std::string& id) override;
   void act(const std::string& id, api::MissionAction a, std::optional<double> speed, api::JsonDone done) override;
-  api::JsonResult view(const std::string& id, api::MissionView v) override;
+  api::Result<std::string> view(const std::string& id, api::MissionView v) override;
   api::JsonResult ticks(const std::string& id, int from, int to, int limit) override;
   api::JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) override;
   void post_scan(const std::string& id, const Scan& scan, api::JsonDone done) override;

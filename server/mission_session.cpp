@@ -120,21 +120,17 @@ int MissionSession::ticks() const {
   return row_.ticks;
 }
 
-api::JsonResult MissionSession::view(api::MissionView v) const {
+std::string MissionSession::view(api::MissionView v) const {
   std::lock_guard lock(m_);
   if (latest_.t < 0) {
     switch (v) {
       case api::MissionView::Belief:
-        return json{{"t", nullptr}, {"cardinality", json::array()}, {"entropy", nullptr}, {"hypotheses", 0},
-                    {"lmb", json::array()}};
-      case api::MissionView::Tracks: return json{{"t", nullptr}, {"tracks", json::array()}};
-      case api::MissionView::Plan: return json{{"t", nullptr}, {"plan", nullptr}};
+        return R"({"cardinality":[],"entropy":null,"hypotheses":0,"lmb":[],"t":null})";
+      case api::MissionView::Tracks: return R"({"t":null,"tracks":[]})";
+      case api::MissionView::Plan: return R"({"plan":null,"t":null})";
     }
   }
-  const std::string& text = v == api::MissionView::Belief   ? latest_.belief
-                            : v == api::MissionView::Tracks ? latest_.tracks
-                                                            : latest_.plan;
-  return json::parse(text);
+  return v == api::MissionView::Belief ? latest_.belief : v == api::MissionView::Tracks ? latest_.tracks : latest_.plan;
 }
 
 std::optional<json> MissionSession::latest_particles(std::size_t max) const {

@@ -61,7 +61,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   void post_scan(const Scan& scan, api::JsonDone done);
   api::WsUpgrade stream(std::size_t particles);
   /// The latest tick's view; 404-free: a mission without ticks gives {"t": null, ...}.
-  api::JsonResult view(api::MissionView v) const;
+  std::string view(api::MissionView v) const;
   /// The latest tick's particle frame cut to `max`, or nullopt before the first tick.
   std::optional<nlohmann::json> latest_particles(std::size_t max) const;
   int ticks() const;

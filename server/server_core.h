@@ -36,7 +36,8 @@ struct Gate {
 
 class ServerCore {
  public:
-  ServerCore(HttpServerOptions options, HttpServer::HttpHandler http, HttpServer::UpgradeHandler upgrade);
+  ServerCore(HttpServerOptions options, HttpServer::HttpHandler http,
+             HttpServer::UpgradeHandler upgrade);
 
   const HttpServerOptions options;
   const HttpServer::HttpHandler http;

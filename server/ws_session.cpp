@@ -43,14 +43,16 @@ websocket::close_reason make_reason(std::uint16_t code, const std::string& reaso
 // What the route handlers hold: reaches the session through the gate and a weak pointer.
 class WsHandle final : public api::WsConnection {
  public:
-  WsHandle(std::shared_ptr<Gate> gate, std::weak_ptr<WsSession> session, std::shared_ptr<WsShared> shared)
+  WsHandle(std::shared_ptr<Gate> gate, std::weak_ptr<WsSession> session,
+           std::shared_ptr<WsShared> shared)
       : gate_(std::move(gate)), session_(std::move(session)), shared_(std::move(shared)) {}
 
   void send_event(std::string text) override {
     if (shared_->open) with([&](WsSession& s) { s.enqueue_event(std::move(text)); });
   }
   void send_frame(int channel, std::string payload, bool binary) override {
-    if (shared_->open) with([&](WsSession& s) { s.enqueue_frame(channel, std::move(payload), binary); });
+    if (shared_->open)
+      with([&](WsSession& s) { s.enqueue_frame(channel, std::move(payload), binary); });
   }
   void close(std::uint16_t code, std::string reason) override {
     const bool was_open = shared_->open.exchange(false);
@@ -74,8 +76,8 @@ class WsHandle final : public api::WsConnection {
 
 }  // namespace
 
-WsSession::WsSession(ServerCore& core, beast::tcp_stream stream, Request request, api::WsHandlers handlers,
-                     std::string request_id)
+WsSession::WsSession(ServerCore& core, beast::tcp_stream stream, Request request,
+                     api::WsHandlers handlers, std::string request_id)
     : core_(core),
       ex_(stream.get_executor()),
       ws_(std::move(stream)),
@@ -96,7 +98,8 @@ void WsSession::start() {
         res.set("X-Request-Id", id);
         if (!protocol.empty()) res.set(http::field::sec_websocket_protocol, protocol);
       }));
-  ws_.async_accept(request_, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+  ws_.async_accept(request_,
+                   [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
 }
 
 void WsSession::shutdown() {
@@ -117,7 +120,6 @@ void WsSession::on_accept(beast::error_code ec) {
   ++core_.websockets;
   shared_->open = true;
   spdlog::debug("{}: websocket {} open", request_id_, std::string(request_.target()));
-  request_.body().clear();
   do_read();
   if (!handlers_.on_open) return;
   try {
@@ -134,7 +136,8 @@ void WsSession::on_accept(beast::error_code ec) {
 // ---- reading ----
 
 void WsSession::do_read() {
-  ws_.async_read(rbuf_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  ws_.async_read(
+      rbuf_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
 }
 
 void WsSession::on_read(beast::error_code ec) {
@@ -144,7 +147,8 @@ void WsSession::on_read(beast::error_code ec) {
   std::string message = beast::buffers_to_string(rbuf_.data());
   rbuf_.consume(rbuf_.size());
   if (!close_started_ && !text) {
-    begin_close(websocket::close_code::unknown_data, "binary messages are not accepted", kMinCloseGrace);
+    begin_close(websocket::close_code::unknown_data, "binary messages are not accepted",
+                kMinCloseGrace);
   } else if (!close_started_ && handlers_.on_text) {
     try {
       handlers_.on_text(message);
@@ -171,7 +175,8 @@ void WsSession::enqueue_event(std::string text) {
     clear_locked();
   }
   shared_->open = false;
-  spdlog::warn("{}: websocket client too slow ({} events pending): closing with 1008", request_id_, backlog);
+  spdlog::warn("{}: websocket client too slow ({} events pending): closing with 1008", request_id_,
+               backlog);
   net::post(ex_, [self = shared_from_this()] {
     self->begin_close(websocket::close_code::policy_error, "too slow", kMinCloseGrace);
   });
@@ -239,8 +244,9 @@ void WsSession::write_next() {
                  self->core_.options.ws_write_timeout.count());
     self->begin_close(websocket::close_code::policy_error, "write timeout", kMinCloseGrace);
   });
-  ws_.async_write(net::buffer(inflight_.payload),
-                  [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_write(ec); });
+  ws_.async_write(
+      net::buffer(inflight_.payload),
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_write(ec); });
 }
 
 void WsSession::on_write(beast::error_code ec) {
@@ -254,7 +260,8 @@ void WsSession::on_write(beast::error_code ec) {
 
 // ---- closing ----
 
-void WsSession::begin_close(std::uint16_t code, std::string reason, std::chrono::milliseconds grace) {
+void WsSession::begin_close(std::uint16_t code, std::string reason,
+                            std::chrono::milliseconds grace) {
   if (finished_ || close_started_) return;
   close_started_ = true;
   shared_->open = false;
@@ -270,7 +277,8 @@ void WsSession::begin_close(std::uint16_t code, std::string reason, std::chrono:
   close_timer_.expires_after(std::max(grace, std::chrono::milliseconds(0)));
   close_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec || self->finished_) return;
-    spdlog::debug("{}: websocket close handshake not done in time: closing the socket", self->request_id_);
+    spdlog::debug("{}: websocket close handshake not done in time: closing the socket",
+                  self->request_id_);
     self->teardown();
   });
 }

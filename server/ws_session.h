@@ -14,11 +14,11 @@
 // socket is closed, when on_open ran.
 #pragma once
 
+#include <atomic>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -42,8 +42,8 @@ class WsSession : public Connection, public std::enable_shared_from_this<WsSessi
  public:
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
 
-  WsSession(ServerCore& core, boost::beast::tcp_stream stream, Request request, api::WsHandlers handlers,
-            std::string request_id);
+  WsSession(ServerCore& core, boost::beast::tcp_stream stream, Request request,
+            api::WsHandlers handlers, std::string request_id);
   /// Accepts the handshake (on the strand).
   void start();
   void shutdown() override;

@@ -87,12 +87,14 @@ inline net::ip::tcp::endpoint loopback(std::uint16_t port, const std::string& ho
 /// One keep-alive connection, opened again when the server has closed it.
 class HttpClient {
  public:
-  explicit HttpClient(std::uint16_t port, std::string host = "127.0.0.1") : port_(port), host_(std::move(host)) {}
+  explicit HttpClient(std::uint16_t port, std::string host = "127.0.0.1")
+      : port_(port), host_(std::move(host)) {}
   ~HttpClient() { disconnect(); }
   HttpClient(const HttpClient&) = delete;
   HttpClient& operator=(const HttpClient&) = delete;
 
-  HttpReply request(const std::string& method, const std::string& target, const std::string& body = "",
+  HttpReply request(const std::string& method, const std::string& target,
+                    const std::string& body = "",
                     const std::map<std::string, std::string>& headers = {}) {
     namespace http = client_detail::beast::http;
     for (int attempt = 0;; ++attempt) {
@@ -112,7 +114,8 @@ class HttpClient {
       req.set(http::field::user_agent, "unisat-test");
       for (const auto& [k, v] : headers) req.set(k, v);
       req.body() = body;
-      if (!body.empty() || verb == http::verb::post || verb == http::verb::put || verb == http::verb::patch)
+      if (!body.empty() || verb == http::verb::post || verb == http::verb::put ||
+          verb == http::verb::patch)
         req.prepare_payload();
 
       const auto deadline = client_detail::Clock::now() + kClientTimeout;
@@ -147,7 +150,8 @@ class HttpClient {
       auto& res = parser.get();
       HttpReply reply;
       reply.status = static_cast<int>(res.result_int());
-      for (const auto& f : res) reply.headers[client_detail::lower(f.name_string())] = std::string(f.value());
+      for (const auto& f : res)
+        reply.headers[client_detail::lower(f.name_string())] = std::string(f.value());
       reply.body = std::move(res.body());
       if (!res.keep_alive()) disconnect();
       return reply;
@@ -211,7 +215,8 @@ class HttpClient {
 /// What WsClient's constructor throws when the server answers the upgrade with a response.
 struct WsRefused : std::runtime_error {
   WsRefused(int s, std::string b)
-      : std::runtime_error(client_detail::cat("WebSocket upgrade refused with HTTP ", std::to_string(s))),
+      : std::runtime_error(
+            client_detail::cat("WebSocket upgrade refused with HTTP ", std::to_string(s))),
         status(s),
         body(std::move(b)) {}
   int status;
@@ -222,8 +227,8 @@ class WsClient {
  public:
   /// Connects and upgrades; `receive_buffer_bytes` > 0 sets SO_RCVBUF before connecting (a
   /// small one makes the server's writes block when the test does not read).
-  WsClient(std::uint16_t port, const std::string& target, const std::map<std::string, std::string>& headers = {},
-           int receive_buffer_bytes = 0)
+  WsClient(std::uint16_t port, const std::string& target,
+           const std::map<std::string, std::string>& headers = {}, int receive_buffer_bytes = 0)
       : ws_(ioc_) {
     namespace websocket = client_detail::beast::websocket;
     auto& socket = client_detail::beast::get_lowest_layer(ws_).socket();
@@ -239,7 +244,8 @@ class WsClient {
                                                                 done = true;
                                                               });
     wait(done, deadline, "connect");
-    if (ec) throw std::runtime_error(client_detail::cat("WsClient: connect failed: ", ec.message()));
+    if (ec)
+      throw std::runtime_error(client_detail::cat("WsClient: connect failed: ", ec.message()));
     ws_.read_message_max(std::size_t{256} << 20);
     ws_.set_option(websocket::stream_base::decorator([headers](websocket::request_type& req) {
       for (const auto& [k, v] : headers) req.set(k, v);
@@ -253,7 +259,8 @@ class WsClient {
       done = true;
     });
     wait(done, deadline, "handshake");
-    for (const auto& f : res) handshake_headers_[client_detail::lower(f.name_string())] = std::string(f.value());
+    for (const auto& f : res)
+      handshake_headers_[client_detail::lower(f.name_string())] = std::string(f.value());
     if (ec == websocket::error::upgrade_declined) {
       abandon();
       throw WsRefused(static_cast<int>(res.result_int()), res.body());
@@ -278,7 +285,8 @@ class WsClient {
     if (read_ec_) {
       closed_ = true;
       // A close frame may have come before the error (the reply to it can fail).
-      if (ws_.reason().code != client_detail::beast::websocket::close_code::none) close_code_ = ws_.reason().code;
+      if (ws_.reason().code != client_detail::beast::websocket::close_code::none)
+        close_code_ = ws_.reason().code;
       return std::nullopt;
     }
     last_binary_ = ws_.got_binary();
@@ -293,10 +301,11 @@ class WsClient {
     ws_.text(true);
     boost::system::error_code ec;
     bool done = false;
-    ws_.async_write(client_detail::net::buffer(text), [&](boost::system::error_code e, std::size_t) {
-      ec = e;
-      done = true;
-    });
+    ws_.async_write(client_detail::net::buffer(text),
+                    [&](boost::system::error_code e, std::size_t) {
+                      ec = e;
+                      done = true;
+                    });
     wait(done, client_detail::Clock::now() + kClientTimeout, "send");
     if (ec) throw std::runtime_error(client_detail::cat("WsClient: send failed: ", ec.message()));
   }
@@ -399,7 +408,8 @@ class RawConnection {
   bool wait_closed(std::chrono::milliseconds timeout) {
     const auto deadline = client_detail::Clock::now() + timeout;
     while (!peer_closed_) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - client_detail::Clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - client_detail::Clock::now());
       pollfd p{fd_, POLLIN, 0};
       const int r = ::poll(&p, 1, static_cast<int>(std::max<long long>(0, left.count())));
       if (r < 0 && errno == EINTR) continue;
@@ -431,8 +441,9 @@ class RawConnection {
 
 /// Sends `bytes` on a new connection and returns what the server answered until it closed
 /// the connection or `timeout` passed.
-inline std::string raw_exchange(std::uint16_t port, const std::string& bytes,
-                                std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
+inline std::string raw_exchange(
+    std::uint16_t port, const std::string& bytes,
+    std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
   RawConnection c(port);
   c.send(bytes);
   c.wait_closed(timeout);

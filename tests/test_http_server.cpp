@@ -3,6 +3,7 @@
 // and failing handlers, the WebSocket queues of api/ws_connection.h, and shutdown. Timing
 // bounds are generous liveness bounds, not performance claims.
 #include <catch2/catch.hpp>
+
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -69,8 +70,13 @@ bool eventually(F done, std::chrono::milliseconds timeout = 5000ms) {
 }
 
 json echo(const HttpRequest& r) {
-  return {{"method", r.method}, {"path", r.path},       {"query", r.query},      {"body", r.body},
-          {"id", r.request_id}, {"remote", r.remote}, {"x_test", r.header("x-test")}};
+  return {{"method", r.method},
+          {"path", r.path},
+          {"query", r.query},
+          {"body", r.body},
+          {"id", r.request_id},
+          {"remote", r.remote},
+          {"x_test", r.header("x-test")}};
 }
 
 HttpServer::HttpHandler echo_handler(std::atomic<int>* calls = nullptr) {
@@ -201,7 +207,8 @@ TEST_CASE("split_target decodes the path and the query", "[http]") {
 
 // ---- HTTP ----
 
-TEST_CASE("a GET is answered with the handler's body, X-Request-Id and Server headers", "[http_server]") {
+TEST_CASE("a GET is answered with the handler's body, X-Request-Id and Server headers",
+          "[http_server]") {
   HttpServer server(test_options(), echo_handler(), {});
   REQUIRE(server.start().empty());
   REQUIRE(server.port() != 0);
@@ -221,6 +228,18 @@ TEST_CASE("a GET is answered with the handler's body, X-Request-Id and Server he
   CHECK(r.header("content-length") == std::to_string(r.body.size()));
 }
 
+TEST_CASE("start() says why it cannot listen", "[http_server]") {
+  HttpServer first(test_options(), echo_handler(), {});
+  REQUIRE(first.start().empty());
+  auto o = test_options();
+  o.port = first.port();
+  HttpServer second(o, echo_handler(), {});
+  const std::string why = second.start();
+  CHECK(why.find("bind") != std::string::npos);
+  CHECK(why.find(std::to_string(first.port())) != std::string::npos);
+  CHECK(first.start() == "the server was already started");
+}
+
 TEST_CASE("keep-alive: several requests on one connection", "[http_server]") {
   HttpServer server(test_options(), echo_handler(), {});
   REQUIRE(server.start().empty());
@@ -237,28 +256,29 @@ TEST_CASE("keep-alive: several requests on one connection", "[http_server]") {
   for (std::size_t i = 1; i < ids.size(); ++i) CHECK(ids[i - 1] < ids[i]);
 }
 
-TEST_CASE("pipelined requests are answered in order when the first answers later", "[http_server]") {
+TEST_CASE("pipelined requests are answered in order when the first answers later",
+          "[http_server]") {
   Later later;
   std::atomic<long long> fast_called{0}, slow_answered{0};
   auto now = [] { return std::chrono::steady_clock::now().time_since_epoch().count(); };
-  HttpServer server(
-      test_options(),
-      [&](HttpRequest r, Responder respond) {
-        if (r.path == "/slow") {
-          later.after(50ms, [respond, &slow_answered, now] {
-            slow_answered = now();
-            respond(json_response(200, "\"slow\""));
-          });
-        } else {
-          fast_called = now();
-          respond(json_response(200, "\"fast\""));
-        }
-      },
-      {});
+  HttpServer server(test_options(),
+                    [&](HttpRequest r, Responder respond) {
+                      if (r.path == "/slow") {
+                        later.after(50ms, [respond, &slow_answered, now] {
+                          slow_answered = now();
+                          respond(json_response(200, "\"slow\""));
+                        });
+                      } else {
+                        fast_called = now();
+                        respond(json_response(200, "\"fast\""));
+                      }
+                    },
+                    {});
   REQUIRE(server.start().empty());
-  const std::string reply = raw_exchange(server.port(),
-                                         "GET /slow HTTP/1.1\r\nHost: t\r\n\r\n"
-                                         "GET /fast HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n");
+  const std::string reply =
+      raw_exchange(server.port(),
+                   "GET /slow HTTP/1.1\r\nHost: t\r\n\r\n"
+                   "GET /fast HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n");
   const auto slow = reply.find("\"slow\"");
   const auto fast = reply.find("\"fast\"");
   REQUIRE(slow != std::string::npos);
@@ -283,7 +303,8 @@ TEST_CASE("a body over max_body_bytes gets 413 and the handler is not called", "
   CHECK(r.json()["title"] == "Content Too Large");
   CHECK(r.header("connection") == "close");
   // A chunked body is counted as it arrives.
-  std::string chunked = "POST /echo HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: chunked\r\n\r\n800\r\n";
+  std::string chunked =
+      "POST /echo HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: chunked\r\n\r\n800\r\n";
   chunked.append(2048, 'b').append("\r\n0\r\n\r\n");
   CHECK(raw_exchange(server.port(), chunked).rfind("HTTP/1.1 413", 0) == 0);
   CHECK(calls == 0);
@@ -306,7 +327,8 @@ TEST_CASE("a header block over max_header_bytes gets 431", "[http_server]") {
   CHECK(client.get("/x", {{"X-Small", "s"}}).status == 200);
 }
 
-TEST_CASE("a bad percent-encoding or a malformed request gets 400 without the handler", "[http_server]") {
+TEST_CASE("a bad percent-encoding or a malformed request gets 400 without the handler",
+          "[http_server]") {
   std::atomic<int> calls{0};
   HttpServer server(test_options(), echo_handler(&calls), {});
   REQUIRE(server.start().empty());
@@ -333,7 +355,8 @@ TEST_CASE("HEAD is answered like GET without the body", "[http_server]") {
   CHECK(reply.find("Content-Length: 0\r\n") == std::string::npos);
 }
 
-TEST_CASE("a slow upload is closed after read_timeout in total and others are still served", "[http_server]") {
+TEST_CASE("a slow upload is closed after read_timeout in total and others are still served",
+          "[http_server]") {
   auto o = test_options();
   o.read_timeout = 300ms;
   std::atomic<int> calls{0};
@@ -361,13 +384,12 @@ TEST_CASE("a slow upload is closed after read_timeout in total and others are st
 }
 
 TEST_CASE("a handler that throws gets 500 without the exception text", "[http_server]") {
-  HttpServer server(
-      test_options(),
-      [](HttpRequest r, Responder respond) {
-        if (r.path == "/throw") throw std::runtime_error("secret database detail");
-        respond(json_response(200, "{}"));
-      },
-      {});
+  HttpServer server(test_options(),
+                    [](HttpRequest r, Responder respond) {
+                      if (r.path == "/throw") throw std::runtime_error("secret database detail");
+                      respond(json_response(200, "{}"));
+                    },
+                    {});
   REQUIRE(server.start().empty());
   HttpClient client(server.port());
   const auto r = client.get("/throw");
@@ -381,22 +403,21 @@ TEST_CASE("a handler that throws gets 500 without the exception text", "[http_se
 TEST_CASE("Responders: late, dropped, twice, after the client left, after stop", "[http_server]") {
   std::mutex m;
   std::vector<Responder> held;
-  HttpServer server(
-      test_options(),
-      [&](HttpRequest r, Responder respond) {
-        if (r.path == "/hold") {
-          std::lock_guard lock(m);
-          held.push_back(std::move(respond));
-        } else if (r.path == "/drop") {
-          // dropped uncalled: the server answers 500
-        } else if (r.path == "/twice") {
-          respond(json_response(200, "\"first\""));
-          respond(json_response(201, "\"second\""));
-        } else {
-          respond(json_response(200, "{}"));
-        }
-      },
-      {});
+  HttpServer server(test_options(),
+                    [&](HttpRequest r, Responder respond) {
+                      if (r.path == "/hold") {
+                        std::lock_guard lock(m);
+                        held.push_back(std::move(respond));
+                      } else if (r.path == "/drop") {
+                        // dropped uncalled: the server answers 500
+                      } else if (r.path == "/twice") {
+                        respond(json_response(200, "\"first\""));
+                        respond(json_response(201, "\"second\""));
+                      } else {
+                        respond(json_response(200, "{}"));
+                      }
+                    },
+                    {});
   REQUIRE(server.start().empty());
   auto held_count = [&] {
     std::lock_guard lock(m);
@@ -449,7 +470,11 @@ TEST_CASE("beyond max_connections new connections are closed at once", "[http_se
   CHECK(client.get("/x").status == 200);
 }
 
-TEST_CASE("an accept error (out of file descriptors) does not stop the accept loop", "[http_server]") {
+// Not in the sanitizer build: its runtime needs file descriptors of its own (UBSan's vptr
+// check probes memory through a pipe), so running out of them there reports false errors.
+#if !defined(__SANITIZE_ADDRESS__)
+TEST_CASE("an accept error (out of file descriptors) does not stop the accept loop",
+          "[http_server]") {
   HttpServer server(test_options(), echo_handler(), {});
   REQUIRE(server.start().empty());
   int highest = 0;
@@ -476,16 +501,16 @@ TEST_CASE("an accept error (out of file descriptors) does not stop the accept lo
   client->wait_closed(5s);
   CHECK(client->received().rfind("HTTP/1.1 200", 0) == 0);
 }
+#endif
 
 // ---- WebSocket ----
 
-TEST_CASE("a refused upgrade reaches the client as the handler's HTTP response", "[http_server][ws]") {
-  HttpServer server(
-      test_options(), no_http(),
-      [](const HttpRequest& r) -> WsUpgrade {
-        if (r.path == "/throw") throw std::runtime_error("secret");
-        return problem(403, "no such token");
-      });
+TEST_CASE("a refused upgrade reaches the client as the handler's HTTP response",
+          "[http_server][ws]") {
+  HttpServer server(test_options(), no_http(), [](const HttpRequest& r) -> WsUpgrade {
+    if (r.path == "/throw") throw std::runtime_error("secret");
+    return problem(403, "no such token");
+  });
   REQUIRE(server.start().empty());
   int status = 0;
   std::string body;
@@ -509,12 +534,14 @@ TEST_CASE("a refused upgrade reaches the client as the handler's HTTP response",
   CHECK(server.websockets() == 0);
 }
 
-TEST_CASE("an accepted WebSocket: on_open, ordered messages, on_text, on_close once", "[http_server][ws]") {
+TEST_CASE("an accepted WebSocket: on_open, ordered messages, on_text, on_close once",
+          "[http_server][ws]") {
   WsProbe probe;
   probe.hello = "hello";
   HttpServer server(test_options(), no_http(), probe.upgrade());
   REQUIRE(server.start().empty());
-  WsClient client(server.port(), "/ws/missions/7?since=3", {{"Sec-WebSocket-Protocol", "bearer.tok, unisat"}});
+  WsClient client(server.port(), "/ws/missions/7?since=3",
+                  {{"Sec-WebSocket-Protocol", "bearer.tok, unisat"}});
   CHECK(client.handshake_headers().at("sec-websocket-protocol") == "bearer.tok");
   auto conn = probe.wait_open();
   {
@@ -566,7 +593,8 @@ TEST_CASE("a WebSocket message over ws_max_message_bytes closes with 1009", "[ht
   CHECK(probe.texts.empty());
 }
 
-TEST_CASE("a client that does not read: frames are coalesced, events all arrive in order", "[http_server][ws]") {
+TEST_CASE("a client that does not read: frames are coalesced, events all arrive in order",
+          "[http_server][ws]") {
   auto o = test_options();
   o.ws_channel_depth = 4;
   o.ws_write_timeout = 30s;
