@@ -21,6 +21,12 @@ using json = nlohmann::json;
 
 HttpResponse from_error(const ApiError& e) { return problem(e.status, e.detail, e.pointer); }
 
+/// 422 for an invalid field of the body.
+HttpResponse invalid(const ParamError& e) {
+  const std::string at = e.field.empty() ? "/" : e.field;
+  return problem(422, (e.field.empty() ? std::string("the body") : e.field) + " " + e.reason, at);
+}
+
 void answer(const Responder& respond, const JsonResult& r, int status = 200) {
   if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
   respond(json_response(status, std::get<json>(r).dump()));
@@ -156,8 +162,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                if (!body) return respond(std::move(err));
                auto parsed = mission_request_from_json(*body);
                if (auto* e = std::get_if<ParamError>(&parsed))
-                 return respond(problem(422, (e->field.empty() ? std::string("the body") : e->field) + " " + e->reason,
-                                        e->field.empty() ? "/" : e->field));
+                 return respond(invalid(*e));
                auto r = s->create(std::get<MissionRequest>(parsed));
                if (auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
                const json& m = std::get<json>(r);
@@ -215,8 +220,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                        speed = x;
                      }
                    } catch (const json_reader::Bad& b) {
-                     return respond(problem(422, (b.error.field.empty() ? std::string("the body") : b.error.field) + " " +
-                                                     b.error.reason, b.error.field.empty() ? "/" : b.error.field));
+                     return respond(invalid(b.error));
                    }
                  }
                  s->act(p.at("id"), a, speed, done_to(std::move(respond)));
@@ -267,8 +271,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                if (!body) return respond(std::move(err));
                auto scan = scan_from_json(*body);
                if (auto* e = std::get_if<ParamError>(&scan))
-                 return respond(problem(422, (e->field.empty() ? std::string("the body") : e->field) + " " + e->reason,
-                                        e->field.empty() ? "/" : e->field));
+                 return respond(invalid(*e));
                s->post_scan(p.at("id"), std::get<Scan>(scan), done_to(std::move(respond)));
              });
   router.add_ws(base + "/missions/{id}/stream", Role::Viewer, "WebSocket: a message per tick and particle frames",

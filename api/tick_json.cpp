@@ -146,6 +146,13 @@ ParticleSample cut_sample(const ParticleSample& s, std::size_t max) {
   return out;
 }
 
+std::vector<ParticleSample> cut_samples(const std::vector<ParticleSample>& s, std::size_t max) {
+  std::vector<ParticleSample> out;
+  out.reserve(s.size());
+  for (const auto& x : s) out.push_back(cut_sample(x, max));
+  return out;
+}
+
 json particles_json(int t, const std::vector<ParticleSample>& labels) {
   json lj = json::array();
   for (const auto& s : labels) {

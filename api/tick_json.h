@@ -50,6 +50,7 @@ struct ParticleSample {
 std::vector<ParticleSample> sample_particles(const Lmb& lmb, std::size_t max);
 /// The same cut applied to a stored sample (a sample already within `max` comes back as it is).
 ParticleSample cut_sample(const ParticleSample& s, std::size_t max);
+std::vector<ParticleSample> cut_samples(const std::vector<ParticleSample>& s, std::size_t max);
 nlohmann::json particles_json(int t, const std::vector<ParticleSample>& labels);
 
 /// The views of a tick message: {"t", "cardinality", "entropy", "hypotheses", "lmb"},

@@ -248,15 +248,7 @@ api::JsonResult MissionManager::particles(const std::string& id, std::optional<i
   if (!row)
     return ApiError{404, "mission '" + id + "' has no tick " + std::to_string(*tick) + " (it has " +
                              std::to_string(s->ticks()) + ")", "?tick"};
-  const json tj = json::parse(row->json);
-  std::vector<api::ParticleSample> cut;
-  for (const auto& r : store_.particles(id, *tick)) {
-    api::ParticleSample ps{r.label, 0.0, r.count, r.blob};
-    for (const auto& c : tj.at("lmb"))
-      if (c.at("label") == r.label) ps.r = c.at("r").get<double>();
-    cut.push_back(api::cut_sample(ps, max));
-  }
-  return api::particles_json(*tick, cut);
+  return api::particles_json(*tick, api::cut_samples(stored_samples(json::parse(row->json), store_.particles(id, *tick)), max));
 }
 
 void MissionManager::post_scan(const std::string& id, const Scan& scan, api::JsonDone done) {

@@ -48,6 +48,17 @@ json mission_resource(const db::MissionRow& row, int duration) {
   return j;
 }
 
+std::vector<api::ParticleSample> stored_samples(const json& tick, const std::vector<db::ParticleRow>& rows) {
+  std::vector<api::ParticleSample> out;
+  for (const auto& r : rows) {
+    api::ParticleSample s{r.label, 0.0, r.count, r.blob};
+    for (const auto& c : tick.at("lmb"))
+      if (c.at("label") == r.label) s.r = c.at("r").get<double>();
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 namespace {
 
 ApiError conflict(const std::string& detail) { return ApiError{409, detail, ""}; }
@@ -61,18 +72,6 @@ std::string action_name(MissionAction a) {
     case MissionAction::Stop: return "stop";
   }
   return "?";
-}
-
-/// Particle samples of a stored tick: the rows with each label's r from the tick's LMB.
-std::vector<api::ParticleSample> stored_samples(const json& tick, const std::vector<db::ParticleRow>& rows) {
-  std::vector<api::ParticleSample> out;
-  for (const auto& r : rows) {
-    api::ParticleSample s{r.label, 0.0, r.count, r.blob};
-    for (const auto& c : tick.at("lmb"))
-      if (c.at("label") == r.label) s.r = c.at("r").get<double>();
-    out.push_back(std::move(s));
-  }
-  return out;
 }
 
 }  // namespace
@@ -136,9 +135,7 @@ std::string MissionSession::view(api::MissionView v) const {
 std::optional<json> MissionSession::latest_particles(std::size_t max) const {
   std::lock_guard lock(m_);
   if (latest_.t < 0) return std::nullopt;
-  std::vector<api::ParticleSample> cut;
-  for (const auto& s : latest_.particles) cut.push_back(api::cut_sample(s, max));
-  return api::particles_json(latest_.t, cut);
+  return api::particles_json(latest_.t, api::cut_samples(latest_.particles, max));
 }
 
 // ---- state machine (on the strand) ----
@@ -368,9 +365,7 @@ bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std
   auto frame_for = [&](std::size_t cap) -> const std::string& {
     for (const auto& [c, f] : frames)
       if (c == cap) return f;
-    std::vector<api::ParticleSample> cut;
-    for (const auto& s : latest_.particles) cut.push_back(api::cut_sample(s, cap));
-    frames.emplace_back(cap, api::particles_json(latest_.t, cut).dump());
+    frames.emplace_back(cap, api::particles_json(latest_.t, api::cut_samples(latest_.particles, cap)).dump());
     return frames.back().second;
   };
   std::erase_if(subs_, [](const Subscriber& s) { return !s.conn->is_open(); });
@@ -442,11 +437,8 @@ api::WsUpgrade MissionSession::stream(std::size_t particles) {
     c->send_event(hello.dump());
     if (self->latest_.t >= 0) {
       c->send_frame(0, self->latest_.tick_text);
-      if (particles > 0) {
-        std::vector<api::ParticleSample> cut;
-        for (const auto& s : self->latest_.particles) cut.push_back(api::cut_sample(s, particles));
-        c->send_frame(1, api::particles_json(self->latest_.t, cut).dump());
-      }
+      if (particles > 0)
+        c->send_frame(1, api::particles_json(self->latest_.t, api::cut_samples(self->latest_.particles, particles)).dump());
     }
   };
   h.on_text = [slot](const std::string&) {

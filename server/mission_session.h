@@ -40,6 +40,8 @@ struct SessionLimits {
 std::int64_t now_ms();
 /// "2026-12-13T12:35:19.123Z".
 std::string iso_time(std::int64_t ms);
+/// Particle samples of a stored tick: the rows, with each label's r from the tick's LMB.
+std::vector<api::ParticleSample> stored_samples(const nlohmann::json& tick, const std::vector<db::ParticleRow>& rows);
 /// The mission resource of a stored row (api/mission_service.h); `duration` in steps.
 nlohmann::json mission_resource(const db::MissionRow& row, int duration);
 

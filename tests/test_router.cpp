@@ -51,7 +51,7 @@ TEST_CASE("paths match segment by segment and bind their parameters", "[router]"
   CHECK(call(r, "HEAD", "/api/v1/missions").status == 200);
 }
 
-TEST_CASE("a known path with another method is 405 with Allow; a WebSocket path over HTTP is 426", "[router]") {
+TEST_CASE("a known path with another method is 405 with Allow, and a WebSocket path over HTTP is 426", "[router]") {
   const Router r = sample();
   const auto wrong = call(r, "PUT", "/api/v1/missions");
   CHECK(wrong.status == 405);

@@ -143,9 +143,10 @@ TEST_CASE("a simulated mission is created, stepped, resumed, paused and stopped 
   const json listed = c.get("/api/v1/missions?state=stopped").json();
   REQUIRE(listed.at("missions").size() == 1);
   CHECK(listed.at("missions")[0].at("id") == id);
+  CHECK(server.stop() == 0);  // a clean exit (no sanitizer report in the ASan build)
 }
 
-TEST_CASE("the same seed gives the same ticks; a mission runs to its end and is finished", "[server]") {
+TEST_CASE("the same seed gives the same ticks, and a mission runs to its end and is finished", "[server]") {
   ServerProcess server(fresh_db("determinism.db"));
   HttpClient c(server.port());
   const std::string a = create(c, short_mission(30, 0, 11));
@@ -164,6 +165,7 @@ TEST_CASE("the same seed gives the same ticks; a mission runs to its end and is 
   CHECK(ta.dump() == tb.dump());
   CHECK(ta.dump() != tc.dump());
   CHECK(c.post("/api/v1/missions/" + a + "/start", "").status == 409);
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("the stream delivers every tick in order to two clients at once", "[server]") {
@@ -204,6 +206,7 @@ TEST_CASE("the stream delivers every tick in order to two clients at once", "[se
   CHECK(m1 <= 20);
   CHECK(m1 > 0);
   CHECK(p2 == 0);
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("a client that never reads does not slow the mission or grow the server's memory", "[server]") {
@@ -234,6 +237,7 @@ TEST_CASE("a client that never reads does not slow the mission or grow the serve
   const auto at = metrics.find("\nunisat_dropped_frames_total ");
   REQUIRE(at != std::string::npos);
   CHECK(std::stod(metrics.substr(at + 29)) > 0);
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("a live mission driven by posted scans gives the same belief as unisat filter", "[server]") {
@@ -285,6 +289,7 @@ TEST_CASE("a live mission driven by posted scans gives the same belief as unisat
   CHECK(c.post(scans, R"({"t": 3, "agent": {"x": 100, "y": 100}})").status == 409);
   CHECK(mission(c, id).at("ticks") == ticks);
   CHECK(c.post("/api/v1/missions/" + id + "/step", "").status == 409);
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("bad input gets its status and a problem naming the field, and changes nothing", "[server]") {
@@ -356,6 +361,7 @@ TEST_CASE("bad input gets its status and a problem naming the field, and changes
   CHECK(counts(db) == before);
   CHECK(c.get("/api/v1/missions").body == list_before);
   CHECK(c.get("/healthz").status == 200);
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("bearer tokens: roles are enforced, and without tokens only loopback is served", "[server]") {
@@ -389,6 +395,7 @@ TEST_CASE("bearer tokens: roles are enforced, and without tokens only loopback i
   CHECK(refused.exit_code == 2);
   CHECK(refused.err.find("--tokens") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(scratch_dir() / "never.db"));
+  CHECK(server.stop() == 0);
 }
 
 TEST_CASE("missions survive a restart: finished ones keep their ticks, running ones are interrupted", "[server]") {
