@@ -10,6 +10,9 @@ function(unisat_test name)
   target_link_libraries(${name} PRIVATE unisat_cli Catch2::Catch2 unisat_warnings)
   target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
+  if(UNISAT_SANITIZE)
+    target_compile_definitions(${name} PRIVATE UNISAT_SANITIZED=1)
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 

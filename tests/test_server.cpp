@@ -231,8 +231,12 @@ TEST_CASE("a client that never reads does not slow the mission or grow the serve
   CHECK(ticks == 300);
   const long rss1 = server.rss_kib();
   // Without coalescing the stalled client's queue would hold 300 frames of about 600 kB.
+  // Under AddressSanitizer freed memory sits in its quarantine (256 MB), so resident memory
+  // says nothing there; the dropped-frame count below still shows the coalescing.
   INFO("RSS before " << rss0 << " KiB, after " << rss1 << " KiB");
+#ifndef UNISAT_SANITIZED
   CHECK(rss1 - rss0 < 120 * 1024);
+#endif
   const std::string metrics = c.get("/metrics").body;
   const auto at = metrics.find("\nunisat_dropped_frames_total ");
   REQUIRE(at != std::string::npos);
