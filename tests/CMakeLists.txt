@@ -43,6 +43,9 @@ foreach(t
   )
   unisat_test(${t})
 endforeach()
+# GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
+# -Wmaybe-uninitialized in std::function under the sanitizers; it is libstdc++'s, not ours.
+set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(test_store PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
 
