@@ -68,8 +68,6 @@ bool known_params(const HttpRequest& req, std::initializer_list<const char*> nam
   return true;
 }
 
-const char* const kStates[] = {"draft", "running", "paused", "finished", "stopped", "failed", "interrupted"};
-
 }  // namespace
 
 std::optional<json> parse_body(const HttpRequest& req, HttpResponse& err) {
@@ -179,7 +177,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                  return respond(std::move(err));
                if (const auto* st = req.param("state")) {
                  bool ok = false;
-                 for (const char* k : kStates) ok = ok || *st == k;
+                 for (const char* k : kMissionStates) ok = ok || *st == k;
                  if (!ok)
                    return respond(problem(422, "query parameter state must be one of draft, running, paused, finished, "
                                                "stopped, failed, interrupted, got '" + *st + "'", "?state"));

@@ -34,6 +34,10 @@ struct MissionListQuery {
   int limit = 50;
 };
 
+/// Every state a mission can be in (server/mission_session.h has the transitions).
+inline constexpr const char* kMissionStates[] = {"draft",   "running", "paused",     "finished",
+                                                 "stopped", "failed",  "interrupted"};
+
 enum class MissionView { Belief, Tracks, Plan };
 
 /// Mission actions: POST /missions/{id}/ACTION.

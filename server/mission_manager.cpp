@@ -14,8 +14,6 @@ using api::ApiError;
 
 namespace {
 
-const char* const kStates[] = {"draft", "running", "paused", "finished", "stopped", "failed", "interrupted"};
-
 bool is_active(const std::string& state) { return state == "draft" || state == "running" || state == "paused"; }
 
 ApiError not_found(const std::string& id) { return ApiError{404, "no mission with id '" + id + "'", ""}; }
@@ -280,7 +278,7 @@ bool MissionManager::ready(std::string& why) const {
 
 std::string MissionManager::metrics() const {
   std::map<std::string, int> by_state;
-  for (const char* k : kStates) by_state[k] = 0;
+  for (const char* k : api::kMissionStates) by_state[k] = 0;
   NetStats net;
   {
     std::lock_guard lock(m_);

@@ -319,7 +319,7 @@ void MissionSession::finish_if_done(int t) {
 }
 
 bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
-                             std::optional<double> ospa2) {
+                             std::optional<double> ospa2, json* tick_out) {
   const api::TickContext ctx{*agent_, req_.planner_params.sample_interval};
   const json tj = api::tick_json(ctx, step, scan, truth, ospa2);
   db::TickWrite w;
@@ -373,6 +373,7 @@ bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std
     s.conn->send_frame(0, latest_.tick_text);
     if (s.particles > 0) s.conn->send_frame(1, frame_for(s.particles));
   }
+  if (tick_out) *tick_out = tj;
   return true;
 }
 
@@ -404,14 +405,10 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
     if (auto e = self->live_->step(scan, out)) return done(ApiError{422, e->field + " " + e->reason, e->field});
     self->metrics_.engine_seconds.observe(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (!self->publish(out, scan, nullptr, std::nullopt))
+    json tick;
+    if (!self->publish(out, scan, nullptr, std::nullopt, &tick))
       return done(ApiError{500, "the tick could not be stored: " + self->resource().value("error", ""), ""});
     self->metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    json tick;
-    {
-      std::lock_guard lock(self->m_);
-      tick = json::parse(self->latest_.tick_text);
-    }
     json answer{{"tick", tick}, {"plan", api::plan_view(tick)}};
     self->finish_if_done(scan.t);
     done(std::move(answer));

@@ -94,9 +94,10 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   void pace(std::uint64_t epoch);
   /// One simulated tick; false when the mission can no longer tick (failed or finished).
   bool tick_simulated();
-  /// Stores and publishes a tick; false (mission failed) when storing failed.
+  /// Stores and publishes a tick; false (mission failed) when storing failed. `tick_out`
+  /// gets the tick message for a caller that answers with it.
   bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
-               std::optional<double> ospa2);
+               std::optional<double> ospa2, nlohmann::json* tick_out = nullptr);
   void broadcast_event(const std::string& text);
   void finish_if_done(int t);
 
