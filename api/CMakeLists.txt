@@ -78,16 +78,20 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
      CONTENT "@UNISAT_OPENAPI_SOURCE@" @ONLY)
 
 add_library(unisat_api
+  base64.cpp
   belief_json.cpp
   http_message.cpp
   json_reader.cpp
   mission_json.cpp
   simulation_json.cpp
   scenario_json.cpp
+  mission_bundle.cpp
   mission_request.cpp
   mission_routes.cpp
+  replay_command.cpp
   router.cpp
   tick_json.cpp
+  tracks_csv.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 )

@@ -13,7 +13,8 @@ using json_reader::Bad;
 using json_reader::fail;
 using json_reader::Object;
 
-const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name"};
+const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name",
+                                          "rerun_of"};
 constexpr std::uint64_t kMaxSeed = 1ull << 53;  // exact in a JSON double
 
 std::uint64_t read_seed(const json& v, const std::string& at) {
@@ -108,6 +109,7 @@ MissionRequest read_definition(const json& j) {
   if (auto* e = std::get_if<ParamError>(&s)) throw Bad{*e};
   r.scenario = std::get<Scenario>(std::move(s));
   if (auto it = j.find("scenario_name"); it != j.end()) r.scenario_name = json_reader::str(*it, "/scenario_name");
+  if (auto it = j.find("rerun_of"); it != j.end()) r.rerun_of = json_reader::str(*it, "/rerun_of");
   read_server_fields(j, r);
   return r;
 }
@@ -154,6 +156,7 @@ json mission_request_to_json(const MissionRequest& r) {
   j["seed"] = r.seed;
   j["speed"] = r.speed;
   if (!r.scenario_name.empty()) j["scenario_name"] = r.scenario_name;
+  if (!r.rerun_of.empty()) j["rerun_of"] = r.rerun_of;
   return j;
 }
 

@@ -7,7 +7,8 @@
 //    "planner"?, "planner_params"?, "seed"?, "speed"?}
 //       a definition of one's own. "truth" (and "random_clusters") only with "simulated";
 //       "random_start" defaults to false here (the agent starts at agent.start);
-//       "scenario_name" (optional) records the built-in it came from.
+//       "scenario_name" (optional) records the built-in it came from, "rerun_of" (optional)
+//       the mission it re-runs (POST /missions/{id}/rerun sets it).
 //
 // Server fields: "source" (default "simulated"), "planner" (default "unisat"; one of
 // planner_names()), "planner_params": {"horizon", "sample_interval", "replan_interval",
@@ -39,6 +40,7 @@ struct MissionRequest {
   PlannerParams planner_params;
   std::uint64_t seed = 1;
   double speed = 10.0;
+  std::string rerun_of;       ///< id of the mission this one re-runs, or ""
 };
 
 inline constexpr double kMaxSpeed = 1000.0;

@@ -4,7 +4,9 @@
 #include <utility>
 
 #include "api/json_reader.h"
+#include "api/mission_bundle.h"
 #include "api/mission_json.h"
+#include "api/replay_command.h"
 #include "api/scenario_json.h"
 
 namespace unisat::api {
@@ -32,6 +34,15 @@ void answer(const Responder& respond, const JsonResult& r, int status = 200) {
   respond(json_response(status, std::get<json>(r).dump()));
 }
 
+/// 201 with the new mission and its Location, or the error.
+void answer_created(const Responder& respond, const JsonResult& r) {
+  if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+  const json& m = std::get<json>(r);
+  HttpResponse resp = json_response(201, m.dump());
+  resp.headers.emplace_back("Location", "/api/v1/missions/" + m.at("id").get<std::string>());
+  respond(std::move(resp));
+}
+
 JsonDone done_to(Responder respond) {
   return [respond = std::move(respond)](JsonResult r) { answer(respond, r); };
 }
@@ -48,6 +59,22 @@ bool int_param(const HttpRequest& req, const char* name, int lo, int hi, int fal
   if (ec != std::errc() || p != v->data() + v->size() || x < lo || x > hi) {
     err = problem(422, std::string("query parameter ") + name + " must be an integer in " + std::to_string(lo) + ".." +
                            std::to_string(hi) + ", got '" + *v + "'",
+                  std::string("?") + name);
+    return false;
+  }
+  out = x;
+  return true;
+}
+
+/// A finite number query parameter in lo..hi (absent: unchanged); false (and `err`) when bad.
+bool num_param(const HttpRequest& req, const char* name, double lo, double hi, const char* range,
+               std::optional<double>& out, HttpResponse& err) {
+  const std::string* v = req.param(name);
+  if (!v) return true;
+  double x = 0;
+  const auto [p, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
+  if (ec != std::errc() || p != v->data() + v->size() || !(x >= lo && x <= hi)) {
+    err = problem(422, std::string("query parameter ") + name + " must be a number in " + range + ", got '" + *v + "'",
                   std::string("?") + name);
     return false;
   }
@@ -88,7 +115,7 @@ std::optional<json> parse_body(const HttpRequest& req, HttpResponse& err) {
   json j;
   try {
     j = json::parse(req.body, depth_guard, true, false);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     std::string what = e.what();
     if (const auto at = what.find("parse error"); at != std::string::npos) what = what.substr(at);
     err = problem(400, "the body is not valid JSON: " + what);
@@ -161,12 +188,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                auto parsed = mission_request_from_json(*body);
                if (auto* e = std::get_if<ParamError>(&parsed))
                  return respond(invalid(*e));
-               auto r = s->create(std::get<MissionRequest>(parsed));
-               if (auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
-               const json& m = std::get<json>(r);
-               HttpResponse resp = json_response(201, m.dump());
-               resp.headers.emplace_back("Location", "/api/v1/missions/" + m.at("id").get<std::string>());
-               respond(std::move(resp));
+               answer_created(respond, s->create(std::get<MissionRequest>(parsed)));
              });
   router.add("GET", base + "/missions", Role::Viewer, "list missions (cursor pagination, filter by state)",
              [s](const HttpRequest& req, const PathParams&, Responder respond) {
@@ -271,6 +293,83 @@ void add_mission_routes(Router& router, MissionService& svc) {
                if (auto* e = std::get_if<ParamError>(&scan))
                  return respond(invalid(*e));
                s->post_scan(p.at("id"), std::get<Scan>(scan), done_to(std::move(respond)));
+             });
+  router.add_ws(base + "/missions/{id}/replay", Role::Viewer,
+                "WebSocket: the stored ticks again, paced by mission time, with pause/seek/speed commands",
+                [s](const HttpRequest& req, const PathParams& p) -> WsUpgrade {
+                  HttpResponse err;
+                  ReplayQuery q;
+                  int from = -1, particles = 0;
+                  std::optional<double> speed;
+                  const int cap = static_cast<int>(s->max_stream_particles());
+                  if (!known_params(req, {"from", "at", "speed", "direction", "particles", "access_token"}, err) ||
+                      !int_param(req, "from", 0, 1000000000, -1, from, err) ||
+                      !num_param(req, "at", 0, 1e12, "0..1e12 (mission seconds)", q.at, err) ||
+                      !num_param(req, "speed", kMinReplaySpeed, kMaxReplaySpeed, "0.25..16", speed, err) ||
+                      !int_param(req, "particles", 0, cap, 0, particles, err))
+                    return err;
+                  if (from >= 0 && q.at) return problem(422, "give from (a tick) or at (a time), not both", "?at");
+                  if (from >= 0) q.from = from;
+                  if (speed) q.speed = *speed;
+                  if (const auto* d = req.param("direction")) {
+                    if (*d != "forward" && *d != "reverse")
+                      return problem(422, "query parameter direction must be forward or reverse, got '" + *d + "'",
+                                     "?direction");
+                    q.reverse = *d == "reverse";
+                  }
+                  q.particles = static_cast<std::size_t>(particles);
+                  return s->replay(p.at("id"), q);
+                });
+  router.add("POST", base + "/missions/{id}/rerun", Role::Operator,
+             "a new simulated mission on the same truth and seed, with another planner or parameters",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               json overrides = json::object();
+               if (!req.body.empty()) {
+                 HttpResponse err;
+                 auto body = parse_body(req, err);
+                 if (!body) return respond(std::move(err));
+                 try {
+                   const json_reader::Object o(*body, "", {"planner", "planner_params", "speed", "name"});
+                 } catch (const json_reader::Bad& b) {
+                   return respond(invalid(b.error));
+                 }
+                 overrides = std::move(*body);
+               }
+               answer_created(respond, s->rerun(p.at("id"), overrides));
+             });
+  router.add("GET", base + "/missions/{id}/export", Role::Viewer,
+             "the whole mission as one JSON bundle (definition, seed, scans, ticks, particles, events)",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               if (!known_params(req, {}, err)) return respond(std::move(err));
+               auto r = s->export_bundle(p.at("id"));
+               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+               HttpResponse resp = json_response(200, std::get<std::string>(std::move(r)));
+               resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + ".json\"");
+               respond(std::move(resp));
+             });
+  router.add("POST", base + "/missions/import", Role::Operator,
+             "store an exported bundle as a new mission (422 naming what is wrong; nothing is written then)",
+             [s](const HttpRequest& req, const PathParams&, Responder respond) {
+               HttpResponse err;
+               auto body = parse_body(req, err);
+               if (!body) return respond(std::move(err));
+               auto bundle = parse_bundle(*body);
+               body.reset();  // a bundle can be large: free the parsed tree before storing
+               if (auto* e = std::get_if<ParamError>(&bundle)) return respond(invalid(*e));
+               answer_created(respond, s->import_bundle(std::get<MissionBundle>(bundle)));
+             });
+  router.add("GET", base + "/missions/{id}/tracks.csv", Role::Viewer, "every estimate of every stored tick as CSV",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               if (!known_params(req, {}, err)) return respond(std::move(err));
+               auto r = s->tracks_csv(p.at("id"));
+               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+               HttpResponse resp;
+               resp.content_type = "text/csv; charset=utf-8; header=present";
+               resp.body = std::get<std::string>(std::move(r));
+               resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-tracks.csv\"");
+               respond(std::move(resp));
              });
   router.add_ws(base + "/missions/{id}/stream", Role::Viewer, "WebSocket: a message per tick and particle frames",
                 [s](const HttpRequest& req, const PathParams& p) -> WsUpgrade {

@@ -16,6 +16,8 @@
 
 namespace unisat::api {
 
+struct MissionBundle;  // api/mission_bundle.h (which uses kMissionStates from here)
+
 struct ApiError {
   int status = 500;
   std::string detail;
@@ -39,6 +41,16 @@ inline constexpr const char* kMissionStates[] = {"draft",   "running", "paused",
                                                  "stopped", "failed",  "interrupted"};
 
 enum class MissionView { Belief, Tracks, Plan };
+
+/// GET /missions/{id}/replay: where to start, how fast, which way (api/replay_command.h has
+/// the commands the socket then takes).
+struct ReplayQuery {
+  std::optional<int> from;    ///< tick to start at
+  std::optional<double> at;   ///< or mission time in seconds (t * dt); neither: the first tick
+  double speed = 1.0;         ///< times mission time: 1 = one tick per dt seconds
+  bool reverse = false;       ///< play backwards (a start of neither from nor at: the last tick)
+  std::size_t particles = 0;  ///< particle points per label per frame (0 = no particle frames)
+};
 
 /// Mission actions: POST /missions/{id}/ACTION.
 enum class MissionAction { Start, Pause, Resume, Step, Stop };
@@ -67,6 +79,21 @@ class MissionService {
   virtual void post_scan(const std::string& id, const Scan& scan, JsonDone done) = 0;
   /// The tick stream of a mission, `particles` points per label per frame (0 = none).
   virtual WsUpgrade stream(const std::string& id, std::size_t particles) = 0;
+  /// A replay of the stored ticks: the same tick messages and particle frames as the live
+  /// stream sent, read from the database only, paced by mission time.
+  virtual WsUpgrade replay(const std::string& id, const ReplayQuery& q) = 0;
+
+  /// A new simulated draft mission on the same definition, truth and seed, with the fields of
+  /// `overrides` ({"planner"?, "planner_params"? (merged over the stored ones), "speed"?,
+  /// "name"?}) replacing the stored ones. Pointers in errors are into `overrides`.
+  virtual JsonResult rerun(const std::string& id, const nlohmann::json& overrides) = 0;
+  /// The whole mission as one bundle (api/mission_bundle.h), as JSON text.
+  virtual Result<std::string> export_bundle(const std::string& id) = 0;
+  /// Stores a parsed bundle as a new mission (new id; an active state becomes interrupted, so
+  /// it can be resumed) in one transaction; the mission resource.
+  virtual JsonResult import_bundle(const MissionBundle& bundle) = 0;
+  /// Every estimate of every stored tick as CSV (api/tracks_csv.h).
+  virtual Result<std::string> tracks_csv(const std::string& id) = 0;
   virtual std::size_t max_stream_particles() const = 0;
 
   virtual bool ready(std::string& why) const = 0;

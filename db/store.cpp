@@ -15,6 +15,8 @@
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <functional>
 #include <mutex>
 #include <unordered_map>
 #include <utility>
@@ -220,6 +222,171 @@ void insert_event(Db& db, const std::string& mission_id, const EventRow& e) {
   if (rc != SQLITE_DONE) fail_sqlite(s.db());
 }
 
+/// Why `particles` cannot be stored, or "" (a blob must hold exactly `count` x, y, w triples).
+std::string blob_problem(const std::vector<ParticleRow>& particles) {
+  for (const auto& p : particles) {
+    if (p.count < 0 || p.blob.size() != 12 * static_cast<std::size_t>(p.count))
+      return "particles " + p.label + ": blob is " + std::to_string(p.blob.size()) +
+             " bytes, not 12 * count (" + std::to_string(p.count) + ")";
+  }
+  return "";
+}
+
+// The row inserts shared by the single-row writes and import_mission. Each names its statement
+// by one string literal, so every caller (and every loop iteration) reuses the one prepared
+// statement of the cache.
+
+void insert_mission_row(Db& db, const MissionRow& m) {
+  Stmt s =
+      db.stmt("INSERT INTO missions (" UNISAT_MISSION_COLUMNS
+              ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+              m.id, m.name, m.state, m.source, m.planner, static_cast<std::int64_t>(m.seed),
+              m.scenario, m.definition_json, m.speed, m.created_ms, m.updated_ms, m.ticks, m.error);
+  const int rc = s.step_rc();
+  if (rc == SQLITE_CONSTRAINT_PRIMARYKEY) fail("mission " + m.id + " already exists", rc);
+  if (rc != SQLITE_DONE) fail_sqlite(s.db());
+}
+
+void insert_tick(Db& db, const std::string& mission_id, const TickRow& k) {
+  Stmt s = db.stmt("INSERT INTO ticks (mission_id, " UNISAT_TICK_COLUMNS
+                   ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                   mission_id, k.t, k.at_ms, k.agent_x, k.agent_y, k.action, k.entropy, k.ospa2,
+                   k.estimates, k.json);
+  const int rc = s.step_rc();
+  if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
+    fail("tick " + std::to_string(k.t) + " already exists", rc);
+  if (rc != SQLITE_DONE) fail_sqlite(s.db());
+}
+
+void insert_scan(Db& db, const std::string& mission_id, const ScanRow& scan) {
+  Stmt s = db.stmt("INSERT INTO scans (mission_id, t, json) VALUES (?1, ?2, ?3)", mission_id,
+                   scan.t, scan.json);
+  const int rc = s.step_rc();
+  if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
+    fail("scan " + std::to_string(scan.t) + " already exists", rc);
+  if (rc != SQLITE_DONE) fail_sqlite(s.db());
+}
+
+void insert_particles(Db& db, const std::string& mission_id, int t,
+                      const std::vector<ParticleRow>& particles) {
+  for (const auto& p : particles) {
+    Stmt s = db.stmt(
+        "INSERT INTO particles (mission_id, t, label, count, blob) VALUES (?1, ?2, ?3, ?4, ?5)",
+        mission_id, t, p.label, p.count);
+    s.bind_blob(5, p.blob);
+    const int rc = s.step_rc();
+    if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
+      fail("particles " + p.label + " of tick " + std::to_string(t) + " given twice", rc);
+    if (rc != SQLITE_DONE) fail_sqlite(s.db());
+  }
+}
+
+/// Deletes one mission's rows, children first (the cascade would find none left to look up).
+/// Returns whether the mission row existed.
+bool delete_rows(Db& db, const std::string& id) {
+  db.exec("DELETE FROM events WHERE mission_id = ?1", id);
+  db.exec("DELETE FROM particles WHERE mission_id = ?1", id);
+  db.exec("DELETE FROM scans WHERE mission_id = ?1", id);
+  db.exec("DELETE FROM ticks WHERE mission_id = ?1", id);
+  db.exec("DELETE FROM missions WHERE id = ?1", id);
+  return db.changes() > 0;
+}
+
+/// The missions `p` deletes, oldest first by (updated_ms, id).
+std::vector<std::string> prunable(Db& db, const RetentionPolicy& p) {
+  std::vector<std::string> states = p.states;
+  std::sort(states.begin(), states.end());
+  states.erase(std::unique(states.begin(), states.end()), states.end());
+  // One indexed query per state (missions_by_state) rather than an IN list, whose length
+  // would have to be spliced into the SQL text.
+  std::vector<std::pair<std::int64_t, std::string>> eligible;  // (updated_ms, id)
+  for (const auto& state : states) {
+    Stmt s = db.stmt("SELECT updated_ms, id FROM missions WHERE state = ?1", state);
+    while (s.step()) eligible.emplace_back(s.i64(0), s.text(1));
+  }
+  std::sort(eligible.begin(), eligible.end(), std::greater<>());  // newest first
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < eligible.size(); ++i) {
+    const bool old = p.older_than_ms && eligible[i].first < *p.older_than_ms;
+    const bool surplus = p.keep && i >= static_cast<std::size_t>(*p.keep);
+    if (old || surplus) ids.push_back(eligible[i].second);
+  }
+  std::reverse(ids.begin(), ids.end());
+  return ids;
+}
+
+using Problems = std::vector<std::string>;
+
+/// The mission's largest stored t, -1 without ticks.
+int last_t(Db& db, const std::string& id) {
+  Stmt s = db.stmt("SELECT t FROM ticks WHERE mission_id = ?1 ORDER BY t DESC LIMIT 1", id);
+  return s.step() ? s.i32(0) : -1;
+}
+
+void check_tick_count(int ticks, int last, Problems& out) {
+  if (ticks == last + 1) return;
+  const std::string head = "missions.ticks is " + std::to_string(ticks) + ", but ";
+  out.push_back(last < 0 ? head + "no tick is stored (so it should be 0)"
+                         : head + "the last stored tick is " + std::to_string(last) +
+                               " (so it should be " + std::to_string(last + 1) + ")");
+}
+
+/// One problem `before` t `after` for each t the statement yields in its first column.
+void each_t(Stmt s, const char* before, const char* after, Problems& out) {
+  while (s.step()) out.push_back(before + std::to_string(s.i32(0)) + after);
+}
+
+void check_orphan_particles(Db& db, const std::string& id, Problems& out) {
+  Stmt s = db.stmt(
+      "SELECT t, count(*) FROM particles p WHERE mission_id = ?1 AND NOT EXISTS"
+      " (SELECT 1 FROM ticks k WHERE k.mission_id = ?1 AND k.t = p.t) GROUP BY t ORDER BY t",
+      id);
+  while (s.step()) {
+    const std::int64_t rows = s.i64(1);
+    out.push_back("particles of t " + std::to_string(s.i32(0)) + " belong to no stored tick (" +
+                  std::to_string(rows) + (rows == 1 ? " row)" : " rows)"));
+  }
+}
+
+void check_late_events(Db& db, const std::string& id, int last, Problems& out) {
+  Stmt s =
+      db.stmt("SELECT id, t FROM events WHERE mission_id = ?1 AND t > ?2 ORDER BY id", id, last);
+  while (s.step()) {
+    const std::string head =
+        "event " + std::to_string(s.i64(0)) + " refers to t " + std::to_string(s.i32(1));
+    out.push_back(last < 0 ? head + ", but no tick is stored"
+                           : head + ", after the last stored tick " + std::to_string(last));
+  }
+}
+
+/// check_mission() on one read snapshot; throws Failure when a read fails.
+Problems mission_problems(Db& db, const std::string& id) {
+  Txn snapshot(db, false);  // every check sees the same commit
+  std::optional<int> ticks;
+  {
+    Stmt s = db.stmt("SELECT ticks FROM missions WHERE id = ?1", id);
+    if (s.step()) ticks = s.i32(0);
+  }
+  if (!ticks) return {"no such mission"};
+  const int last = last_t(db, id);
+  Problems out;
+  check_tick_count(*ticks, last, out);
+  each_t(db.stmt("SELECT t FROM ticks k WHERE mission_id = ?1 AND NOT EXISTS"
+                 " (SELECT 1 FROM scans s WHERE s.mission_id = ?1 AND s.t = k.t) ORDER BY t",
+                 id),
+         "tick ", " has no scan", out);
+  each_t(db.stmt("SELECT t FROM scans s WHERE mission_id = ?1 AND NOT EXISTS"
+                 " (SELECT 1 FROM ticks k WHERE k.mission_id = ?1 AND k.t = s.t) ORDER BY t",
+                 id),
+         "scan ", " has no tick", out);
+  check_orphan_particles(db, id, out);
+  check_late_events(db, id, last, out);
+  each_t(db.stmt("SELECT t FROM ticks WHERE mission_id = ?1 AND length(json) = 0 ORDER BY t", id),
+         "tick ", " has an empty JSON text", out);
+  snapshot.commit();
+  return out;
+}
+
 std::string opened_error(const std::string& path, const Failure& f) {
   if (is(f, SQLITE_NOTADB)) return path + ": not a SQLite database";
   const std::string malformed = path + ": database disk image is malformed";
@@ -336,16 +503,7 @@ const std::string& Store::path() const { return impl_->path; }
 bool Store::read_only() const { return impl_->read_only; }
 
 std::string Store::insert_mission(const MissionRow& m) {
-  return impl_->write([&] {
-    Stmt s = impl_->db.stmt("INSERT INTO missions (" UNISAT_MISSION_COLUMNS
-                            ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
-                            m.id, m.name, m.state, m.source, m.planner,
-                            static_cast<std::int64_t>(m.seed), m.scenario, m.definition_json,
-                            m.speed, m.created_ms, m.updated_ms, m.ticks, m.error);
-    const int rc = s.step_rc();
-    if (rc == SQLITE_CONSTRAINT_PRIMARYKEY) fail("mission " + m.id + " already exists", rc);
-    if (rc != SQLITE_DONE) fail_sqlite(s.db());
-  });
+  return impl_->write([&] { insert_mission_row(impl_->db, m); });
 }
 
 std::string Store::update_mission_state(const std::string& id, const std::string& state,
@@ -368,20 +526,47 @@ std::string Store::update_mission_speed(const std::string& id, double speed,
 
 bool Store::delete_mission(const std::string& id) {
   bool found = false;
-  const std::string error = impl_->write([&] {
-    Db& db = impl_->db;
-    db.exec("DELETE FROM events WHERE mission_id = ?1", id);
-    db.exec("DELETE FROM particles WHERE mission_id = ?1", id);
-    db.exec("DELETE FROM scans WHERE mission_id = ?1", id);
-    db.exec("DELETE FROM ticks WHERE mission_id = ?1", id);
-    db.exec("DELETE FROM missions WHERE id = ?1", id);
-    found = db.changes() > 0;
-  });
+  const std::string error = impl_->write([&] { found = delete_rows(impl_->db, id); });
   if (!error.empty()) {
     spdlog::error("{}: deleting mission {}: {}", impl_->path, id, error);
     return false;
   }
   return found;
+}
+
+std::string Store::import_mission(const MissionImport& m) {
+  for (const auto& k : m.ticks) {
+    if (std::string problem = blob_problem(k.particles); !problem.empty())
+      return "tick " + std::to_string(k.tick.t) + ": " + problem;
+  }
+  const std::string& id = m.row.id;
+  return impl_->write([&] {
+    Db& db = impl_->db;
+    insert_mission_row(db, m.row);  // first: the children reference it
+    for (const auto& scan : m.scans) insert_scan(db, id, scan);
+    for (const auto& k : m.ticks) {
+      insert_tick(db, id, k.tick);
+      insert_particles(db, id, k.tick.t, k.particles);
+    }
+    for (const auto& e : m.events) insert_event(db, id, e);
+  });
+}
+
+std::vector<std::string> Store::prune(const RetentionPolicy& p, std::string& error) {
+  error.clear();
+  if (p.keep && *p.keep < 0) {
+    error = "keep is negative (" + std::to_string(*p.keep) + ")";
+    return {};
+  }
+  if (!p.older_than_ms && !p.keep) return {};
+  std::vector<std::string> ids;
+  // Chosen inside the write transaction: no mission changes between choosing and deleting.
+  error = impl_->write([&] {
+    ids = prunable(impl_->db, p);
+    for (const auto& id : ids) delete_rows(impl_->db, id);
+  });
+  if (!error.empty()) return {};
+  return ids;
 }
 
 std::optional<MissionRow> Store::mission(const std::string& id) const {
@@ -446,45 +631,16 @@ std::vector<std::string> Store::transition_all(const std::string& from_state,
 }
 
 std::string Store::write_tick(const TickWrite& w) {
-  for (const auto& p : w.particles) {
-    if (p.count < 0 || p.blob.size() != 12 * static_cast<std::size_t>(p.count))
-      return "particles " + p.label + ": blob is " + std::to_string(p.blob.size()) +
-             " bytes, not 12 * count (" + std::to_string(p.count) + ")";
-  }
+  if (std::string problem = blob_problem(w.particles); !problem.empty()) return problem;
   const TickRow& k = w.tick;
   return impl_->write([&] {
     Db& db = impl_->db;
     db.exec("UPDATE missions SET ticks = ?2, updated_ms = ?3 WHERE id = ?1", w.mission_id, k.t + 1,
             k.at_ms);
     if (db.changes() == 0) fail("no such mission");
-    {
-      Stmt s = db.stmt("INSERT INTO ticks (mission_id, " UNISAT_TICK_COLUMNS
-                       ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
-                       w.mission_id, k.t, k.at_ms, k.agent_x, k.agent_y, k.action, k.entropy,
-                       k.ospa2, k.estimates, k.json);
-      const int rc = s.step_rc();
-      if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
-        fail("tick " + std::to_string(k.t) + " already exists", rc);
-      if (rc != SQLITE_DONE) fail_sqlite(s.db());
-    }
-    if (w.scan) {
-      Stmt s = db.stmt("INSERT INTO scans (mission_id, t, json) VALUES (?1, ?2, ?3)", w.mission_id,
-                       w.scan->t, w.scan->json);
-      const int rc = s.step_rc();
-      if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
-        fail("scan " + std::to_string(w.scan->t) + " already exists", rc);
-      if (rc != SQLITE_DONE) fail_sqlite(s.db());
-    }
-    for (const auto& p : w.particles) {
-      Stmt s = db.stmt(
-          "INSERT INTO particles (mission_id, t, label, count, blob) VALUES (?1, ?2, ?3, ?4, ?5)",
-          w.mission_id, k.t, p.label, p.count);
-      s.bind_blob(5, p.blob);
-      const int rc = s.step_rc();
-      if (rc == SQLITE_CONSTRAINT_PRIMARYKEY)
-        fail("particles " + p.label + " of tick " + std::to_string(k.t) + " given twice", rc);
-      if (rc != SQLITE_DONE) fail_sqlite(s.db());
-    }
+    insert_tick(db, w.mission_id, k);
+    if (w.scan) insert_scan(db, w.mission_id, *w.scan);
+    insert_particles(db, w.mission_id, k.t, w.particles);
     for (const auto& e : w.events) insert_event(db, w.mission_id, e);
   });
 }
@@ -515,6 +671,35 @@ std::optional<TickRow> Store::tick(const std::string& mission_id, int t) const {
                        mission_id, t);
     if (!s.step()) return std::nullopt;
     return tick_from(s);
+  });
+}
+
+std::optional<TickRow> Store::next_tick(const std::string& mission_id, int t, bool forward) const {
+  return impl_->read<std::optional<TickRow>>("seeking a tick", [&]() -> std::optional<TickRow> {
+    // One fixed statement per direction, each one seek into the primary key (mission_id, t).
+    Db& db = impl_->db;
+    Stmt s = forward ? db.stmt("SELECT " UNISAT_TICK_COLUMNS
+                               " FROM ticks WHERE mission_id = ?1 AND t >= ?2 ORDER BY t LIMIT 1",
+                               mission_id, t)
+                     : db.stmt("SELECT " UNISAT_TICK_COLUMNS
+                               " FROM ticks WHERE mission_id = ?1 AND t <= ?2"
+                               " ORDER BY t DESC LIMIT 1",
+                               mission_id, t);
+    if (!s.step()) return std::nullopt;
+    return tick_from(s);
+  });
+}
+
+std::optional<std::pair<int, int>> Store::tick_range(const std::string& mission_id) const {
+  using Range = std::optional<std::pair<int, int>>;
+  return impl_->read<Range>("reading the tick range", [&]() -> Range {
+    // One statement, so both ends come from the same commit; each end is one index seek.
+    Stmt s = impl_->db.stmt(
+        "SELECT (SELECT t FROM ticks WHERE mission_id = ?1 ORDER BY t LIMIT 1),"
+        " (SELECT t FROM ticks WHERE mission_id = ?1 ORDER BY t DESC LIMIT 1)",
+        mission_id);
+    if (!s.step() || s.is_null(0)) return std::nullopt;
+    return std::make_pair(s.i32(0), s.i32(1));
   });
 }
 
@@ -567,6 +752,25 @@ std::vector<std::pair<std::string, std::int64_t>> Store::row_counts() const {
                  {"events", db.scalar("SELECT count(*) FROM events")}};
     snapshot.commit();
     return rows;
+  });
+}
+
+std::int64_t Store::size_bytes() const {
+  return impl_->read<std::int64_t>("measuring the database", [&] {
+    Db& db = impl_->db;
+    return db.scalar("PRAGMA main.page_count") * db.scalar("PRAGMA main.page_size");
+  });
+}
+
+std::vector<std::string> Store::check_mission(const std::string& mission_id) const {
+  return impl_->read<Problems>("checking a mission", [&] {
+    try {
+      return mission_problems(impl_->db, mission_id);
+    } catch (const Failure& e) {
+      // Not read()'s empty answer, which would claim a consistent mission.
+      spdlog::error("{}: checking mission {}: {}", impl_->path, mission_id, e.what);
+      return Problems{e.what};
+    }
   });
 }
 

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -78,6 +79,31 @@ struct TickWrite {
   std::vector<EventRow> events;
 };
 
+/// One tick of an import, with its particle rows.
+struct ImportTick {
+  TickRow tick;
+  std::vector<ParticleRow> particles;
+};
+
+/// A whole mission to write at once (import_mission).
+struct MissionImport {
+  MissionRow row;                 ///< row.id chosen by the caller; row.ticks is written as given
+  std::vector<ScanRow> scans;
+  std::vector<ImportTick> ticks;
+  std::vector<EventRow> events;   ///< EventRow::id ignored (new ids assigned), order kept
+};
+
+/// Which missions prune() deletes: those in one of `states` that are older than
+/// `older_than_ms` or beyond the newest `keep` of them. With neither limit set nothing goes.
+struct RetentionPolicy {
+  /// Delete missions whose updated_ms < this (absolute Unix ms).
+  std::optional<std::int64_t> older_than_ms;
+  /// Keep only the `keep` most recently updated of the eligible ones.
+  std::optional<int> keep;
+  /// Only missions in these states are eligible (e.g. finished, stopped, failed).
+  std::vector<std::string> states;
+};
+
 struct MissionFilter {
   std::optional<std::string> state;
   /// Pagination: rows strictly after this (created_ms, id) in (created_ms, id) order.
@@ -110,6 +136,16 @@ class Store {
   std::string update_mission_speed(const std::string& id, double speed, std::int64_t updated_ms);
   /// Deletes the mission and all its rows in one transaction; false when absent.
   bool delete_mission(const std::string& id);
+  /// Writes the mission and all its rows in one transaction: "" when done, else the SQLite
+  /// error text and nothing was written (a duplicate id is an error). Particle blobs are
+  /// checked as write_tick() checks them; the rows are not checked against each other.
+  std::string import_mission(const MissionImport& m);
+  /// Deletes the eligible missions (each with all its rows) in one transaction; returns their
+  /// ids (empty on error, with `error` set).
+  /// Eligible: state in p.states. Deleted: eligible AND (updated_ms < p.older_than_ms OR not
+  /// among the newest p.keep eligible by (updated_ms, id) descending). The ids are in
+  /// (updated_ms, id) order; `error` is "" on success. A negative keep is an error.
+  std::vector<std::string> prune(const RetentionPolicy& p, std::string& error);
   std::optional<MissionRow> mission(const std::string& id) const;
   /// Missions in (created_ms, id) order, filtered; at most filter.limit rows.
   std::vector<MissionRow> missions(const MissionFilter& filter) const;
@@ -126,12 +162,30 @@ class Store {
   /// Ticks with from <= t <= to in t order, at most `limit`.
   std::vector<TickRow> ticks(const std::string& mission_id, int from, int to, int limit) const;
   std::optional<TickRow> tick(const std::string& mission_id, int t) const;
+  /// The stored tick nearest to t in one direction, for a replay that seeks by time (a live
+  /// mission may skip t values): forward, the smallest t' >= t; reverse (forward = false), the
+  /// largest t' <= t. nullopt when there is none.
+  std::optional<TickRow> next_tick(const std::string& mission_id, int t, bool forward) const;
+  /// The smallest and largest stored t, nullopt when the mission has no ticks.
+  std::optional<std::pair<int, int>> tick_range(const std::string& mission_id) const;
   std::vector<ScanRow> scans(const std::string& mission_id) const;
   std::vector<ParticleRow> particles(const std::string& mission_id, int t) const;
   std::vector<EventRow> events(const std::string& mission_id) const;
 
   /// Rows per table (missions, ticks, scans, particles, events), for tests and metrics.
   std::vector<std::pair<std::string, std::int64_t>> row_counts() const;
+  /// page_count * page_size of the main database, for a size check (0 on error). That is the
+  /// database as of the last commit, including pages not yet checkpointed from the WAL; the
+  /// -wal and -shm files' own sizes are excluded (the -wal file keeps old page versions and
+  /// only shrinks at a truncating checkpoint).
+  std::int64_t size_bytes() const;
+  /// What is wrong with one mission's stored rows, empty when consistent: missions.ticks
+  /// equals the largest stored t + 1 (0 without ticks); every tick has a scan with the same t
+  /// and every scan a tick; particle rows only belong to stored ticks; events refer to no t
+  /// beyond the last tick; tick JSON texts are non-empty. Each problem is one sentence naming
+  /// the t, in that order of checks, then by t (events by id). A mission that is not stored
+  /// gives "no such mission"; a failed read gives its error text.
+  std::vector<std::string> check_mission(const std::string& mission_id) const;
 
  private:
   Store();

@@ -11,6 +11,7 @@ add_library(unisat_cli
   metrics.cpp
   mission_manager.cpp
   mission_session.cpp
+  replay_session.cpp
   svg_plot.cpp
 )
 target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})

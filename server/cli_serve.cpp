@@ -21,7 +21,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: unisat serve [--host 127.0.0.1] [--port 8080] [--db PATH] [--threads N] [--workers N]\n"
-    "                    [--tokens FILE] [--particles N] [--max-missions N] [--demo] [--log-level LEVEL]\n"
+    "                    [--tokens FILE] [--particles N] [--max-missions N] [--retain-days D]\n"
+    "                    [--retain-missions N] [--max-import-mb N] [--demo] [--log-level LEVEL]\n"
     "  Starts the mission server: REST API and WebSocket stream under /api/v1 on one port.\n"
     "  --host          address to bind (default 127.0.0.1; another address needs --tokens)\n"
     "  --port          TCP port (default 8080; 0 = any free port, printed at start)\n"
@@ -32,6 +33,10 @@ constexpr const char* kUsage =
     "                  viewer, operator, admin; without it the server is loopback only, no auth\n"
     "  --particles     particle points stored per label per tick, the stream's cap (default 256)\n"
     "  --max-missions  missions in draft, running or paused at once (default 64)\n"
+    "  --retain-days   delete ended missions (finished, stopped, failed, interrupted) not updated\n"
+    "                  for D days (a number; default: keep them), at start and every hour\n"
+    "  --retain-missions  keep only the N most recently updated ended missions (default: all)\n"
+    "  --max-import-mb largest mission bundle POST /api/v1/missions/import takes (default 256)\n"
     "  --demo          create and start a simulated Base Config mission at start\n"
     "  --log-level     trace, debug, info (default), warn, error\n"
     "  SIGINT or SIGTERM: running missions finish their tick, are stored and marked interrupted.";
@@ -57,7 +62,7 @@ int run_serve(const std::vector<std::string>& argv) {
   std::string err;
   auto args = parse_args(argv,
                          {"--host", "--port", "--db", "--threads", "--workers", "--tokens", "--particles",
-                          "--max-missions", "--log-level"},
+                          "--max-missions", "--log-level", "--retain-days", "--retain-missions", "--max-import-mb"},
                          {"--help", "--demo"}, err);
   if (!args) return fail(err);
   if (args->has("--help")) {
@@ -73,7 +78,29 @@ int run_serve(const std::vector<std::string>& argv) {
   if (!parse_int(args->get("--particles"), 0, 5000, particles)) return fail("--particles must be an integer in 0..5000");
   if (!parse_int(args->get("--max-missions"), 1, 10000, max_missions))
     return fail("--max-missions must be an integer in 1..10000");
+  long retain_missions = -1, max_import_mb = 256;
+  if (!parse_int(args->get("--retain-missions"), 0, 100000000, retain_missions))
+    return fail("--retain-missions must be an integer in 0..100000000");
+  if (!parse_int(args->get("--max-import-mb"), 1, 4096, max_import_mb))
+    return fail("--max-import-mb must be an integer in 1..4096");
+  std::optional<double> retain_days;
+  if (auto v = args->get("--retain-days")) {
+    std::size_t used = 0;
+    double d = -1;
+    try {
+      d = std::stod(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v->size() || !(d > 0 && d <= 100000)) return fail("--retain-days must be a number of days in (0, 100000]");
+    retain_days = d;
+  }
   http_opts.port = static_cast<std::uint16_t>(port);
+  const std::size_t import_bytes = static_cast<std::size_t>(max_import_mb) << 20;
+  http_opts.body_limit_for = [import_bytes](std::string_view method, std::string_view target) -> std::size_t {
+    const std::string_view path = target.substr(0, target.find('?'));
+    return method == "POST" && path == "/api/v1/missions/import" ? import_bytes : 0;
+  };
   http_opts.threads = static_cast<int>(threads);
   if (auto lvl = args->get("--log-level")) {
     const auto level = spdlog::level::from_str(*lvl);
@@ -120,6 +147,9 @@ int run_serve(const std::vector<std::string>& argv) {
   mopts.limits.stored_particles = static_cast<std::size_t>(particles);
   mopts.max_active = static_cast<std::size_t>(max_missions);
   mopts.workers = static_cast<int>(workers);
+  if (retain_days)
+    mopts.retain_age = std::chrono::milliseconds(static_cast<std::int64_t>(*retain_days * 86400e3));
+  if (retain_missions >= 0) mopts.retain_count = static_cast<int>(retain_missions);
   server::MissionManager missions(*store, metrics, mopts);
 
   api::Router router;

@@ -4,7 +4,8 @@
 // to the `upgrade` handler (both in api/ terms).
 //
 // Limits (answered by the server itself, before any handler runs, as problem+json):
-//  - header block over `max_header_bytes`: 431; body over `max_body_bytes`: 413;
+//  - header block over `max_header_bytes`: 431; body over `max_body_bytes` (or the request's
+//    own limit, `body_limit_for`): 413;
 //  - a client that does not send a whole request within `read_timeout`: connection closed
 //    (slow uploads, idle keep-alive);
 //  - at most `max_connections` open connections; beyond that new ones are closed at once.
@@ -19,6 +20,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "api/http_message.h"
 #include "api/ws_connection.h"
@@ -30,6 +32,9 @@ struct HttpServerOptions {
   std::uint16_t port = 8080;  ///< 0 = any free port (see HttpServer::port())
   int threads = 2;            ///< I/O threads
   std::size_t max_body_bytes = 4u << 20;
+  /// Another body limit for some requests (e.g. mission imports), by method and target;
+  /// 0 = max_body_bytes. Asked once the header is read.
+  std::function<std::size_t(std::string_view method, std::string_view target)> body_limit_for;
   std::size_t max_header_bytes = 16u << 10;
   std::chrono::milliseconds read_timeout{30000};
   std::size_t max_connections = 1024;

@@ -151,13 +151,48 @@ void HttpSession::do_read() {
   parser_.emplace();
   parser_->header_limit(static_cast<std::uint32_t>(
       std::min<std::size_t>(core_.options.max_header_bytes, UINT32_MAX)));
-  parser_->body_limit(static_cast<std::uint64_t>(core_.options.max_body_bytes));
+  body_limit_ = core_.options.max_body_bytes;
+  parser_->body_limit(static_cast<std::uint64_t>(body_limit_));
   reading_ = true;
   if (pending_.empty()) arm_deadline(core_.options.read_timeout);
   stream_.expires_never();  // the read deadline is deadline_, see the header
-  http::async_read(
+  http::async_read_header(
       stream_, buffer_, *parser_,
-      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+}
+
+void HttpSession::on_header(beast::error_code ec) {
+  if (ec || finished_ || draining_ || closing_) return on_read(ec);
+  if (core_.options.body_limit_for) {
+    const auto& h = parser_->get();
+    const auto method = h.method_string();
+    const auto target = h.target();
+    if (const std::size_t limit = core_.options.body_limit_for(std::string_view(method.data(), method.size()),
+                                                               std::string_view(target.data(), target.size()));
+        limit > 0) {
+      body_limit_ = limit;
+      parser_->body_limit(static_cast<std::uint64_t>(limit));
+    }
+  }
+  if (parser_->is_done()) return on_read(ec);
+  auto read_body = [self = shared_from_this()] {
+    http::async_read(self->stream_, self->buffer_, *self->parser_,
+                     [self](beast::error_code e, std::size_t) { self->on_read(e); });
+  };
+  // A client that waits for "100 Continue" before a large body (curl does above 1 MB) is told
+  // to go on at once, unless answers to earlier pipelined requests are still being written.
+  const auto expect = parser_->get()[http::field::expect];
+  if (beast::iequals(expect, "100-continue") && !writing_ && pending_.empty()) {
+    static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
+    writing_ = true;
+    return net::async_write(stream_, net::buffer(kContinue, sizeof kContinue - 1),
+                            [self = shared_from_this(), read_body](beast::error_code e, std::size_t) {
+                              self->writing_ = false;
+                              if (e || self->finished_ || self->closing_) return self->on_read(e ? e : net::error::operation_aborted);
+                              read_body();
+                            });
+  }
+  read_body();
 }
 
 void HttpSession::on_read(beast::error_code ec) {
@@ -187,7 +222,7 @@ void HttpSession::on_read_error(beast::error_code ec) {
   if (ec == http::error::body_limit) {
     status = 413;
     detail = "the request body is larger than ";
-    detail.append(std::to_string(core_.options.max_body_bytes)).append(" bytes");
+    detail.append(std::to_string(body_limit_)).append(" bytes");
   } else if (ec == http::error::header_limit) {
     status = 431;
     detail = "the request header block is larger than ";

@@ -61,6 +61,8 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
   };
 
   void do_read();
+  /// The header is in: sets the route's body limit, then reads the body.
+  void on_header(boost::beast::error_code ec);
   void on_read(boost::beast::error_code ec);
   void on_read_error(boost::beast::error_code ec);
   void dispatch();
@@ -86,6 +88,7 @@ class HttpSession : public Connection, public std::enable_shared_from_this<HttpS
   boost::asio::steady_timer deadline_;
   boost::beast::flat_buffer buffer_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  std::size_t body_limit_ = 0;  // of the request being read
   std::deque<Slot> pending_;  // in request order, answered or not
   std::uint64_t next_seq_ = 0;
   std::string remote_;

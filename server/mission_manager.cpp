@@ -1,8 +1,15 @@
 #include "server/mission_manager.h"
 
+#include "api/mission_bundle.h"
+#include "api/tracks_csv.h"
+
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <boost/asio/bind_executor.hpp>
+#include <boost/asio/post.hpp>
 #include <charconv>
+#include <climits>
 #include <condition_variable>
 #include <random>
 #include <thread>
@@ -39,10 +46,16 @@ std::optional<std::pair<std::int64_t, std::string>> parse_cursor(const std::stri
   return std::make_pair(ms, c.substr(us + 1));
 }
 
-int stored_duration(const db::MissionRow& row) {
+/// The resource of a mission not loaded in memory (its duration and lineage are in its definition).
+json stored_resource(const db::MissionRow& row) {
   const json d = json::parse(row.definition_json, nullptr, false);
-  if (d.is_object() && d.contains("duration") && d["duration"].is_number_integer()) return d["duration"].get<int>();
-  return 0;
+  int duration = 0;
+  std::string rerun_of;
+  if (d.is_object()) {
+    if (d.contains("duration") && d["duration"].is_number_integer()) duration = d["duration"].get<int>();
+    if (d.contains("rerun_of") && d["rerun_of"].is_string()) rerun_of = d["rerun_of"].get<std::string>();
+  }
+  return mission_resource(row, duration, rerun_of);
 }
 
 }  // namespace
@@ -52,7 +65,14 @@ MissionManager::MissionManager(db::Store& store, Metrics& metrics, ManagerOption
       metrics_(metrics),
       options_(options),
       pool_(static_cast<std::size_t>(options.workers > 0 ? options.workers
-                                                         : std::max(1u, std::thread::hardware_concurrency()))) {}
+                                                         : std::max(1u, std::thread::hardware_concurrency()))),
+      retention_strand_(boost::asio::make_strand(pool_.get_executor())),
+      retention_timer_(retention_strand_) {
+  if (options_.retain_age || options_.retain_count) {
+    apply_retention();
+    arm_retention();
+  }
+}
 
 MissionManager::~MissionManager() { shutdown(); }
 
@@ -69,6 +89,14 @@ void MissionManager::shutdown() {
     shut_down_ = true;
     for (auto& [id, s] : sessions_) all.push_back(s);
   }
+  boost::asio::post(retention_strand_, [this] { retention_timer_.cancel(); });
+  std::vector<std::weak_ptr<ReplaySession>> replays;
+  {
+    std::lock_guard lock(m_);
+    replays.swap(replays_);
+  }
+  for (auto& w : replays)
+    if (auto r = w.lock()) r->shutdown();
   std::mutex dm;
   std::condition_variable cv;
   std::size_t left = all.size();
@@ -170,7 +198,7 @@ api::JsonResult MissionManager::list(const api::MissionListQuery& q) {
       std::lock_guard lock(m_);
       if (auto it = sessions_.find(rows[i].id); it != sessions_.end()) live = it->second;
     }
-    out["missions"].push_back(live ? live->resource() : mission_resource(rows[i], stored_duration(rows[i])));
+    out["missions"].push_back(live ? live->resource() : stored_resource(rows[i]));
   }
   if (rows.size() > n) out["next"] = cursor_of(rows[n - 1]);
   return out;
@@ -246,7 +274,7 @@ api::JsonResult MissionManager::particles(const std::string& id, std::optional<i
   if (!row)
     return ApiError{404, "mission '" + id + "' has no tick " + std::to_string(*tick) + " (it has " +
                              std::to_string(s->ticks()) + ")", "?tick"};
-  return api::particles_json(*tick, api::cut_samples(stored_samples(json::parse(row->json), store_.particles(id, *tick)), max));
+  return stored_particle_frame(store_, id, *row, max);
 }
 
 void MissionManager::post_scan(const std::string& id, const Scan& scan, api::JsonDone done) {
@@ -303,6 +331,190 @@ std::string MissionManager::metrics() const {
   if (net.dropped_frames)
     out += metric_line("unisat_dropped_frames_total", "counter", "Stream frames coalesced away for slow clients",
                        static_cast<double>(net.dropped_frames()));
+  return out;
+}
+
+// ---- history ----
+
+void MissionManager::drop_sessions(const std::vector<std::string>& ids) {
+  std::vector<std::shared_ptr<MissionSession>> gone;
+  {
+    std::lock_guard lock(m_);
+    for (const auto& id : ids) {
+      if (auto it = sessions_.find(id); it != sessions_.end()) {
+        gone.push_back(it->second);
+        sessions_.erase(it);
+      }
+    }
+  }
+  for (auto& s : gone) s->close_streams();
+}
+
+std::vector<std::string> MissionManager::apply_retention() {
+  db::RetentionPolicy p;
+  p.states = {"finished", "stopped", "failed", "interrupted"};
+  if (options_.retain_age) p.older_than_ms = now_ms() - options_.retain_age->count();
+  p.keep = options_.retain_count;
+  std::string err;
+  auto ids = store_.prune(p, err);
+  if (!err.empty()) {
+    spdlog::error("retention: deleting old missions failed: {}", err);
+    return {};
+  }
+  drop_sessions(ids);
+  if (!ids.empty()) spdlog::info("retention: {} ended missions deleted", ids.size());
+  return ids;
+}
+
+void MissionManager::arm_retention() {
+  retention_timer_.expires_after(options_.retention_period);
+  retention_timer_.async_wait(
+      boost::asio::bind_executor(retention_strand_, [this](const boost::system::error_code& ec) {
+        if (ec) return;
+        {
+          std::lock_guard lock(m_);
+          if (shut_down_) return;
+        }
+        apply_retention();
+        arm_retention();
+      }));
+}
+
+api::WsUpgrade MissionManager::replay(const std::string& id, const api::ReplayQuery& q) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return api::problem(err.status, err.detail, err.pointer);
+  ReplaySetup setup{id, s->request().scenario.mission.motion.dt, q,
+                    [w = std::weak_ptr<MissionSession>(s)] {
+                      const auto p = w.lock();
+                      return p && p->state() == "running";
+                    }};
+  auto r = std::make_shared<ReplaySession>(std::move(setup), store_, pool_.get_executor());
+  {
+    std::lock_guard lock(m_);
+    std::erase_if(replays_, [](const std::weak_ptr<ReplaySession>& w) { return w.expired(); });
+    replays_.push_back(r);
+  }
+  return r->handlers();
+}
+
+api::JsonResult MissionManager::rerun(const std::string& id, const json& overrides) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  const api::MissionRequest& base = s->request();
+  if (base.source != api::MissionSource::Simulated)
+    return ApiError{409, "mission '" + id + "' is live: it has no simulated truth to fly again (rerun takes simulated missions)", ""};
+  json def = api::mission_request_to_json(base);
+  for (const char* k : {"planner", "speed", "name"})
+    if (overrides.contains(k)) def[k] = overrides[k];
+  if (const auto it = overrides.find("planner_params"); it != overrides.end()) {
+    if (it->is_object())
+      for (const auto& [k, v] : it->items()) def["planner_params"][k] = v;
+    else
+      def["planner_params"] = *it;  // the parser names what is wrong with it
+  }
+  if (!overrides.contains("name"))
+    def["name"] = base.scenario.name + " (rerun, " + def.value("planner", base.planner) + ")";
+  def["rerun_of"] = id;
+  auto parsed = api::mission_request_from_json(def);
+  if (auto* e = std::get_if<ParamError>(&parsed))
+    return ApiError{422, e->field + " " + e->reason, e->field};
+  return create(std::get<api::MissionRequest>(parsed));
+}
+
+api::Result<std::string> MissionManager::export_bundle(const std::string& id) {
+  ApiError err;
+  if (!find(id, err)) return err;
+  const auto row = store_.mission(id);
+  if (!row) return not_found(id);
+  // Ticks only grow while a mission runs: everything up to the row's last tick is a
+  // consistent snapshot even when more ticks are stored meanwhile.
+  const int last = row->ticks - 1;
+  api::BundleMission m{row->name,  row->state, row->source, row->planner,    row->scenario,
+                       row->error, row->seed,  row->speed,  row->created_ms, row->updated_ms};
+  api::BundleWriter w(m, row->definition_json);
+  for (const auto& sc : store_.scans(id))
+    if (sc.t <= last) w.add_scan(api::BundleScan{sc.t, sc.json});
+  for (int from = 0; from <= last;) {
+    const auto rows = store_.ticks(id, from, last, 128);
+    if (rows.empty()) break;
+    for (const auto& r : rows) {
+      api::BundleTick bt{r.t, r.at_ms, r.agent_x, r.agent_y, r.action, r.entropy, r.ospa2, r.estimates, r.json, {}};
+      for (auto& p : store_.particles(id, r.t)) bt.particles.push_back(api::BundleParticles{p.label, p.count, p.blob});
+      w.add_tick(bt);
+    }
+    from = rows.back().t + 1;
+  }
+  for (const auto& e : store_.events(id))
+    if (e.t <= last) w.add_event(api::BundleEvent{e.t, e.at_ms, e.kind, e.json});
+  return std::move(w).finish();
+}
+
+api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
+  {
+    std::lock_guard lock(m_);
+    if (shut_down_) return ApiError{503, "the server is shutting down", ""};
+  }
+  db::MissionImport imp;
+  db::MissionRow& row = imp.row;
+  row.name = b.mission.name;
+  row.state = b.mission.state;
+  // A mission that was going when it was exported continues here only when resumed.
+  if (is_active(row.state) && !(row.state == "draft" && b.ticks.empty())) row.state = "interrupted";
+  row.source = b.mission.source;
+  row.planner = b.mission.planner;
+  row.seed = b.mission.seed;
+  row.scenario = b.mission.scenario;
+  row.definition_json = b.definition_json;
+  row.speed = b.mission.speed;
+  row.created_ms = b.mission.created_ms;
+  row.updated_ms = now_ms();  // retention counts from the import
+  row.ticks = b.ticks.empty() ? 0 : b.ticks.back().t + 1;
+  row.error = b.mission.error;
+  for (const auto& sc : b.scans) imp.scans.push_back(db::ScanRow{sc.t, sc.json});
+  for (const auto& t : b.ticks) {
+    db::ImportTick it;
+    it.tick = db::TickRow{t.t, t.at_ms, t.agent_x, t.agent_y, t.action, t.entropy, t.ospa2, t.estimates, t.json};
+    for (const auto& p : t.particles) it.particles.push_back(db::ParticleRow{p.label, p.count, p.blob});
+    imp.ticks.push_back(std::move(it));
+  }
+  for (const auto& e : b.events) imp.events.push_back(db::EventRow{0, e.t, e.at_ms, e.kind, e.json});
+  const std::int64_t at = now_ms();
+  std::string err;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    row.id = new_id();
+    imp.events.erase(std::remove_if(imp.events.begin(), imp.events.end(),
+                                    [](const db::EventRow& e) { return e.kind == "imported"; }),
+                     imp.events.end());
+    imp.events.push_back(db::EventRow{0, -1, at, "imported",
+                                      json{{"type", "imported"}, {"state", row.state}, {"ticks", b.ticks.size()}}.dump()});
+    err = store_.import_mission(imp);
+    if (err.empty()) break;
+  }
+  if (!err.empty()) {
+    spdlog::error("importing a mission failed: {}", err);
+    return ApiError{503, "the mission could not be stored (database error); nothing was imported", ""};
+  }
+  spdlog::info("mission {} imported: '{}', {} ticks, state {}", row.id, row.name, b.ticks.size(), row.state);
+  ApiError ferr;
+  auto s = find(row.id, ferr);
+  if (!s) return ferr;
+  return s->resource();
+}
+
+api::Result<std::string> MissionManager::tracks_csv(const std::string& id) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  const double dt = s->request().scenario.mission.motion.dt;
+  std::string out = api::tracks_csv_header();
+  for (int from = 0;;) {
+    const auto rows = store_.ticks(id, from, INT_MAX, 128);
+    if (rows.empty()) break;
+    for (const auto& r : rows) api::append_tracks_csv(out, json::parse(r.json), dt);
+    from = rows.back().t + 1;
+  }
   return out;
 }
 

@@ -4,7 +4,11 @@
 // post to them.
 #pragma once
 
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
 #include <boost/asio/thread_pool.hpp>
+#include <chrono>
+#include <optional>
 #include <functional>
 #include <map>
 #include <memory>
@@ -15,6 +19,7 @@
 #include "db/store.h"
 #include "server/metrics.h"
 #include "server/mission_session.h"
+#include "server/replay_session.h"
 
 namespace unisat::server {
 
@@ -22,6 +27,12 @@ struct ManagerOptions {
   SessionLimits limits;
   std::size_t max_active = 64;  ///< missions in draft, running or paused at once
   int workers = 0;              ///< mission worker threads; 0 = hardware concurrency
+  /// Retention of ended missions (finished, stopped, failed, interrupted): deleted, with all
+  /// their rows, when not updated for this long, and/or beyond the newest `retain_count`.
+  /// Applied at start and every `retention_period`.
+  std::optional<std::chrono::milliseconds> retain_age;
+  std::optional<int> retain_count;
+  std::chrono::milliseconds retention_period{std::chrono::hours(1)};
 };
 
 /// Figures the manager cannot see itself (the HTTP server's), for /metrics.
@@ -50,11 +61,22 @@ class MissionManager : public api::MissionService {
   api::JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) override;
   void post_scan(const std::string& id, const Scan& scan, api::JsonDone done) override;
   api::WsUpgrade stream(const std::string& id, std::size_t particles) override;
+  api::WsUpgrade replay(const std::string& id, const api::ReplayQuery& q) override;
+  api::JsonResult rerun(const std::string& id, const nlohmann::json& overrides) override;
+  api::Result<std::string> export_bundle(const std::string& id) override;
+  api::JsonResult import_bundle(const api::MissionBundle& bundle) override;
+  api::Result<std::string> tracks_csv(const std::string& id) override;
   std::size_t max_stream_particles() const override { return options_.limits.stored_particles; }
   bool ready(std::string& why) const override;
   std::string metrics() const override;
 
+  /// Applies the retention options now; returns the ids deleted.
+  std::vector<std::string> apply_retention();
+
  private:
+  void arm_retention();
+  /// Forgets deleted missions' sessions and closes their streams.
+  void drop_sessions(const std::vector<std::string>& ids);
   /// The session of mission `id`, loading it from the database when needed; nullptr and
   /// `err` when there is none (404) or its stored definition cannot be read (500).
   std::shared_ptr<MissionSession> find(const std::string& id, api::ApiError& err);
@@ -65,6 +87,9 @@ class MissionManager : public api::MissionService {
   boost::asio::thread_pool pool_;
   mutable std::mutex m_;
   std::map<std::string, std::shared_ptr<MissionSession>> sessions_;
+  std::vector<std::weak_ptr<ReplaySession>> replays_;
+  boost::asio::strand<boost::asio::thread_pool::executor_type> retention_strand_;
+  boost::asio::steady_timer retention_timer_;  ///< on retention_strand_
   NetStats net_;
   bool shut_down_ = false;
 };

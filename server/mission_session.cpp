@@ -31,7 +31,7 @@ std::string iso_time(std::int64_t ms) {
   return buf;
 }
 
-json mission_resource(const db::MissionRow& row, int duration) {
+json mission_resource(const db::MissionRow& row, int duration, const std::string& rerun_of) {
   json j{{"id", row.id},
          {"name", row.name},
          {"state", row.state},
@@ -45,6 +45,7 @@ json mission_resource(const db::MissionRow& row, int duration) {
          {"created", iso_time(row.created_ms)},
          {"updated", iso_time(row.updated_ms)}};
   if (!row.error.empty()) j["error"] = row.error;
+  if (!rerun_of.empty()) j["rerun_of"] = rerun_of;
   return j;
 }
 
@@ -106,7 +107,7 @@ MissionSession::~MissionSession() = default;
 
 json MissionSession::resource() const {
   std::lock_guard lock(m_);
-  return mission_resource(row_, req_.scenario.mission.duration_steps);
+  return mission_resource(row_, req_.scenario.mission.duration_steps, req_.rerun_of);
 }
 
 std::string MissionSession::state() const {
@@ -189,6 +190,73 @@ bool MissionSession::ensure_engine(std::string& error) {
   }
 }
 
+bool MissionSession::engine_done() const {
+  if (sim_) return sim_->done();
+  return live_ && live_->last_t() >= req_.scenario.mission.duration_steps - 1;
+}
+
+// The engine is deterministic: fed the same inputs in the same order, it gives back the same
+// belief, plan and random streams. A simulated mission regenerates its scans from the seed; a
+// live one is fed its stored scans. Each regenerated tick must equal the stored one byte for
+// byte, or the mission is not continued (it stays interrupted, its rows untouched).
+bool MissionSession::rebuild_engine(std::string& error) {
+  sim_.reset();
+  live_.reset();
+  if (!ensure_engine(error)) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = ticks();
+  const api::TickContext ctx{*agent_, req_.planner_params.sample_interval};
+  auto differs = [&](int t, const json& regenerated, const std::string& stored) {
+    if (regenerated.dump() == stored) return false;
+    error = "tick " + std::to_string(t) +
+            " comes out differently from the stored one (was the mission stored by another build of the engine?)";
+    return true;
+  };
+  auto give_up = [&] {
+    sim_.reset();
+    live_.reset();
+    return false;
+  };
+  if (sim_) {
+    for (int from = 0; from < n; from += 64) {
+      for (const auto& row : store_.ticks(id_, from, std::min(n, from + 64) - 1, 64)) {
+        if (sim_->done() || sim_->t() != row.t) {
+          error = "stored tick " + std::to_string(row.t) + " does not follow the simulation's step " +
+                  std::to_string(sim_->t());
+          return give_up();
+        }
+        const StepRecord& rec = sim_->step();
+        if (differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2), row.json))
+          return give_up();
+      }
+    }
+    if (sim_->t() != n) {
+      error = "the stored ticks stop at " + std::to_string(sim_->t()) + ", not at " + std::to_string(n);
+      return give_up();
+    }
+  } else {
+    for (const auto& sr : store_.scans(id_)) {
+      const json sj = json::parse(sr.json, nullptr, false);
+      auto scan = sj.is_discarded() ? std::variant<Scan, ParamError>(ParamError{"", "is not JSON"}) : api::scan_from_json(sj);
+      const auto row = store_.tick(id_, sr.t);
+      if (std::holds_alternative<ParamError>(scan) || !row) {
+        error = "stored scan " + std::to_string(sr.t) + " cannot be read or has no tick";
+        return give_up();
+      }
+      EngineStep out;
+      if (auto e = live_->step(std::get<Scan>(scan), out)) {
+        error = "stored scan " + std::to_string(sr.t) + " is refused by the engine: " + e->field + " " + e->reason;
+        return give_up();
+      }
+      if (differs(out.t, api::tick_json(ctx, out, std::get<Scan>(scan), nullptr, std::nullopt), row->json))
+        return give_up();
+    }
+  }
+  spdlog::info("mission {}: engine rebuilt from {} stored ticks in {:.2f} s", id_, n,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return true;
+}
+
 void MissionSession::act(MissionAction a, std::optional<double> speed, api::JsonDone done) {
   asio::post(strand_, [self = shared_from_this(), a, speed, done = std::move(done)] {
     if (self->shutting_down_) return done(ApiError{503, "the server is shutting down", ""});
@@ -211,9 +279,7 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
     switch (a) {
       case MissionAction::Start:
         if (st != "draft")
-          return wrong(st == "paused" ? " (resume it)"
-                       : st == "interrupted" ? " (resuming after a restart is not implemented yet)"
-                                             : " (only a draft starts)");
+          return wrong(st == "paused" || st == "interrupted" ? " (resume it)" : " (only a draft starts)");
         if (!self->ensure_engine(err)) {
           self->set_state("failed", "engine error", err);
           return done(ApiError{500, "the mission could not start: " + err, ""});
@@ -228,18 +294,34 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         self->timer_.cancel();
         self->set_state("paused", "pause");
         return done(self->resource());
-      case MissionAction::Resume:
-        if (st != "paused")
-          return wrong(st == "interrupted" ? " (resuming after a restart is not implemented yet)"
-                                           : " (only a paused mission resumes)");
+      case MissionAction::Resume: {
+        if (st != "paused" && st != "interrupted") return wrong(" (only a paused or interrupted mission resumes)");
+        std::string reason = "resume";
+        if (st == "interrupted") {
+          if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
+          reason = "resumed after a restart: " + std::to_string(self->ticks()) + " stored ticks replayed";
+          if (self->engine_done()) {
+            self->set_state("finished", "reached the mission's duration");
+            return done(self->resource());
+          }
+        }
         set_speed();
-        self->set_state("running", "resume");
+        self->set_state("running", reason);
         if (!live) self->run_ticks();
         return done(self->resource());
+      }
       case MissionAction::Step: {
         if (live) return done(conflict("a live mission ticks on posted scans (POST .../scans), not on step"));
-        if (st != "draft" && st != "paused")
-          return wrong(st == "running" ? " (pause it first)" : " (only a draft or paused mission steps)");
+        if (st != "draft" && st != "paused" && st != "interrupted")
+          return wrong(st == "running" ? " (pause it first)" : " (only a draft, paused or interrupted mission steps)");
+        if (st == "interrupted") {
+          if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
+          if (self->engine_done()) {
+            self->set_state("finished", "reached the mission's duration");
+            return done(conflict("the mission has reached its duration: nothing is left to step"));
+          }
+          self->set_state("paused", "step after a restart: " + std::to_string(self->ticks()) + " stored ticks replayed");
+        }
         if (!self->ensure_engine(err)) {
           self->set_state("failed", "engine error", err);
           return done(ApiError{500, "the mission could not start: " + err, ""});

@@ -7,6 +7,8 @@
 //   start  draft -> running          pause  running -> paused
 //   resume paused -> running         stop   draft | running | paused -> stopped
 //   step   draft | paused -> paused, one tick (simulated only)
+//   resume interrupted -> running (after a restart: the engine is rebuilt from the stored
+//          definition, seed and scans, and continues exactly as if it had not stopped)
 // A live mission ticks once per posted scan while running. A tick that cannot be stored
 // fails the mission (event "error"); other missions go on.
 #pragma once
@@ -42,8 +44,9 @@ std::int64_t now_ms();
 std::string iso_time(std::int64_t ms);
 /// Particle samples of a stored tick: the rows, with each label's r from the tick's LMB.
 std::vector<api::ParticleSample> stored_samples(const nlohmann::json& tick, const std::vector<db::ParticleRow>& rows);
-/// The mission resource of a stored row (api/mission_service.h); `duration` in steps.
-nlohmann::json mission_resource(const db::MissionRow& row, int duration);
+/// The mission resource of a stored row (api/mission_service.h); `duration` in steps,
+/// `rerun_of` the mission it re-runs or "".
+nlohmann::json mission_resource(const db::MissionRow& row, int duration, const std::string& rerun_of = "");
 
 class MissionSession : public std::enable_shared_from_this<MissionSession> {
  public:
@@ -58,6 +61,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   /// The mission resource (api/mission_service.h).
   nlohmann::json resource() const;
   std::string state() const;
+  const api::MissionRequest& request() const { return req_; }
 
   void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
   void post_scan(const Scan& scan, api::JsonDone done);
@@ -90,6 +94,11 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   // On the strand.
   void set_state(const std::string& to, const std::string& reason, const std::string& error = "");
   bool ensure_engine(std::string& error);
+  /// A new engine brought to the state after the last stored tick by replaying the mission's
+  /// inputs; false (and `error`, no engine) when the replay does not give the stored ticks.
+  bool rebuild_engine(std::string& error);
+  /// True when the engine has run the mission's whole duration.
+  bool engine_done() const;
   void run_ticks();  ///< starts a running simulated mission's pacing
   void pace(std::uint64_t epoch);
   /// One simulated tick; false when the mission can no longer tick (failed or finished).

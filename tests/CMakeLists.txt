@@ -19,14 +19,17 @@ endfunction()
 foreach(t
     test_assignment
     test_association
+    test_base64
     test_belief_init
     test_cli_bench
     test_cli_filter
     test_cli_ospa2
     test_entropy
     test_glmb_filter
+    test_history
     test_http_server
     test_lmb
+    test_mission_bundle
     test_mission_json
     test_mission_request
     test_models
@@ -34,12 +37,14 @@ foreach(t
     test_openapi
     test_planner
     test_ospa2
+    test_replay_command
     test_router
     test_scenario_json
     test_server
     test_simulation
     test_spatial_density
     test_store
+    test_tracks_csv
   )
   unisat_test(${t})
 endforeach()

@@ -375,6 +375,11 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
       {"GET", m + "/plan"},
       {"GET", m + "/ticks"},
       {"GET", m + "/particles"},
+      {"GET", m + "/export"},
+      {"POST", "/api/v1/missions/import"},
+      {"GET", m + "/tracks.csv"},
+      {"POST", m + "/rerun"},
+      {"GET", m + "/replay"},
       {"POST", m + "/start"},
       {"POST", m + "/resume"},
       {"POST", m + "/pause"},
@@ -391,15 +396,17 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
   if (documented.count({"DELETE", m})) plan.push_back({"DELETE", m});
   REQUIRE(plan.size() == documented.size());
 
+  std::string exported;  // the export's answer is the import's body
   for (const auto& [method, pattern] : plan) {
     const json& op = doc.at("paths").at(pattern).at(lower(method));
     const std::string target = replace_id(pattern, id);
-    const bool stream = pattern == m + "/stream";
+    const bool stream = pattern == m + "/stream" || pattern == m + "/replay";
     std::string body;
     std::map<std::string, std::string> headers;
     if (method == "POST") {
       body = pattern == "/api/v1/missions" ? create_body
              : pattern == m + "/scans"     ? R"({"t": 0, "agent": {"x": 1, "y": 1}})"
+             : pattern == "/api/v1/missions/import" && !exported.empty() ? exported
                                            : "{}";
       headers = json_type;
       // What we send is what the document describes.
@@ -411,6 +418,7 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
     const auto r = c.request(method, target, body, headers);
     INFO(method << " " << target << " answered " << r.status << " " << r.header("content-type") << ": "
                 << r.body.substr(0, 2000));
+    if (pattern == m + "/export" && r.status == 200) exported = r.body;
     const json& responses = op.at("responses");
     CHECK(r.status != 405);
     if (stream) CHECK(r.status == 426);
@@ -434,8 +442,9 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
     if (pattern == "/api/v1/missions" && method == "POST") CHECK(r.header("location").rfind("/api/v1/missions/", 0) == 0);
 
     if (stream) {
-      // The upgrade itself: 101, then hello, the latest tick and its particle frame, each one
-      // of the messages the document describes.
+      // The upgrade itself: 101, then hello, the latest tick and its particle frame (the
+      // replay: the first tick, its frame and its status), each one of the messages the
+      // document describes.
       const json& messages = responses.at("101").at("x-messages");
       WsClient ws(server.port(), target + "?particles=16");
       std::vector<std::string> types;
@@ -447,7 +456,18 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
         INFO("stream message: " << msg->substr(0, 2000));
         CHECK(check(doc, messages, j, "") == "");
       }
-      CHECK(types == std::vector<std::string>{"hello", "tick", "particles"});
+      if (pattern == m + "/stream") {
+        CHECK(types == std::vector<std::string>{"hello", "tick", "particles"});
+      } else {  // the replay's first tick and frame, and its status (events and frames are separate queues)
+        std::sort(types.begin(), types.end());
+        CHECK(types == std::vector<std::string>{"particles", "replay", "tick"});
+        ws.send(R"({"type": "pause"})");
+        const auto msg = ws.read(10s);
+        REQUIRE(msg);
+        CHECK(check(doc, responses.at("101").at("x-commands"), json::parse(R"({"type": "pause"})"), "") == "");
+        CHECK(check(doc, messages, json::parse(*msg), "") == "");
+        CHECK(json::parse(*msg).at("type") == "replay");  // one stored tick: it has ended already
+      }
       ws.close();
     }
   }

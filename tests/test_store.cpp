@@ -5,15 +5,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "cli_runner.h"
@@ -661,6 +666,14 @@ int probe_read_only(const std::string& path) {
     return 17;
   if (s->delete_mission("m-1")) return 18;
   if (!s->transition_all("draft", "running", 5).empty()) return 19;
+  db::MissionImport imp;
+  imp.row = mission_row("m-3", 3);
+  if (s->import_mission(imp).find("readonly") == std::string::npos) return 21;
+  db::RetentionPolicy p;
+  p.states = {"draft"};
+  p.keep = 0;
+  std::string error;
+  if (!s->prune(p, error).empty() || error.find("readonly") == std::string::npos) return 22;
   if (s->row_counts() != before || s->mission("m-1")->state != "draft") return 20;
   return 0;
 }
@@ -762,4 +775,539 @@ TEST_CASE("each migration runs in its own transaction", "[db]") {
   CHECK(db::apply_migrations(raw.db, fixed).empty());  // nothing left to do
   CHECK(db::apply_migrations(raw.db, {fixed[0]}) ==
         "schema version 2 is newer than this binary's 1");
+}
+
+namespace {
+
+/// An import of the ticks `ts`, each with a scan, two particle rows and an event, as
+/// tick_write() makes them; row.ticks is the last t + 1.
+db::MissionImport mission_import(const std::string& id, const std::vector<int>& ts) {
+  db::MissionImport m;
+  m.row = mission_row(id, 1700000000000, "finished");
+  for (int t : ts) {
+    const auto w = tick_write(id, t);
+    m.ticks.push_back(db::ImportTick{w.tick, w.particles});
+    m.scans.push_back(*w.scan);
+    m.events.insert(m.events.end(), w.events.begin(), w.events.end());
+  }
+  m.row.ticks = ts.empty() ? 0 : ts.back() + 1;
+  return m;
+}
+
+std::optional<int> next_t(const db::Store& s, const std::string& id, int t, bool forward) {
+  const auto row = s.next_tick(id, t, forward);
+  return row ? std::optional<int>(row->t) : std::nullopt;
+}
+
+}  // namespace
+
+TEST_CASE("next_tick finds the nearest stored tick in either direction across gaps", "[db]") {
+  TempDb f("next_tick.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 2)).empty());
+  for (int t : {2, 3, 7, 10}) REQUIRE(s->write_tick(tick_write("m-1", t, false)).empty());
+  for (int t : {0, 5, 20}) REQUIRE(s->write_tick(tick_write("m-2", t, false)).empty());
+  const int max = std::numeric_limits<int>::max();
+  const int min = std::numeric_limits<int>::min();
+
+  SECTION("forward: the smallest stored t' >= t") {
+    CHECK(next_t(*s, "m-1", min, true) == 2);
+    CHECK(next_t(*s, "m-1", 0, true) == 2);  // before the first tick
+    CHECK(next_t(*s, "m-1", 2, true) == 2);  // a stored t is itself
+    CHECK(next_t(*s, "m-1", 3, true) == 3);
+    CHECK(next_t(*s, "m-1", 4, true) == 7);  // inside a gap
+    CHECK(next_t(*s, "m-1", 8, true) == 10);
+    CHECK(next_t(*s, "m-1", 10, true) == 10);  // the last tick
+    CHECK(next_t(*s, "m-1", 11, true) == std::nullopt);
+    CHECK(next_t(*s, "m-1", max, true) == std::nullopt);
+  }
+  SECTION("reverse: the largest stored t' <= t") {
+    CHECK(next_t(*s, "m-1", max, false) == 10);
+    CHECK(next_t(*s, "m-1", 11, false) == 10);  // after the last tick
+    CHECK(next_t(*s, "m-1", 10, false) == 10);
+    CHECK(next_t(*s, "m-1", 9, false) == 7);  // inside a gap
+    CHECK(next_t(*s, "m-1", 6, false) == 3);
+    CHECK(next_t(*s, "m-1", 2, false) == 2);  // the first tick
+    CHECK(next_t(*s, "m-1", 1, false) == std::nullopt);
+    CHECK(next_t(*s, "m-1", min, false) == std::nullopt);
+  }
+  SECTION("the whole row, and only the mission's own ticks") {
+    const auto row = s->next_tick("m-1", 8, true);
+    REQUIRE(row);
+    const auto want = tick_write("m-1", 10, false).tick;
+    CHECK(row->t == 10);
+    CHECK(row->at_ms == want.at_ms);
+    CHECK(row->agent_x == want.agent_x);
+    CHECK(row->agent_y == want.agent_y);
+    CHECK(row->action == want.action);
+    CHECK(row->entropy == want.entropy);
+    CHECK(row->ospa2 == want.ospa2);
+    CHECK(row->estimates == want.estimates);
+    CHECK(row->json == want.json);
+    CHECK(next_t(*s, "m-2", 11, true) == 20);  // m-1 has none after 10, m-2 has
+    CHECK(next_t(*s, "m-2", 19, false) == 5);  // not m-1's 10 or 7
+    CHECK(next_t(*s, "m-none", 0, true) == std::nullopt);
+    CHECK(next_t(*s, "m-none", max, false) == std::nullopt);
+  }
+}
+
+TEST_CASE("tick_range gives the smallest and largest stored t", "[db]") {
+  TempDb f("tick_range.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 2)).empty());
+  CHECK(s->tick_range("m-1") == std::nullopt);  // a mission without ticks
+  CHECK(s->tick_range("m-none") == std::nullopt);
+  REQUIRE(s->write_tick(tick_write("m-1", 4, false)).empty());
+  CHECK(s->tick_range("m-1") == std::make_pair(4, 4));
+  for (int t : {9, 6, 13}) REQUIRE(s->write_tick(tick_write("m-1", t, false)).empty());
+  for (int t : {0, 30}) REQUIRE(s->write_tick(tick_write("m-2", t, false)).empty());
+  CHECK(s->tick_range("m-1") == std::make_pair(4, 13));
+  CHECK(s->tick_range("m-2") == std::make_pair(0, 30));
+  {
+    Raw raw(f.path);  // a hole at the start: the range starts at the next stored tick
+    raw.exec("DELETE FROM ticks WHERE mission_id = 'm-1' AND t = 4");
+  }
+  CHECK(s->tick_range("m-1") == std::make_pair(6, 13));
+}
+
+TEST_CASE("import_mission round-trips the mission, ticks, particles, scans and events", "[db]") {
+  TempDb f("import.db");
+  auto s = open_ok(f.path);
+  db::MissionImport m = mission_import("m-imp", {0, 1, 3});
+  m.row.name = "imported \"ridge\" ünïcode";
+  m.row.source = "live";
+  m.row.planner = "multiobjective";
+  m.row.seed = 0x8000000000000001ULL;
+  m.row.scenario = "";
+  m.row.speed = 0.5;
+  m.row.created_ms = 1700000000123;
+  m.row.updated_ms = 1700000000999;
+  m.row.ticks = 42;  // written as given, not recomputed from the ticks
+  m.row.error = "engine: diverged";
+  m.ticks[0].tick.ospa2.reset();  // tick_write() gives even t an OSPA(2), odd t none
+  m.ticks[1].tick.ospa2 = 7.25;
+  m.ticks[2].particles.push_back(particle_row("z9:9", 1000, 77));
+  m.ticks[2].particles.push_back(particle_row("a0:0", 0, 0));
+  const std::uint32_t nan_bits = 0x7fc00001u;  // a NaN payload must survive unchanged
+  for (int b = 0; b < 4; ++b)
+    m.ticks[0].particles[0].blob[b] = static_cast<char>((nan_bits >> (8 * b)) & 0xff);
+  m.scans.push_back(db::ScanRow{2, R"({"t": 2, "detections": []})"});  // a scan of no tick
+  // Events out of at_ms order with made-up ids: the given order is kept, the ids are new.
+  m.events.insert(m.events.begin(), db::EventRow{999, -1, 5000, "imported", R"({"n": 1})"});
+  m.events.push_back(db::EventRow{1, 3, 10, "error", R"({"message": "late"})"});
+  REQUIRE(s->import_mission(m).empty());
+
+  const auto got = s->mission("m-imp");
+  REQUIRE(got);
+  CHECK(got->id == "m-imp");
+  CHECK(got->name == m.row.name);
+  CHECK(got->state == "finished");
+  CHECK(got->source == "live");
+  CHECK(got->planner == "multiobjective");
+  CHECK(got->seed == 0x8000000000000001ULL);
+  CHECK(got->scenario.empty());
+  CHECK(got->definition_json == m.row.definition_json);
+  CHECK(got->speed == 0.5);
+  CHECK(got->created_ms == 1700000000123);
+  CHECK(got->updated_ms == 1700000000999);
+  CHECK(got->ticks == 42);
+  CHECK(got->error == "engine: diverged");
+
+  const auto ticks = s->ticks("m-imp", 0, 100, 100);
+  REQUIRE(ticks.size() == 3);
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    const db::TickRow& want = m.ticks[i].tick;
+    INFO("tick " << want.t);
+    CHECK(ticks[i].t == want.t);
+    CHECK(ticks[i].at_ms == want.at_ms);
+    CHECK(ticks[i].agent_x == want.agent_x);
+    CHECK(ticks[i].agent_y == want.agent_y);
+    CHECK(ticks[i].action == want.action);
+    CHECK(ticks[i].entropy == want.entropy);
+    CHECK(ticks[i].ospa2 == want.ospa2);
+    CHECK(ticks[i].estimates == want.estimates);
+    CHECK(ticks[i].json == want.json);
+  }
+  CHECK(!ticks[0].ospa2);
+  CHECK(ticks[1].ospa2 == 7.25);
+
+  for (const auto& k : m.ticks) {
+    INFO("particles of tick " << k.tick.t);
+    auto want = k.particles;
+    std::sort(want.begin(), want.end(),
+              [](const db::ParticleRow& a, const db::ParticleRow& b) { return a.label < b.label; });
+    const auto p = s->particles("m-imp", k.tick.t);
+    REQUIRE(p.size() == want.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      CHECK(p[i].label == want[i].label);
+      CHECK(p[i].count == want[i].count);
+      CHECK(p[i].blob == want[i].blob);  // byte-exact
+    }
+  }
+  const auto big = s->particles("m-imp", 3);
+  REQUIRE(big.size() == 4);
+  CHECK(big[0].label == "a0:0");
+  CHECK(big[0].blob.empty());
+  CHECK(big[3].label == "z9:9");
+  CHECK(big[3].blob.size() == 12000);
+  CHECK(s->particles("m-imp", 0)[0].blob.substr(0, 4) == std::string("\x01\x00\xc0\x7f", 4));
+
+  const auto scans = s->scans("m-imp");
+  REQUIRE(scans.size() == 4);
+  CHECK(scans[0].t == 0);
+  CHECK(scans[0].json == m.scans[0].json);
+  CHECK(scans[2].t == 2);
+  CHECK(scans[2].json == R"({"t": 2, "detections": []})");
+  CHECK(scans[3].t == 3);
+  CHECK(scans[3].json == m.scans[2].json);
+
+  const auto events = s->events("m-imp");
+  REQUIRE(events.size() == m.events.size());
+  REQUIRE(events.size() == 5);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    INFO("event " << i);
+    CHECK(events[i].t == m.events[i].t);
+    CHECK(events[i].at_ms == m.events[i].at_ms);
+    CHECK(events[i].kind == m.events[i].kind);
+    CHECK(events[i].json == m.events[i].json);
+    if (i > 0) CHECK(events[i - 1].id < events[i].id);
+  }
+  CHECK(events[0].kind == "imported");
+  CHECK(events[0].t == -1);
+  CHECK(events[0].id != 999);
+  CHECK(events[4].kind == "error");
+  CHECK(s->row_counts() ==
+        Counts{{"missions", 1}, {"ticks", 3}, {"scans", 4}, {"particles", 8}, {"events", 5}});
+
+  // A mission without rows imports too.
+  db::MissionImport bare;
+  bare.row = mission_row("m-bare", 7, "draft");
+  REQUIRE(s->import_mission(bare).empty());
+  CHECK(s->mission("m-bare")->state == "draft");
+  CHECK(s->mission("m-bare")->ticks == 0);
+  CHECK(count_of(s->row_counts(), "missions") == 2);
+}
+
+TEST_CASE("a failing import_mission writes nothing", "[db]") {
+  TempDb f("import_fail.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1, "running")).empty());
+  for (int t = 0; t < 2; ++t) REQUIRE(s->write_tick(tick_write("m-1", t)).empty());
+  const Counts before = s->row_counts();
+  REQUIRE(before ==
+          Counts{{"missions", 1}, {"ticks", 2}, {"scans", 2}, {"particles", 4}, {"events", 2}});
+  db::MissionImport m = mission_import("m-new", {0, 1, 2});
+  std::string id = "m-new";
+
+  SECTION("a duplicate id") {
+    m = mission_import("m-1", {0, 1, 2});
+    id = "m-1";
+    CHECK(s->import_mission(m) == "mission m-1 already exists");
+    CHECK(s->mission("m-1")->state == "running");  // the stored mission is untouched
+    CHECK(s->mission("m-1")->ticks == 2);
+  }
+  SECTION("a tick given twice, after other rows went in") {
+    m.ticks.push_back(m.ticks[1]);
+    CHECK(s->import_mission(m) == "tick 1 already exists");
+  }
+  SECTION("a scan given twice") {
+    m.scans.push_back(m.scans[2]);
+    CHECK(s->import_mission(m) == "scan 2 already exists");
+  }
+  SECTION("a particle label given twice") {
+    m.ticks[2].particles.push_back(m.ticks[2].particles[0]);
+    CHECK(s->import_mission(m) == "particles c0:0 of tick 2 given twice");
+  }
+  SECTION("a blob whose size does not match its count") {
+    m.ticks[1].particles[0].blob += "x";
+    CHECK(s->import_mission(m) == "tick 1: particles c0:0: blob is 61 bytes, not 12 * count (5)");
+  }
+  CHECK(s->row_counts() == before);
+  if (id == "m-new") CHECK(!s->mission("m-new"));
+  CHECK(s->scans(id).size() == (id == "m-1" ? 2u : 0u));
+  // Nothing is left half-done: the same import goes through once fixed.
+  REQUIRE(s->import_mission(mission_import("m-fixed", {0, 1, 2})).empty());
+  CHECK(s->row_counts() ==
+        Counts{{"missions", 2}, {"ticks", 5}, {"scans", 5}, {"particles", 10}, {"events", 5}});
+}
+
+TEST_CASE("import_mission of 500 ticks with 20 labels each takes well under a second", "[db]") {
+  TempDb f("import_big.db");
+  auto s = open_ok(f.path);
+  db::MissionImport m = mission_import("m-big", {});
+  for (int t = 0; t < 500; ++t) {
+    auto w = tick_write("m-big", t);
+    w.tick.json += std::string(300, 'x');
+    db::ImportTick k{w.tick, {}};
+    for (int i = 0; i < 20; ++i) {
+      // Appended, not "c" + ...: GCC 12 warns falsely (-Wrestrict) on that at -O3.
+      std::string label = "c";
+      label += std::to_string(i);
+      label += ":0";
+      k.particles.push_back(particle_row(label, 64, t + i));
+    }
+    m.ticks.push_back(std::move(k));
+    m.scans.push_back(*w.scan);
+    m.events.push_back(w.events[0]);
+  }
+  m.row.ticks = 500;
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(s->import_mission(m).empty());
+  const auto took = std::chrono::steady_clock::now() - t0;
+  INFO("import took " << std::chrono::duration_cast<std::chrono::milliseconds>(took).count()
+                      << " ms");
+  CHECK(took < std::chrono::seconds(1));
+  CHECK(
+      s->row_counts() ==
+      Counts{
+          {"missions", 1}, {"ticks", 500}, {"scans", 500}, {"particles", 10000}, {"events", 500}});
+  CHECK(s->particles("m-big", 499)[0].blob == m.ticks[499].particles[0].blob);
+  CHECK(s->tick_range("m-big") == std::make_pair(0, 499));
+  CHECK(s->check_mission("m-big").empty());
+}
+
+namespace {
+
+/// Missions a..g with two full ticks each (2 ticks, 2 scans, 4 particle rows, 2 events),
+/// then put in their state at their updated_ms. d and g tie on updated_ms (g is newer by id).
+void make_retention_db(db::Store& s) {
+  const std::vector<std::tuple<std::string, std::string, std::int64_t>> rows = {
+      {"m-a", "finished", 100}, {"m-b", "stopped", 200}, {"m-c", "failed", 300},
+      {"m-d", "finished", 400}, {"m-e", "running", 50},  {"m-f", "draft", 60},
+      {"m-g", "finished", 400}};
+  for (const auto& [id, state, updated] : rows) {
+    REQUIRE(s.insert_mission(mission_row(id, 1, "running")).empty());
+    for (int t = 0; t < 2; ++t) REQUIRE(s.write_tick(tick_write(id, t)).empty());
+    REQUIRE(s.update_mission_state(id, state, updated).empty());
+  }
+}
+
+Counts counts_of_missions(std::int64_t n) {
+  return {
+      {"missions", n}, {"ticks", 2 * n}, {"scans", 2 * n}, {"particles", 4 * n}, {"events", 2 * n}};
+}
+
+std::vector<std::string> remaining(const db::Store& s) {
+  return ids(s.missions(db::MissionFilter{std::nullopt, std::nullopt, 100}));
+}
+
+}  // namespace
+
+TEST_CASE("prune deletes eligible missions by age, by count or both, with all their rows", "[db]") {
+  TempDb f("prune.db");
+  auto s = open_ok(f.path);
+  make_retention_db(*s);
+  REQUIRE(s->row_counts() == counts_of_missions(7));
+  db::RetentionPolicy p;
+  p.states = {"finished", "stopped", "failed"};
+  std::string error = "stale";  // cleared on success
+
+  SECTION("by age: updated_ms strictly before the cutoff") {
+    p.older_than_ms = 300;
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-a", "m-b"});
+    CHECK(error.empty());
+    CHECK(remaining(*s) == std::vector<std::string>{"m-c", "m-d", "m-e", "m-f", "m-g"});
+    CHECK(s->row_counts() == counts_of_missions(5));
+    for (const char* gone : {"m-a", "m-b"}) {
+      CHECK(!s->mission(gone));
+      CHECK(s->ticks(gone, 0, 10, 10).empty());
+      CHECK(s->scans(gone).empty());
+      CHECK(s->particles(gone, 0).empty());
+      CHECK(s->particles(gone, 1).empty());
+      CHECK(s->events(gone).empty());
+    }
+    CHECK(s->ticks("m-c", 0, 10, 10).size() == 2);  // the cutoff itself stays
+    CHECK(s->particles("m-c", 1).size() == 2);
+    CHECK(s->events("m-c").size() == 2);
+    CHECK(s->prune(p, error).empty());  // nothing left to do
+    CHECK(error.empty());
+  }
+  SECTION("by count: the newest `keep` by (updated_ms, id) stay") {
+    p.keep = 2;
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-a", "m-b", "m-c"});
+    CHECK(error.empty());
+    CHECK(remaining(*s) == std::vector<std::string>{"m-d", "m-e", "m-f", "m-g"});
+    CHECK(s->row_counts() == counts_of_missions(4));
+    p.keep = 1;  // d and g tie on updated_ms: g is the newer by id
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-d"});
+    CHECK(remaining(*s) == std::vector<std::string>{"m-e", "m-f", "m-g"});
+    p.keep = 0;
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-g"});
+    CHECK(remaining(*s) == std::vector<std::string>{"m-e", "m-f"});  // not eligible
+    CHECK(s->row_counts() == counts_of_missions(2));
+    CHECK(s->events("m-e").size() == 2);
+  }
+  SECTION("by count, keeping more than there are") {
+    p.keep = 5;
+    CHECK(s->prune(p, error).empty());
+    CHECK(error.empty());
+    CHECK(s->row_counts() == counts_of_missions(7));
+  }
+  SECTION("both: the age adds missions the count keeps") {
+    p.older_than_ms = 350;
+    p.keep = 3;  // alone it deletes a and b
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-a", "m-b", "m-c"});
+    CHECK(s->row_counts() == counts_of_missions(4));
+  }
+  SECTION("both: the count adds missions the age keeps") {
+    p.older_than_ms = 150;  // alone it deletes a
+    p.keep = 1;
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-a", "m-b", "m-c", "m-d"});
+    CHECK(remaining(*s) == std::vector<std::string>{"m-e", "m-f", "m-g"});
+  }
+  SECTION("only missions in the given states are eligible") {
+    p.keep = 0;
+    p.states = {"stopped"};
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-b"});
+    p.states = {"running", "draft", "running"};  // a state given twice counts once
+    p.older_than_ms = 55;
+    p.keep.reset();
+    CHECK(s->prune(p, error) == std::vector<std::string>{"m-e"});  // m-f (60) is newer
+    p.states.clear();
+    p.keep = 0;
+    CHECK(s->prune(p, error).empty());
+    CHECK(error.empty());
+    CHECK(remaining(*s) == std::vector<std::string>{"m-a", "m-c", "m-d", "m-f", "m-g"});
+    CHECK(s->row_counts() == counts_of_missions(5));
+  }
+  SECTION("neither an age nor a count deletes nothing") {
+    CHECK(s->prune(p, error).empty());
+    CHECK(error.empty());
+    CHECK(s->row_counts() == counts_of_missions(7));
+  }
+  SECTION("a negative keep is an error and deletes nothing") {
+    p.keep = -1;
+    p.older_than_ms = 1000;
+    CHECK(s->prune(p, error).empty());
+    CHECK(error == "keep is negative (-1)");
+    CHECK(s->row_counts() == counts_of_missions(7));
+  }
+}
+
+TEST_CASE("size_bytes is the database's pages and grows after writing", "[db]") {
+  TempDb f("size.db");
+  std::int64_t written = 0;
+  {
+    auto s = open_ok(f.path);
+    const std::int64_t empty = s->size_bytes();
+    CHECK(empty >= 4096 * 10);  // a page per table and index, at least
+    CHECK(empty % 4096 == 0);
+    REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+    for (int t = 0; t < 60; ++t) {
+      auto w = tick_write("m-1", t);
+      w.tick.json += std::string(2000, 'x');
+      REQUIRE(s->write_tick(w).empty());
+    }
+    written = s->size_bytes();
+    CHECK(written >= empty + 60 * 2000);
+    Raw raw(f.path);  // the same pages as another connection sees them, WAL included
+    CHECK(written == raw.integer("PRAGMA page_count") * raw.integer("PRAGMA page_size"));
+    CHECK(fs::exists(f.path + "-wal"));
+  }
+  // Closed and checkpointed: the file itself has that size now.
+  CHECK(static_cast<std::int64_t>(fs::file_size(f.path)) == written);
+  auto s = open_ok(f.path);
+  CHECK(s->size_bytes() == written);
+  auto mem = open_ok(":memory:");
+  CHECK(mem->size_bytes() > 0);
+}
+
+TEST_CASE("check_mission is empty for consistent missions", "[db]") {
+  TempDb f("check_ok.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1, "running")).empty());
+  REQUIRE(s->add_event("m-1", db::EventRow{0, -1, 1, "state", "{}"}).empty());
+  for (int t = 0; t < 5; ++t) REQUIRE(s->write_tick(tick_write("m-1", t)).empty());
+  REQUIRE(s->add_event("m-1", db::EventRow{0, 4, 2, "error", "{}"}).empty());
+  CHECK(s->check_mission("m-1").empty());
+  REQUIRE(s->insert_mission(mission_row("m-draft", 2)).empty());  // no ticks, ticks = 0
+  REQUIRE(s->add_event("m-draft", db::EventRow{0, -1, 1, "state", "{}"}).empty());
+  CHECK(s->check_mission("m-draft").empty());
+  REQUIRE(s->import_mission(mission_import("m-gaps", {0, 3, 4, 9})).empty());  // t skipped
+  CHECK(s->mission("m-gaps")->ticks == 10);
+  CHECK(s->check_mission("m-gaps").empty());
+  CHECK(s->check_mission("m-none") == std::vector<std::string>{"no such mission"});
+}
+
+TEST_CASE("check_mission names each problem of hand-broken rows", "[db]") {
+  TempDb f("check_broken.db");
+  auto s = open_ok(f.path);
+  for (const char* id : {"m-1", "m-2"}) {
+    REQUIRE(s->insert_mission(mission_row(id, 1, "running")).empty());
+    for (int t = 0; t < 5; ++t) REQUIRE(s->write_tick(tick_write(id, t)).empty());
+  }
+  REQUIRE(s->insert_mission(mission_row("m-empty", 3)).empty());
+  REQUIRE(s->check_mission("m-1").empty());
+  Raw raw(f.path);  // behind the store's back, as a crash or a bug would leave the file
+  using Problems = std::vector<std::string>;
+  const auto last_event = [&] { return raw.text("SELECT max(id) FROM events"); };
+
+  SECTION("missions.ticks off") {
+    raw.exec("UPDATE missions SET ticks = 9 WHERE id = 'm-1'");
+    CHECK(s->check_mission("m-1") ==
+          Problems{"missions.ticks is 9, but the last stored tick is 4 (so it should be 5)"});
+    raw.exec("UPDATE missions SET ticks = 2 WHERE id = 'm-empty'");
+    CHECK(s->check_mission("m-empty") ==
+          Problems{"missions.ticks is 2, but no tick is stored (so it should be 0)"});
+  }
+  SECTION("a tick without its scan") {
+    raw.exec("DELETE FROM scans WHERE mission_id = 'm-1' AND t = 2");
+    CHECK(s->check_mission("m-1") == Problems{"tick 2 has no scan"});
+  }
+  SECTION("a scan without its tick") {
+    raw.exec("INSERT INTO scans (mission_id, t, json) VALUES ('m-1', 3000, '{}')");
+    CHECK(s->check_mission("m-1") == Problems{"scan 3000 has no tick"});
+  }
+  SECTION("a lost tick in the middle leaves its scan and particles behind") {
+    raw.exec("DELETE FROM ticks WHERE mission_id = 'm-1' AND t = 1");
+    CHECK(s->check_mission("m-1") ==
+          Problems{"scan 1 has no tick", "particles of t 1 belong to no stored tick (2 rows)"});
+  }
+  SECTION("an event after the last tick") {
+    raw.exec(
+        "INSERT INTO events (mission_id, t, at_ms, kind, json) VALUES ('m-1', 6, 1, 'state', "
+        "'{}')");
+    CHECK(s->check_mission("m-1") ==
+          Problems{"event " + last_event() + " refers to t 6, after the last stored tick 4"});
+    raw.exec(
+        "INSERT INTO events (mission_id, t, at_ms, kind, json) VALUES ('m-empty', 0, 1, 'state', "
+        "'{}')");
+    CHECK(s->check_mission("m-empty") ==
+          Problems{"event " + last_event() + " refers to t 0, but no tick is stored"});
+  }
+  SECTION("an empty tick JSON text") {
+    raw.exec("UPDATE ticks SET json = '' WHERE mission_id = 'm-1' AND t = 3");
+    CHECK(s->check_mission("m-1") == Problems{"tick 3 has an empty JSON text"});
+  }
+  SECTION("a torn last tick: its row lost, the count and event kept") {
+    raw.exec("DELETE FROM ticks WHERE mission_id = 'm-1' AND t = 4");
+    raw.exec("DELETE FROM scans WHERE mission_id = 'm-1' AND t = 4");
+    raw.exec("DELETE FROM particles WHERE mission_id = 'm-1' AND t = 4");
+    const std::string event = raw.text("SELECT id FROM events WHERE mission_id = 'm-1' AND t = 4");
+    CHECK(s->check_mission("m-1") ==
+          Problems{"missions.ticks is 5, but the last stored tick is 3 (so it should be 4)",
+                   "event " + event + " refers to t 4, after the last stored tick 3"});
+  }
+  SECTION("every problem at once, in the order of the checks") {
+    raw.exec("UPDATE missions SET ticks = 7 WHERE id = 'm-1'");
+    raw.exec("DELETE FROM scans WHERE mission_id = 'm-1' AND t IN (0, 3)");
+    raw.exec("DELETE FROM ticks WHERE mission_id = 'm-1' AND t = 2");
+    raw.exec(
+        "INSERT INTO particles (mission_id, t, label, count, blob) VALUES "
+        "('m-1', 8, 'c0:0', 0, x'')");
+    raw.exec(
+        "INSERT INTO events (mission_id, t, at_ms, kind, json) VALUES ('m-1', 5, 1, 'state', "
+        "'{}')");
+    raw.exec("UPDATE ticks SET json = '' WHERE mission_id = 'm-1' AND t IN (1, 4)");
+    CHECK(s->check_mission("m-1") ==
+          Problems{"missions.ticks is 7, but the last stored tick is 4 (so it should be 5)",
+                   "tick 0 has no scan", "tick 3 has no scan", "scan 2 has no tick",
+                   "particles of t 2 belong to no stored tick (2 rows)",
+                   "particles of t 8 belong to no stored tick (1 row)",
+                   "event " + last_event() + " refers to t 5, after the last stored tick 4",
+                   "tick 1 has an empty JSON text", "tick 4 has an empty JSON text"});
+  }
+  CHECK(s->check_mission("m-2").empty());  // the other mission's rows are not affected
 }

@@ -1,0 +1,363 @@
+// Mission bundles: a bundle written with BundleWriter from hand-made rows reads back field for
+// field, and broken bundles are refused with the pointer to what is wrong.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "api/mission_bundle.h"
+#include "api/mission_json.h"
+
+using nlohmann::json;
+using namespace unisat;
+using namespace unisat::api;
+
+namespace {
+
+/// The stored definition of the built-in "base" scenario with seed 3.
+json definition() {
+  auto r = mission_request_from_json({{"scenario", "base"}, {"seed", 3}});
+  REQUIRE(std::holds_alternative<MissionRequest>(r));
+  return mission_request_to_json(std::get<MissionRequest>(r));
+}
+
+BundleMission mission_row() {
+  BundleMission m;
+  m.name = "Base Config, \"quoted\"";
+  m.state = "finished";
+  m.source = "simulated";
+  m.planner = "unisat";
+  m.scenario = "base";
+  m.error = "";
+  m.seed = 3;
+  m.speed = 2.5;
+  m.created_ms = 1700000000123;
+  m.updated_ms = 1700000004567;
+  return m;
+}
+
+json moments(const std::string& label, const char* kind, double r, double x, double y) {
+  return {{"label", label},
+          {"kind", kind},
+          {"r", r},
+          {"mean", {x, y}},
+          {"cov", {{25.0, 1.5}, {1.5, 36.0}}}};
+}
+
+/// A tick message of the stream's shape (api/tick_json.h).
+json tick_message(int t, bool with_ospa2) {
+  json j{{"type", "tick"},
+         {"t", t},
+         {"agent", {{"x", 600.0 + 10 * t}, {"y", 600.25}}},
+         {"action", t % 12},
+         {"action_name", "east"},
+         {"replanned", t == 0},
+         {"plan", nullptr},
+         {"detections", json::array({{612.5, 598.0}})},
+         {"estimates", json::array({moments("c0:1", "smc", 0.8, 610.0, 601.0)})},
+         {"lmb", json::array({moments("c0:1", "smc", 0.8, 610.0, 601.0),
+                              moments("c0:2", "smc", 0.3, 300.0, 900.0),
+                              moments("b1:0", "gm", 0.05, 612.5, 598.0)})},
+         {"cardinality", {0.2, 0.5, 0.3}},
+         {"entropy", 2.75 - 0.125 * t},
+         {"hypotheses", 7},
+         {"truth", json::array({{{"id", 0}, {"x", 611.0}, {"y", 600.0}}})}};
+  if (with_ospa2) j["ospa2"] = 12.5 + t;
+  return j;
+}
+
+std::string blob(const std::vector<float>& xyw) {
+  std::string b(xyw.size() * 4, '\0');
+  std::memcpy(b.data(), xyw.data(), b.size());
+  return b;
+}
+
+std::vector<BundleScan> scan_rows() {
+  std::vector<BundleScan> out;
+  for (int t = 0; t < 3; ++t) {
+    Scan s;
+    s.t = t;
+    s.agent_m = Vec2(600.0 + 10 * t, 600.25);
+    if (t != 1) s.detections_m.push_back(Vec2(612.5, 598.0));
+    out.push_back(BundleScan{t, scan_to_json(s).dump()});
+  }
+  return out;
+}
+
+std::vector<BundleTick> tick_rows() {
+  std::vector<BundleTick> out;
+  for (int t = 0; t < 3; ++t) {
+    BundleTick bt;
+    bt.t = t;
+    bt.at_ms = 1700000001000 + 100 * t;
+    bt.agent_x = 600.0 + 10 * t;
+    bt.agent_y = 600.25;
+    bt.action = t % 12;
+    bt.entropy = 2.75 - 0.125 * t;
+    if (t != 1) bt.ospa2 = 12.5 + t;
+    bt.estimates = 1;
+    bt.json = tick_message(t, t != 1).dump();
+    bt.particles.push_back(
+        BundleParticles{"c0:1", 2, blob({610.f, 601.f, 0.5f, 611.5f, -0.0f, 0.5f})});
+    // Every byte value in the blob, and one with an odd length in base64 terms.
+    bt.particles.push_back(BundleParticles{"c0:2", 1, blob({1e-30f, 3.4e38f, 1.0f / 3.0f})});
+    if (t == 2) bt.particles.push_back(BundleParticles{"b1:0", 0, ""});
+    out.push_back(std::move(bt));
+  }
+  return out;
+}
+
+std::vector<BundleEvent> event_rows() {
+  return {
+      BundleEvent{-1, 1700000000500, "state", json{{"type", "state"}, {"state", "running"}}.dump()},
+      BundleEvent{2, 1700000001300, "state",
+                  json{{"type", "state"}, {"state", "finished"}, {"t", 2}}.dump()}};
+}
+
+std::string write_bundle() {
+  BundleWriter w(mission_row(), definition().dump());
+  for (const auto& s : scan_rows()) w.add_scan(s);
+  for (const auto& t : tick_rows()) w.add_tick(t);
+  for (const auto& e : event_rows()) w.add_event(e);
+  return std::move(w).finish();
+}
+
+MissionBundle ok(const json& j) {
+  auto r = parse_bundle(j);
+  if (auto* e = std::get_if<ParamError>(&r)) FAIL(e->field << ": " << e->reason);
+  return std::get<MissionBundle>(std::move(r));
+}
+
+ParamError error_of(const json& j) {
+  auto r = parse_bundle(j);
+  if (!std::holds_alternative<ParamError>(r)) FAIL("the bundle was accepted");
+  return std::get<ParamError>(r);
+}
+
+}  // namespace
+
+TEST_CASE("a written bundle reads back field for field", "[mission_bundle]") {
+  const std::string text = write_bundle();
+  const json j = json::parse(text);  // valid JSON
+  CHECK(j["format"] == kBundleFormat);
+  CHECK(j["version"] == kBundleVersion);
+  CHECK(j["definition"] == definition());
+  CHECK(j["ticks"][1]["tick"] == tick_message(1, false));  // embedded as it is
+  CHECK(j["mission"]["scenario"] == "base");
+
+  const MissionBundle b = ok(j);
+  const BundleMission m = mission_row();
+  CHECK(b.mission.name == m.name);
+  CHECK(b.mission.state == m.state);
+  CHECK(b.mission.source == m.source);
+  CHECK(b.mission.planner == m.planner);
+  CHECK(b.mission.scenario == m.scenario);
+  CHECK(b.mission.error == m.error);
+  CHECK(b.mission.seed == m.seed);
+  CHECK(b.mission.speed == m.speed);
+  CHECK(b.mission.created_ms == m.created_ms);
+  CHECK(b.mission.updated_ms == m.updated_ms);
+  CHECK(b.definition_json == definition().dump());
+  CHECK(b.request.scenario_name == "base");
+  CHECK(b.request.seed == 3);
+  CHECK(b.request.planner == "unisat");
+  CHECK(b.request.scenario.mission.duration_steps == 500);
+
+  const auto scans = scan_rows();
+  REQUIRE(b.scans.size() == scans.size());
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    CHECK(b.scans[i].t == scans[i].t);
+    CHECK(b.scans[i].json == scans[i].json);
+  }
+  const auto ticks = tick_rows();
+  REQUIRE(b.ticks.size() == ticks.size());
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    const BundleTick& got = b.ticks[i];
+    const BundleTick& want = ticks[i];
+    INFO("tick " << i);
+    CHECK(got.t == want.t);
+    CHECK(got.at_ms == want.at_ms);
+    CHECK(got.agent_x == want.agent_x);
+    CHECK(got.agent_y == want.agent_y);
+    CHECK(got.action == want.action);
+    CHECK(got.entropy == want.entropy);
+    CHECK(got.ospa2 == want.ospa2);
+    CHECK(got.estimates == want.estimates);
+    CHECK(got.json == want.json);
+    REQUIRE(got.particles.size() == want.particles.size());
+    for (std::size_t k = 0; k < want.particles.size(); ++k) {
+      CHECK(got.particles[k].label == want.particles[k].label);
+      CHECK(got.particles[k].count == want.particles[k].count);
+      CHECK(got.particles[k].blob == want.particles[k].blob);
+    }
+  }
+  const auto events = event_rows();
+  REQUIRE(b.events.size() == events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    CHECK(b.events[i].t == events[i].t);
+    CHECK(b.events[i].at_ms == events[i].at_ms);
+    CHECK(b.events[i].kind == events[i].kind);
+    CHECK(b.events[i].json == events[i].json);
+  }
+}
+
+TEST_CASE("an empty mission, null scenario and the writer's order", "[mission_bundle]") {
+  auto r = mission_request_from_json([] {
+    json d = definition();
+    d.erase("scenario_name");
+    return d;
+  }());
+  REQUIRE(std::holds_alternative<MissionRequest>(r));
+  BundleMission m = mission_row();
+  m.scenario = "";
+  m.state = "draft";
+  m.error = "line one\nline \"two\" \xc3\xa9";
+  const std::string text =
+      BundleWriter(m, mission_request_to_json(std::get<MissionRequest>(r)).dump()).finish();
+  const json j = json::parse(text);
+  CHECK(j["mission"]["scenario"].is_null());
+  CHECK(j["scans"] == json::array());
+  CHECK(j["ticks"] == json::array());
+  CHECK(j["events"] == json::array());
+  const MissionBundle b = ok(j);
+  CHECK(b.mission.scenario.empty());
+  CHECK(b.mission.error == m.error);
+  CHECK(b.ticks.empty());
+
+  // Only events: the sections before them are closed empty.
+  BundleWriter w(m, mission_request_to_json(std::get<MissionRequest>(r)).dump());
+  w.add_event(BundleEvent{-1, 5, "created", "{}"});
+  const MissionBundle e = ok(json::parse(std::move(w).finish()));
+  REQUIRE(e.events.size() == 1);
+  CHECK(e.events[0].kind == "created");
+
+  BundleWriter bad(mission_row(), definition().dump());
+  bad.add_tick(tick_rows()[0]);
+  CHECK_THROWS_AS(bad.add_scan(scan_rows()[0]), std::logic_error);
+  bad.add_event(event_rows()[0]);
+  CHECK_THROWS_AS(bad.add_tick(tick_rows()[1]), std::logic_error);
+}
+
+TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") {
+  const json good = json::parse(write_bundle());
+  struct Case {
+    const char* what;
+    std::function<void(json&)> breaks;
+    const char* field;
+    const char* reason;  // exact, or nullptr
+  };
+  const Case cases[] = {
+      {"not an object", [](json& j) { j = json::array(); }, "", nullptr},
+      {"wrong format", [](json& j) { j["format"] = "unisat-mission"; }, "/format", nullptr},
+      {"no format", [](json& j) { j.erase("format"); }, "/format", nullptr},
+      {"version 2", [](json& j) { j["version"] = 2; }, "/version",
+       "version 2 is not supported: this server reads version 1"},
+      {"version as text", [](json& j) { j["version"] = "1"; }, "/version", nullptr},
+      {"version 1.5", [](json& j) { j["version"] = 1.5; }, "/version", nullptr},
+      {"an unknown top-level field", [](json& j) { j["comment"] = "hi"; }, "/comment", nullptr},
+      {"missing definition", [](json& j) { j.erase("definition"); }, "/definition", "is required"},
+      {"bad definition field", [](json& j) { j["definition"]["sensor"]["p_d"] = 2.0; },
+       "/definition/sensor/p_d", nullptr},
+      {"definition not an object", [](json& j) { j["definition"] = 5; }, "/definition", nullptr},
+      {"bad state", [](json& j) { j["mission"]["state"] = "sleeping"; }, "/mission/state", nullptr},
+      {"missing mission field", [](json& j) { j["mission"].erase("error"); }, "/mission/error",
+       "is required"},
+      {"unknown mission field", [](json& j) { j["mission"]["owner"] = "me"; }, "/mission/owner",
+       nullptr},
+      {"seed out of range", [](json& j) { j["mission"]["seed"] = -3; }, "/mission/seed", nullptr},
+      {"created_ms not an integer", [](json& j) { j["mission"]["created_ms"] = 1.5; },
+       "/mission/created_ms", nullptr},
+      {"scenario a number", [](json& j) { j["mission"]["scenario"] = 1; }, "/mission/scenario",
+       nullptr},
+      {"planner mismatch", [](json& j) { j["mission"]["planner"] = "random"; }, "/mission/planner",
+       "'random' does not match the definition's planner 'unisat'"},
+      {"source mismatch", [](json& j) { j["mission"]["source"] = "live"; }, "/mission/source",
+       nullptr},
+      {"seed mismatch", [](json& j) { j["mission"]["seed"] = 4; }, "/mission/seed",
+       "4 does not match the definition's seed 3"},
+      {"scenario mismatch", [](json& j) { j["mission"]["scenario"] = "bimodal"; },
+       "/mission/scenario", nullptr},
+      {"bad scan", [](json& j) { j["scans"][1]["agent"]["x"] = "east"; }, "/scans/1/agent/x",
+       nullptr},
+      {"scans out of order", [](json& j) { std::swap(j["scans"][0], j["scans"][1]); }, "/scans/1/t",
+       nullptr},
+      {"scan beyond the duration", [](json& j) { j["scans"][2]["t"] = 500; }, "/scans/2/t",
+       nullptr},
+      {"ticks out of order", [](json& j) { std::swap(j["ticks"][1], j["ticks"][2]); }, "/ticks/2/t",
+       "1 is not after the previous tick's 2: ticks are out of order"},
+      {"tick t negative", [](json& j) { j["ticks"][0]["t"] = -1; }, "/ticks/0/t", nullptr},
+      {"tick beyond the duration",
+       [](json& j) {
+         j["ticks"][2]["t"] = 500;
+         j["ticks"][2]["tick"]["t"] = 500;
+       },
+       "/ticks/2/t", nullptr},
+      {"tick t mismatch", [](json& j) { j["ticks"][1]["tick"]["t"] = 2; }, "/ticks/1/tick/t",
+       "2 does not match the entry's t 1"},
+      {"at_ms missing", [](json& j) { j["ticks"][1].erase("at_ms"); }, "/ticks/1/at_ms",
+       "is required"},
+      {"tick not a tick", [](json& j) { j["ticks"][0]["tick"]["type"] = "particles"; },
+       "/ticks/0/tick/type", nullptr},
+      {"tick message not an object", [](json& j) { j["ticks"][0]["tick"] = "{}"; }, "/ticks/0/tick",
+       nullptr},
+      {"agent without y", [](json& j) { j["ticks"][0]["tick"]["agent"].erase("y"); },
+       "/ticks/0/tick/agent/y", nullptr},
+      {"action not an integer", [](json& j) { j["ticks"][0]["tick"]["action"] = 0.5; },
+       "/ticks/0/tick/action", nullptr},
+      {"entropy missing", [](json& j) { j["ticks"][0]["tick"].erase("entropy"); },
+       "/ticks/0/tick/entropy", nullptr},
+      {"ospa2 not a number", [](json& j) { j["ticks"][0]["tick"]["ospa2"] = "12"; },
+       "/ticks/0/tick/ospa2", nullptr},
+      {"lmb component without label",
+       [](json& j) { j["ticks"][2]["tick"]["lmb"][1].erase("label"); }, "/ticks/2/tick/lmb/1/label",
+       nullptr},
+      {"unknown estimate label",
+       [](json& j) { j["ticks"][1]["tick"]["estimates"][0]["label"] = "c0:9"; },
+       "/ticks/1/tick/estimates/0/label", "'c0:9' is not a label of this tick's belief"},
+      {"unknown particle label", [](json& j) { j["ticks"][1]["particles"][1]["label"] = "c7:1"; },
+       "/ticks/1/particles/1/label", "'c7:1' is not a label of this tick's belief"},
+      {"particle label twice",
+       [](json& j) { j["ticks"][1]["particles"][1] = j["ticks"][1]["particles"][0]; },
+       "/ticks/1/particles/1/label", nullptr},
+      {"particles with an unknown field", [](json& j) { j["ticks"][0]["particles"][0]["r"] = 0.5; },
+       "/ticks/0/particles/0/r", nullptr},
+      {"too many particles", [](json& j) { j["ticks"][0]["particles"][0]["count"] = 1000001; },
+       "/ticks/0/particles/0/count", nullptr},
+      {"bad base64", [](json& j) { j["ticks"][0]["particles"][0]["data"] = "AAAA AAA"; },
+       "/ticks/0/particles/0/data", nullptr},
+      {"wrong data length", [](json& j) { j["ticks"][0]["particles"][0]["count"] = 3; },
+       "/ticks/0/particles/0/data",
+       "decodes to 24 bytes, not the 36 of 3 particles (12 bytes each: float32 x, y, w)"},
+      {"scan without tick",
+       [](json& j) {
+         j["ticks"].erase(2);
+         j["events"].erase(1);
+       },
+       "/scans/2", "no tick with t=2"},
+      {"scan without tick, in the middle", [](json& j) { j["ticks"].erase(1); }, "/scans/1",
+       "no tick with t=1"},
+      {"tick without scan", [](json& j) { j["scans"].erase(1); }, "/ticks/1", "no scan with t=1"},
+      {"event beyond last tick", [](json& j) { j["events"][1]["t"] = 3; }, "/events/1/t",
+       "3 is beyond the last tick's t 2"},
+      {"event t below -1", [](json& j) { j["events"][0]["t"] = -2; }, "/events/0/t", nullptr},
+      {"event without kind", [](json& j) { j["events"][0]["kind"] = ""; }, "/events/0/kind",
+       nullptr},
+      {"event not an object", [](json& j) { j["events"][0]["event"] = json::array(); },
+       "/events/0/event", nullptr},
+      {"event at_ms text", [](json& j) { j["events"][0]["at_ms"] = "now"; }, "/events/0/at_ms",
+       nullptr},
+      {"ticks not an array", [](json& j) { j["ticks"] = json::object(); }, "/ticks", nullptr},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    json j = good;
+    c.breaks(j);
+    const ParamError e = error_of(j);
+    CHECK(e.field == c.field);
+    if (c.reason) CHECK(e.reason == c.reason);
+    CHECK_FALSE(e.reason.empty());
+  }
+  ok(good);  // the cases broke copies
+}
