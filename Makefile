@@ -39,6 +39,7 @@ bench: build
 	$(BUILD)/bench_filter data/missions/base.json $(BUILD)/bench/filter.json
 	$(BUILD)/bench_planner data/missions/base.json $(BUILD)/bench/planner.json
 	$(BUILD)/bench_stream 50 30 $(BUILD)/bench/stream.json
+	$(BUILD)/bench_history $(BUILD)/bench/history.json
 	bash scripts/bench_rest.sh $(BUILD) $(BUILD)/bench/rest.json 20 64
 	$(BUILD)/unisat bench --scenario base --planners unisat,multiobjective --runs 100 --seed 1 \
 	  --out $(BUILD)/bench/study-base.json --svg $(BUILD)/bench/study-base.svg

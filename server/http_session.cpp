@@ -8,6 +8,7 @@
 #include <boost/beast/websocket/rfc6455.hpp>
 #include <cctype>
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "server/ws_session.h"
@@ -151,8 +152,9 @@ void HttpSession::do_read() {
   parser_.emplace();
   parser_->header_limit(static_cast<std::uint32_t>(
       std::min<std::size_t>(core_.options.max_header_bytes, UINT32_MAX)));
-  body_limit_ = core_.options.max_body_bytes;
-  parser_->body_limit(static_cast<std::uint64_t>(body_limit_));
+  // Beast checks Content-Length against the body limit as the header completes: the limit
+  // is set in on_header(), once the route is known.
+  parser_->body_limit(std::numeric_limits<std::uint64_t>::max());  // not boost::none: 1.74 compares len > none
   reading_ = true;
   if (pending_.empty()) arm_deadline(core_.options.read_timeout);
   stream_.expires_never();  // the read deadline is deadline_, see the header
@@ -163,17 +165,19 @@ void HttpSession::do_read() {
 
 void HttpSession::on_header(beast::error_code ec) {
   if (ec || finished_ || draining_ || closing_) return on_read(ec);
+  body_limit_ = core_.options.max_body_bytes;
   if (core_.options.body_limit_for) {
     const auto& h = parser_->get();
     const auto method = h.method_string();
     const auto target = h.target();
     if (const std::size_t limit = core_.options.body_limit_for(std::string_view(method.data(), method.size()),
                                                                std::string_view(target.data(), target.size()));
-        limit > 0) {
+        limit > 0)
       body_limit_ = limit;
-      parser_->body_limit(static_cast<std::uint64_t>(limit));
-    }
   }
+  parser_->body_limit(static_cast<std::uint64_t>(body_limit_));  // chunked bodies are counted as they come
+  if (const auto length = parser_->content_length(); length && *length > body_limit_)
+    return on_read(http::error::body_limit);
   if (parser_->is_done()) return on_read(ec);
   auto read_body = [self = shared_from_this()] {
     http::async_read(self->stream_, self->buffer_, *self->parser_,

@@ -142,7 +142,8 @@ void ReplaySession::command(const std::string& text) {
   if (!conn_) return;
   auto parsed = api::parse_replay_command(text);
   if (const auto* e = std::get_if<ParamError>(&parsed)) {
-    conn_->send_event(json{{"type", "error"}, {"field", e->field}, {"detail", e->field + " " + e->reason}}.dump());
+    const std::string detail = e->field.empty() ? "the command " + e->reason : e->field + " " + e->reason;
+    conn_->send_event(json{{"type", "error"}, {"field", e->field}, {"detail", detail}}.dump());
     return;
   }
   const auto& c = std::get<api::ReplayCommand>(parsed);

@@ -68,6 +68,12 @@ target_link_libraries(bench_planner PRIVATE unisat_api unisat_warnings)
 set_target_properties(bench_planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The server benchmarks run a real `unisat serve` (tests/server_process.h).
+add_executable(bench_history bench/bench_history.cpp)
+target_link_libraries(bench_history PRIVATE unisat_cli unisat_warnings)
+target_compile_definitions(bench_history PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
+                                                 UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_history PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 add_executable(bench_stream bench/bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE unisat_cli unisat_warnings)
 target_compile_definitions(bench_stream PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>")

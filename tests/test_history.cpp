@@ -287,20 +287,22 @@ TEST_CASE("SIGKILL at random moments leaves every stored mission consistent, rep
     }
     // Deletes and imports in flight too, when there is something to delete or import.
     const json list = c.get("/api/v1/missions?state=finished&limit=1").json();
+    std::thread importer;
     if (!list.at("missions").empty()) {
       const std::string old = list.at("missions")[0].at("id");
       const std::string bundle = c.get(kApi + old + "/export").body;
-      std::thread([port = server.port(), bundle] {
+      importer = std::thread([port = server.port(), bundle] {
         try {
           HttpClient other(port);
           other.post("/api/v1/missions/import", bundle);
         } catch (const std::exception&) {  // killed mid-request: expected
         }
-      }).detach();
+      });
       c.del(kApi + old);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     server.kill_now();
+    if (importer.joinable()) importer.join();
     const auto problems = stored_problems(db);
     INFO("run " << run);
     for (const auto& p : problems) INFO(p);
@@ -562,6 +564,8 @@ TEST_CASE("a 500-tick mission with 20 labels stays under 50 MB on disk", "[histo
   run_to_end(c, id);
   const json first = json::parse(stored_ticks(c, id).front());
   CHECK(first.at("lmb").size() == 20);
+  const auto exported = c.get(kApi + id + "/export");
+  REQUIRE(exported.status == 200);
   CHECK(server.stop() == 0);  // checkpoints the WAL into the file
   std::uintmax_t bytes = 0;
   for (const char* suffix : {"", "-wal"})
@@ -569,6 +573,17 @@ TEST_CASE("a 500-tick mission with 20 labels stays under 50 MB on disk", "[histo
   WARN("500 ticks, 20 labels, " << kSizePlanner << " planner: " << bytes / 1e6 << " MB on disk");
   CHECK(bytes > 5'000'000);  // the particles are there
   CHECK(bytes < 50'000'000);
+
+  // Its bundle is far above the general 4 MiB body limit; the import route takes it.
+  CHECK(exported.body.size() > (4u << 20));
+  ServerProcess other(fresh_db("history-size-import.db"));
+  HttpClient oc(other.port());
+  CHECK(oc.post(kApi + id + "/rerun", exported.body).status == 413);  // other routes keep 4 MiB
+  const auto imported = oc.post("/api/v1/missions/import", exported.body);
+  INFO(imported.body.substr(0, 500));
+  REQUIRE(imported.status == 201);
+  CHECK(imported.json().at("ticks") == 500);
+  CHECK(other.stop() == 0);
 }
 
 TEST_CASE("unisat serve refuses a file that is not SQLite, a corrupt one or a newer one at start, and leaves it as it was",
