@@ -110,6 +110,9 @@ void ReplaySession::stop_timer() {
 void ReplaySession::schedule() {
   stop_timer();
   if (!conn_ || state_ != State::Playing) return;
+  // Asked before looking for the next tick: a mission that stops running has stored its last
+  // tick before, so the look that follows sees it.
+  const bool ticking = !reverse_ && setup_.still_ticking && setup_.still_ticking();
   const int from = reverse_ ? cur_ - 1 : cur_ + 1;
   std::optional<db::TickRow> row;
   if (from >= 0) row = store_.next_tick(setup_.mission_id, from, !reverse_);
@@ -117,7 +120,7 @@ void ReplaySession::schedule() {
   if (row) {
     wait_s = std::abs(row->t - cur_) * setup_.dt / speed_;
     next_ = std::move(row);
-  } else if (!reverse_ && setup_.still_ticking && setup_.still_ticking()) {
+  } else if (ticking) {
     wait_s = std::min(setup_.dt / speed_, 0.25);  // the mission's next tick is not stored yet
   } else {
     state_ = State::Ended;  // the caller reports it

@@ -131,20 +131,15 @@ class HttpClient {
         if (reused && attempt == 0) continue;
         throw std::runtime_error(client_detail::cat("HttpClient: write failed: ", ec.message()));
       }
-      std::optional<http::response_parser<http::string_body>> reading;
-      // Interim 1xx answers (100 Continue) come before the real one: skip them.
-      do {
-        reading.emplace();
-        reading->body_limit(boost::none);
-        reading->skip(verb == http::verb::head);
-        done = false;
-        http::async_read(*stream_, buffer_, *reading, [&](boost::system::error_code e, std::size_t) {
-          ec = e;
-          done = true;
-        });
-        wait(done, deadline, "read");
-      } while (!ec && reading->get().result_int() / 100 == 1);
-      auto& parser = *reading;
+      http::response_parser<http::string_body> parser;
+      parser.body_limit(boost::none);
+      parser.skip(verb == http::verb::head);
+      done = false;
+      http::async_read(*stream_, buffer_, parser, [&](boost::system::error_code e, std::size_t) {
+        ec = e;
+        done = true;
+      });
+      wait(done, deadline, "read");
       if (ec) {
         const bool nothing = buffer_.size() == 0 && !parser.got_some();
         disconnect();

@@ -141,6 +141,22 @@ TEST_CASE("a replay sends every stored tick exactly as the live stream sent it, 
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("a replay that catches up with a running mission waits for its next ticks", "[history]") {
+  ServerProcess server(fresh_db("history-follow.db"));
+  HttpClient c(server.port());
+  const std::string id = create(c, short_mission(8, 4));  // 2 s of ticks
+  REQUIRE(c.post(kApi + id + "/start", "").status == 200);
+  wait_for(c, id, [](const json& j) { return j.at("ticks").get<int>() >= 1; });
+  Frames f;
+  WsClient w(server.port(), kApi + id + "/replay?speed=16");
+  read_frames(w, f, ended);
+  CHECK(f.order == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7});
+  CHECK(mission(c, id).at("state") == "finished");
+  const auto rest = stored_ticks(c, id);
+  for (int t = 0; t < 8; ++t) CHECK(f.ticks[t] == rest[static_cast<std::size_t>(t)]);
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("replay commands pause, seek by tick and by time, change speed and direction, and bad ones are refused",
           "[history]") {
   ServerProcess server(fresh_db("history-commands.db"));
@@ -394,10 +410,21 @@ TEST_CASE("export and import: the imported mission replays identically; a bad bu
   CHECK(c.post("/api/v1/missions/import", "{\"format\":").status == 400);
   CHECK(counts(db) == before);
 
-  // A bundle bigger than the general 4 MB body limit goes through the import route
-  // (curl-style Expect: 100-continue included).
-  REQUIRE(bundle_text.size() > 0);
-  const auto r = c.post("/api/v1/missions/import", bundle_text, {{"Expect", "100-continue"}});
+  // A client that waits for 100 Continue before its body (curl does above 1 MB) is told to
+  // go on before it sends the body.
+  {
+    RawConnection raw(b.port());
+    REQUIRE(raw.send("POST /api/v1/missions/import HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                     "Expect: 100-continue\r\nConnection: close\r\nContent-Length: " +
+                     std::to_string(bundle_text.size()) + "\r\n\r\n"));
+    for (int i = 0; i < 50 && raw.received().find("\r\n\r\n") == std::string::npos; ++i)
+      raw.wait_closed(100ms);
+    CHECK(raw.received() == "HTTP/1.1 100 Continue\r\n\r\n");
+    REQUIRE(raw.send(bundle_text));
+    raw.wait_closed(20s);
+    CHECK(raw.received().find("HTTP/1.1 201 Created\r\n") != std::string::npos);
+  }
+  const auto r = c.post("/api/v1/missions/import", bundle_text);
   INFO(r.body);
   REQUIRE(r.status == 201);
   const std::string copy = r.json().at("id");
