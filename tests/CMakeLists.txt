@@ -54,7 +54,9 @@ set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-may
 target_link_libraries(test_store PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
 
-# Benchmarks and tools (not tests): `make bench` runs them.
+# Benchmarks and tools (not tests): `make bench` runs them. Not in the sanitizer build
+# (figures under ASan mean nothing, and `make test` builds that tree from scratch).
+if(NOT UNISAT_SANITIZE)
 add_executable(bench_filter bench/bench_filter.cpp)
 target_link_libraries(bench_filter PRIVATE unisat_api unisat_warnings)
 set_target_properties(bench_filter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -78,3 +80,4 @@ add_executable(bench_stream bench/bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE unisat_cli unisat_warnings)
 target_compile_definitions(bench_stream PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>")
 set_target_properties(bench_stream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
