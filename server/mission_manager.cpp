@@ -234,7 +234,8 @@ void MissionManager::act(const std::string& id, api::MissionAction a, std::optio
   ApiError err;
   auto s = find(id, err);
   if (!s) return done(err);
-  if (a == api::MissionAction::Start) {
+  // Starting a draft or bringing back an interrupted mission adds one to those running.
+  if (a == api::MissionAction::Start || (a != api::MissionAction::Stop && s->state() == "interrupted")) {
     std::lock_guard lock(m_);
     std::size_t running = 0;
     for (const auto& [k, v] : sessions_) running += v->state() == "running" || v->state() == "paused" ? 1 : 0;

@@ -338,7 +338,8 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         return done(out);
       }
       case MissionAction::Stop:
-        if (st != "draft" && st != "running" && st != "paused") return wrong(" (it has already ended)");
+        if (st != "draft" && st != "running" && st != "paused" && st != "interrupted")
+          return wrong(" (it has already ended)");
         ++self->pacing_epoch_;
         self->timer_.cancel();
         self->set_state("stopped", "stop");

@@ -5,7 +5,7 @@
 //
 // States: draft -> running <-> paused -> finished | stopped | failed | interrupted.
 //   start  draft -> running          pause  running -> paused
-//   resume paused -> running         stop   draft | running | paused -> stopped
+//   resume paused -> running         stop   draft | running | paused | interrupted -> stopped
 //   step   draft | paused -> paused, one tick (simulated only)
 //   resume interrupted -> running (after a restart: the engine is rebuilt from the stored
 //          definition, seed and scans, and continues exactly as if it had not stopped)

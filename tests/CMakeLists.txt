@@ -6,6 +6,11 @@ target_link_libraries(unisat_catch_main PUBLIC Catch2::Catch2)
 
 # One test executable per component, named after it.
 function(unisat_test name)
+  # ctest splits a test name at ';' into entries whose filters match nothing (and pass).
+  file(STRINGS ${name}.cpp _semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(_semicolon_names)
+    message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name contains ';' (ctest would split it)")
+  endif()
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
   target_link_libraries(${name} PRIVATE unisat_cli Catch2::Catch2 unisat_warnings)
   target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -51,6 +56,9 @@ endforeach()
 # GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
 # -Wmaybe-uninitialized in std::function under the sanitizers; it is libstdc++'s, not ours.
 set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The same false positive from Beast's response parser (boost::none in basic_parser) under the
+# sanitizers in test_history's inlining; Beast's, not ours.
+set_source_files_properties(test_history.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(test_store PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
 

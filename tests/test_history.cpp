@@ -231,7 +231,7 @@ TEST_CASE("replay commands pause, seek by tick and by time, change speed and dir
 
 TEST_CASE("a mission killed with SIGKILL resumes and gives the same ticks as an uninterrupted run", "[history]") {
   const auto db = fresh_db("history-resume.db");
-  std::string sim, live;
+  std::string sim, live, dropped;
   const auto scans = demo_scans();
   REQUIRE(scans.size() > 10);
   const std::size_t half = scans.size() / 2;
@@ -243,6 +243,8 @@ TEST_CASE("a mission killed with SIGKILL resumes and gives the same ticks as an 
     live = create(c, live_definition(7));
     REQUIRE(c.post(kApi + live + "/start", "").status == 200);
     for (std::size_t i = 0; i < half; ++i) REQUIRE(c.post(kApi + live + "/scans", scans[i]).status == 200);
+    dropped = create(c, short_mission(40, 25, 22));
+    REQUIRE(c.post(kApi + dropped + "/step", "").status == 200);  // paused when killed
     REQUIRE(c.post(kApi + sim + "/start", "").status == 200);
     stored_before = wait_for(c, sim, [](const json& j) { return j.at("ticks").get<int>() >= 8; }).at("ticks");
     server.kill_now();  // no chance to store anything more, or to mark anything
@@ -278,6 +280,10 @@ TEST_CASE("a mission killed with SIGKILL resumes and gives the same ticks as an 
   REQUIRE(c.post(kApi + live_ref + "/start", "").status == 200);
   for (const auto& s : scans) REQUIRE(c.post(kApi + live_ref + "/scans", s).status == 200);
   CHECK(stored_ticks(c, live) == stored_ticks(c, live_ref));
+
+  // An interrupted mission may also be stopped for good.
+  CHECK(mission(c, dropped).at("state") == "interrupted");
+  CHECK(c.post(kApi + dropped + "/stop", "").json().at("state") == "stopped");
 
   // The events tell what happened.
   const auto bundle = c.get(kApi + sim + "/export").json();
@@ -350,7 +356,7 @@ TEST_CASE("SIGKILL at random moments leaves every stored mission consistent, rep
   CHECK(server.stop() == 0);
 }
 
-TEST_CASE("export and import: the imported mission replays identically; a bad bundle is refused and writes nothing",
+TEST_CASE("export and import: the imported mission replays identically, and a bad bundle is refused and writes nothing",
           "[history]") {
   std::string bundle_text, id;
   std::vector<std::string> ticks;

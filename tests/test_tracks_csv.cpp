@@ -76,7 +76,7 @@ TEST_CASE("the header and one row per estimate", "[tracks_csv]") {
   for (const auto& r : rows) CHECK(r.size() == 10);
 }
 
-TEST_CASE("a tick without estimates adds nothing; rows append", "[tracks_csv]") {
+TEST_CASE("a tick without estimates adds nothing, and rows append", "[tracks_csv]") {
   std::string out = "kept\r\n";
   append_tracks_csv(out, tick(0, json::array()), 1.0);
   CHECK(out == "kept\r\n");
@@ -123,7 +123,7 @@ TEST_CASE("numbers read back as the same doubles", "[tracks_csv]") {
   CHECK(out == "1,0.1,c0:1,smc,0.1,0.3,1e+21,1e-05,0,123\r\n");
 }
 
-TEST_CASE("text is quoted only when RFC 4180 needs it; a null number is an empty field",
+TEST_CASE("text is quoted only when RFC 4180 needs it, and a null number is an empty field",
           "[tracks_csv]") {
   std::string out;
   append_tracks_csv(
