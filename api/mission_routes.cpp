@@ -348,7 +348,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + ".json\"");
                respond(std::move(resp));
              });
-  router.add("POST", base + "/missions/import", Role::Operator,
+  router.add("POST", kImportPath, Role::Operator,
              "store an exported bundle as a new mission (422 naming what is wrong; nothing is written then)",
              [s](const HttpRequest& req, const PathParams&, Responder respond) {
                HttpResponse err;

@@ -664,6 +664,18 @@ std::vector<TickRow> Store::ticks(const std::string& mission_id, int from, int t
   });
 }
 
+void Store::for_each_tick(const std::string& mission_id, int from, int to,
+                          const std::function<bool(const TickRow&)>& fn) const {
+  constexpr int kPage = 128;
+  while (from <= to) {
+    const auto rows = ticks(mission_id, from, to, kPage);
+    for (const auto& r : rows)
+      if (!fn(r)) return;
+    if (static_cast<int>(rows.size()) < kPage || rows.back().t == to) break;
+    from = rows.back().t + 1;
+  }
+}
+
 std::optional<TickRow> Store::tick(const std::string& mission_id, int t) const {
   return impl_->read<std::optional<TickRow>>("reading a tick", [&]() -> std::optional<TickRow> {
     Stmt s =

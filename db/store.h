@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -161,6 +162,10 @@ class Store {
 
   /// Ticks with from <= t <= to in t order, at most `limit`.
   std::vector<TickRow> ticks(const std::string& mission_id, int from, int to, int limit) const;
+  /// Calls `fn` with every stored tick with from <= t <= to, in t order, until it returns
+  /// false; reads them a page at a time (the store is not locked while `fn` runs).
+  void for_each_tick(const std::string& mission_id, int from, int to,
+                     const std::function<bool(const TickRow&)>& fn) const;
   std::optional<TickRow> tick(const std::string& mission_id, int t) const;
   /// The stored tick nearest to t in one direction, for a replay that seeks by time (a live
   /// mission may skip t values): forward, the smallest t' >= t; reverse (forward = false), the

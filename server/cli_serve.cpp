@@ -99,7 +99,7 @@ int run_serve(const std::vector<std::string>& argv) {
   const std::size_t import_bytes = static_cast<std::size_t>(max_import_mb) << 20;
   http_opts.body_limit_for = [import_bytes](std::string_view method, std::string_view target) -> std::size_t {
     const std::string_view path = target.substr(0, target.find('?'));
-    return method == "POST" && path == "/api/v1/missions/import" ? import_bytes : 0;
+    return method == "POST" && path == api::kImportPath ? import_bytes : 0;
   };
   http_opts.threads = static_cast<int>(threads);
   if (auto lvl = args->get("--log-level")) {

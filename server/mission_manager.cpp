@@ -437,16 +437,12 @@ api::Result<std::string> MissionManager::export_bundle(const std::string& id) {
   api::BundleWriter w(m, row->definition_json);
   for (const auto& sc : store_.scans(id))
     if (sc.t <= last) w.add_scan(api::BundleScan{sc.t, sc.json});
-  for (int from = 0; from <= last;) {
-    const auto rows = store_.ticks(id, from, last, 128);
-    if (rows.empty()) break;
-    for (const auto& r : rows) {
-      api::BundleTick bt{r.t, r.at_ms, r.agent_x, r.agent_y, r.action, r.entropy, r.ospa2, r.estimates, r.json, {}};
-      for (auto& p : store_.particles(id, r.t)) bt.particles.push_back(api::BundleParticles{p.label, p.count, p.blob});
-      w.add_tick(bt);
-    }
-    from = rows.back().t + 1;
-  }
+  store_.for_each_tick(id, 0, last, [&](const db::TickRow& r) {
+    api::BundleTick bt{r.t, r.at_ms, r.agent_x, r.agent_y, r.action, r.entropy, r.ospa2, r.estimates, r.json, {}};
+    for (auto& p : store_.particles(id, r.t)) bt.particles.push_back(api::BundleParticles{p.label, p.count, p.blob});
+    w.add_tick(bt);
+    return true;
+  });
   for (const auto& e : store_.events(id))
     if (e.t <= last) w.add_event(api::BundleEvent{e.t, e.at_ms, e.kind, e.json});
   return std::move(w).finish();
@@ -481,15 +477,11 @@ api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
     imp.ticks.push_back(std::move(it));
   }
   for (const auto& e : b.events) imp.events.push_back(db::EventRow{0, e.t, e.at_ms, e.kind, e.json});
-  const std::int64_t at = now_ms();
+  imp.events.push_back(db::EventRow{0, -1, row.updated_ms, "imported",
+                                    json{{"type", "imported"}, {"state", row.state}, {"ticks", b.ticks.size()}}.dump()});
   std::string err;
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {  // a new id when one is taken
     row.id = new_id();
-    imp.events.erase(std::remove_if(imp.events.begin(), imp.events.end(),
-                                    [](const db::EventRow& e) { return e.kind == "imported"; }),
-                     imp.events.end());
-    imp.events.push_back(db::EventRow{0, -1, at, "imported",
-                                      json{{"type", "imported"}, {"state", row.state}, {"ticks", b.ticks.size()}}.dump()});
     err = store_.import_mission(imp);
     if (err.empty()) break;
   }
@@ -510,12 +502,10 @@ api::Result<std::string> MissionManager::tracks_csv(const std::string& id) {
   if (!s) return err;
   const double dt = s->request().scenario.mission.motion.dt;
   std::string out = api::tracks_csv_header();
-  for (int from = 0;;) {
-    const auto rows = store_.ticks(id, from, INT_MAX, 128);
-    if (rows.empty()) break;
-    for (const auto& r : rows) api::append_tracks_csv(out, json::parse(r.json), dt);
-    from = rows.back().t + 1;
-  }
+  store_.for_each_tick(id, 0, INT_MAX, [&](const db::TickRow& r) {
+    api::append_tracks_csv(out, json::parse(r.json), dt);
+    return true;
+  });
   return out;
 }
 

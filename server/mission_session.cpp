@@ -218,18 +218,17 @@ bool MissionSession::rebuild_engine(std::string& error) {
     return false;
   };
   if (sim_) {
-    for (int from = 0; from < n; from += 64) {
-      for (const auto& row : store_.ticks(id_, from, std::min(n, from + 64) - 1, 64)) {
-        if (sim_->done() || sim_->t() != row.t) {
-          error = "stored tick " + std::to_string(row.t) + " does not follow the simulation's step " +
-                  std::to_string(sim_->t());
-          return give_up();
-        }
-        const StepRecord& rec = sim_->step();
-        if (differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2), row.json))
-          return give_up();
+    bool ok = true;
+    store_.for_each_tick(id_, 0, n - 1, [&](const db::TickRow& row) {
+      if (sim_->done() || sim_->t() != row.t) {
+        error = "stored tick " + std::to_string(row.t) + " does not follow the simulation's step " +
+                std::to_string(sim_->t());
+        return ok = false;
       }
-    }
+      const StepRecord& rec = sim_->step();
+      return ok = !differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2), row.json);
+    });
+    if (!ok) return give_up();
     if (sim_->t() != n) {
       error = "the stored ticks stop at " + std::to_string(sim_->t()) + ", not at " + std::to_string(n);
       return give_up();

@@ -1311,3 +1311,32 @@ TEST_CASE("check_mission names each problem of hand-broken rows", "[db]") {
   }
   CHECK(s->check_mission("m-2").empty());  // the other mission's rows are not affected
 }
+
+TEST_CASE("for_each_tick visits every tick in the range in t order across pages, and stops when asked", "[db]") {
+  TempDb f("for_each_tick.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  REQUIRE(s->insert_mission(mission_row("m-2", 2)).empty());
+  std::vector<int> stored;
+  for (int t = 0; t < 400; t += (t % 7 == 0 ? 2 : 1)) {  // gaps, and more than two pages
+    REQUIRE(s->write_tick(tick_write("m-1", t, false)).empty());
+    stored.push_back(t);
+  }
+  REQUIRE(s->write_tick(tick_write("m-2", 3, false)).empty());
+  auto visit = [&](int from, int to, int stop_after = -1) {
+    std::vector<int> seen;
+    s->for_each_tick("m-1", from, to, [&](const db::TickRow& r) {
+      seen.push_back(r.t);
+      return static_cast<int>(seen.size()) != stop_after;
+    });
+    return seen;
+  };
+  CHECK(visit(0, std::numeric_limits<int>::max()) == stored);
+  std::vector<int> inside;
+  for (int t : stored)
+    if (t >= 100 && t <= 260) inside.push_back(t);
+  CHECK(visit(100, 260) == inside);
+  CHECK(visit(128, 127).empty());
+  CHECK(visit(0, 399, 130) == std::vector<int>(stored.begin(), stored.begin() + 130));
+  CHECK(visit(0, 399, 1) == std::vector<int>{0});
+}
