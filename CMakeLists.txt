@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(UNISAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UNISAT_WEB "Build the browser app from web/ (node and web/node_modules) and run its browser tests" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
@@ -29,6 +30,9 @@ add_subdirectory(engine)
 add_subdirectory(api)
 add_subdirectory(db)
 add_subdirectory(server)
+if(UNISAT_WEB)
+  add_subdirectory(web ${PROJECT_BINARY_DIR}/web-cmake)  # build/web itself is the built app
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

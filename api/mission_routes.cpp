@@ -141,13 +141,14 @@ void add_mission_routes(Router& router, MissionService& svc) {
   const std::string base = "/api/v1";
   MissionService* s = &svc;
 
-  router.add("GET", "/", Role::None, "this page: the routes of the API",
-             [&router](const HttpRequest&, const PathParams&, Responder respond) {
-               HttpResponse r;
-               r.content_type = "text/html; charset=utf-8";
-               r.body = index_page(router);
-               respond(std::move(r));
-             });
+  const auto index = [&router](const HttpRequest&, const PathParams&, Responder respond) {
+    HttpResponse r;
+    r.content_type = "text/html; charset=utf-8";
+    r.body = index_page(router);
+    respond(std::move(r));
+  };
+  router.add("GET", "/", Role::None, "the browser app (with a web root), else this page", index);
+  router.add("GET", base, Role::None, "this page: the routes of the API", index);
   router.add("GET", base + "/openapi.json", Role::None, "the OpenAPI 3.1 document of this API",
              [](const HttpRequest&, const PathParams&, Responder respond) {
                respond(json_response(200, openapi_document()));
@@ -370,6 +371,15 @@ void add_mission_routes(Router& router, MissionService& svc) {
                resp.body = std::get<std::string>(std::move(r));
                resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-tracks.csv\"");
                respond(std::move(resp));
+             });
+  router.add("GET", base + "/missions/{id}/definition", Role::Viewer,
+             "the mission's stored definition, every default filled in",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               if (!known_params(req, {}, err)) return respond(std::move(err));
+               auto r = s->definition(p.at("id"));
+               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+               respond(json_response(200, std::get<std::string>(std::move(r))));
              });
   router.add_ws(base + "/missions/{id}/stream", Role::Viewer, "WebSocket: a message per tick and particle frames",
                 [s](const HttpRequest& req, const PathParams& p) -> WsUpgrade {

@@ -28,7 +28,7 @@ void add_mission_routes(Router& router, MissionService& service);
 /// The OpenAPI 3.1 document (embedded from api/openapi.json at build time).
 const char* openapi_document();
 
-/// The page served at / until the browser app exists: every route of `router`.
+/// The page served at /api/v1 (and at / when the server has no web app): every route of `router`.
 std::string index_page(const Router& router);
 
 }  // namespace unisat::api

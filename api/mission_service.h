@@ -94,6 +94,8 @@ class MissionService {
   virtual JsonResult import_bundle(const MissionBundle& bundle) = 0;
   /// Every estimate of every stored tick as CSV (api/tracks_csv.h).
   virtual Result<std::string> tracks_csv(const std::string& id) = 0;
+  /// The mission's stored definition (every default filled in), JSON text.
+  virtual Result<std::string> definition(const std::string& id) = 0;
   virtual std::size_t max_stream_particles() const = 0;
 
   virtual bool ready(std::string& why) const = 0;

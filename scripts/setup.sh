@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the build and the tests need, only those that are missing.
+# Installs the Debian packages the build and the tests need, only those that are missing
+# (chromium: the browser tests drive Debian's /usr/bin/chromium headless).
 # Used by `make build`, `make run` and `make test`, so a fresh Debian 12 machine works.
 set -euo pipefail
 
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libboost-dev
-          libsqlite3-dev sqlite3 wrk curl)
+          libsqlite3-dev sqlite3 wrk curl chromium)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -12,6 +12,7 @@ add_library(unisat_cli
   mission_manager.cpp
   mission_session.cpp
   replay_session.cpp
+  static_files.cpp
   svg_plot.cpp
 )
 target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "api/mission_routes.h"
@@ -15,6 +16,7 @@
 #include "server/http_server.h"
 #include "server/metrics.h"
 #include "server/mission_manager.h"
+#include "server/static_files.h"
 
 namespace unisat::cli {
 namespace {
@@ -22,7 +24,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: unisat serve [--host 127.0.0.1] [--port 8080] [--db PATH] [--threads N] [--workers N]\n"
     "                    [--tokens FILE] [--particles N] [--max-missions N] [--retain-days D]\n"
-    "                    [--retain-missions N] [--max-import-mb N] [--demo] [--log-level LEVEL]\n"
+    "                    [--retain-missions N] [--max-import-mb N] [--web-root DIR] [--demo]\n"
+    "                    [--log-level LEVEL]\n"
     "  Starts the mission server: REST API and WebSocket stream under /api/v1 on one port.\n"
     "  --host          address to bind (default 127.0.0.1; another address needs --tokens)\n"
     "  --port          TCP port (default 8080; 0 = any free port, printed at start)\n"
@@ -37,11 +40,34 @@ constexpr const char* kUsage =
     "                  for D days (a number; default: keep them), at start and every hour\n"
     "  --retain-missions  keep only the N most recently updated ended missions (default: all)\n"
     "  --max-import-mb largest mission bundle POST /api/v1/missions/import takes (default 256)\n"
+    "  --web-root      the built browser app served at / (default: the `web` folder beside this\n"
+    "                  executable, which `make build` fills; without one, / lists the API routes)\n"
     "  --demo          create and start a simulated Base Config mission at start\n"
     "  --log-level     trace, debug, info (default), warn, error\n"
     "  SIGINT or SIGTERM: running missions finish their tick, are stored and marked interrupted.";
 
 int fail(const std::string& msg) { return usage_error("serve", kUsage, msg); }
+
+// The web app's folder: --web-root, or `web` beside the executable when it holds the app.
+std::optional<server::StaticFiles> web_root(const std::optional<std::string>& flag, std::string& err) {
+  if (flag) {
+    server::StaticFiles files(*flag);
+    if (auto why = files.usable(); !why.empty()) {
+      err = "--web-root " + *flag + ": " + why;
+      return std::nullopt;
+    }
+    return files;
+  }
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    server::StaticFiles files(exe.parent_path() / "web");
+    if (files.usable().empty()) return files;
+    spdlog::warn("web: {}: / lists the API routes instead of the browser app (make build builds it)",
+                 files.usable());
+  }
+  return std::nullopt;
+}
 
 bool parse_int(const std::optional<std::string>& v, long lo, long hi, long& out) {
   if (!v) return true;
@@ -62,7 +88,7 @@ int run_serve(const std::vector<std::string>& argv) {
   std::string err;
   auto args = parse_args(argv,
                          {"--host", "--port", "--db", "--threads", "--workers", "--tokens", "--particles",
-                          "--max-missions", "--log-level", "--retain-days", "--retain-missions", "--max-import-mb"},
+                          "--max-missions", "--log-level", "--retain-days", "--retain-missions", "--max-import-mb", "--web-root"},
                          {"--help", "--demo"}, err);
   if (!args) return fail(err);
   if (args->has("--help")) {
@@ -95,6 +121,10 @@ int run_serve(const std::vector<std::string>& argv) {
     if (used != v->size() || !(d > 0 && d <= 100000)) return fail("--retain-days must be a number of days in (0, 100000]");
     retain_days = d;
   }
+  std::string web_err;
+  const auto web = web_root(args->get("--web-root"), web_err);
+  if (!web_err.empty()) return fail(web_err);
+  if (web) spdlog::info("web: serving the browser app from {}", web->root().string());
   http_opts.port = static_cast<std::uint16_t>(port);
   const std::size_t import_bytes = static_cast<std::size_t>(max_import_mb) << 20;
   http_opts.body_limit_for = [import_bytes](std::string_view method, std::string_view target) -> std::size_t {
@@ -159,6 +189,11 @@ int run_serve(const std::vector<std::string>& argv) {
     std::string who;
     req.role = tokens.role_of(req, &who);
     spdlog::debug("{} {} {} ({})", req.request_id, req.method, req.target, who);
+    if (web && server::StaticFiles::handles(req)) {
+      api::HttpResponse r = web->serve(req);
+      metrics.count_response(r.status);
+      return respond(std::move(r));
+    }
     router.dispatch(req, [&metrics, respond = std::move(respond), id = req.request_id](api::HttpResponse r) {
       metrics.count_response(r.status);
       if (r.status >= 500) spdlog::warn("{} answered {}", id, r.status);

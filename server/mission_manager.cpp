@@ -509,4 +509,11 @@ api::Result<std::string> MissionManager::tracks_csv(const std::string& id) {
   return out;
 }
 
+api::Result<std::string> MissionManager::definition(const std::string& id) {
+  // From the store alone: no need to load the mission's session to answer it.
+  auto row = store_.mission(id);
+  if (!row) return not_found(id);
+  return row->definition_json;
+}
+
 }  // namespace unisat::server

@@ -66,6 +66,7 @@ class MissionManager : public api::MissionService {
   api::Result<std::string> export_bundle(const std::string& id) override;
   api::JsonResult import_bundle(const api::MissionBundle& bundle) override;
   api::Result<std::string> tracks_csv(const std::string& id) override;
+  api::Result<std::string> definition(const std::string& id) override;
   std::size_t max_stream_particles() const override { return options_.limits.stored_particles; }
   bool ready(std::string& why) const override;
   std::string metrics() const override;

@@ -48,6 +48,7 @@ foreach(t
     test_server
     test_simulation
     test_spatial_density
+    test_static_files
     test_store
     test_tracks_csv
   )
@@ -88,4 +89,16 @@ add_executable(bench_stream bench/bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE unisat_cli unisat_warnings)
 target_compile_definitions(bench_stream PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>")
 set_target_properties(bench_stream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
+# The browser app in Debian's Chromium (playwright-core), against a real `unisat serve`: one
+# ctest entry per test file in web/test. Release tree only (the sanitizer build skips them).
+if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
+  file(GLOB _web_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/web/test/*.test.mjs")
+  foreach(_t ${_web_tests})
+    get_filename_component(_name "${_t}" NAME_WE)
+    add_test(NAME "web: ${_name}" COMMAND "${UNISAT_NODE}" --test --test-reporter=spec "${_t}")
+    set_tests_properties("web: ${_name}" PROPERTIES TIMEOUT 300
+      ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_WEB_ROOT=${UNISAT_WEB_ROOT};UNISAT_SHOTS=${PROJECT_BINARY_DIR}/screenshots")
+  endforeach()
 endif()

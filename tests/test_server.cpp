@@ -378,3 +378,22 @@ TEST_CASE("missions survive a restart: finished ones keep their ticks, running o
   CHECK(r.at("ticks").get<int>() >= 2);
   CHECK(c.get("/api/v1/missions").json().at("missions").size() == 2);
 }
+
+TEST_CASE("a mission's stored definition is served with every default, and creates the same mission again", "[server]") {
+  ServerProcess server(fresh_db("definition.db"));
+  HttpClient c(server.port());
+  const std::string id = create(c, short_mission(30, 0));
+  const auto r = c.get("/api/v1/missions/" + id + "/definition");
+  REQUIRE(r.status == 200);
+  CHECK(r.header("content-type") == "application/json");
+  const json def = r.json();
+  CHECK(def.at("seed") == 3);
+  CHECK(def.at("workspace").contains("width"));
+  CHECK(def.at("sensor").at("r_out").is_number());  // a default filled in
+  CHECK(def.at("planner_params").at("horizon").is_number());
+  // POST it back: the same definition again (the stored form is a valid request).
+  const std::string again = create(c, def);
+  CHECK(c.get("/api/v1/missions/" + again + "/definition").json() == def);
+  CHECK(c.get("/api/v1/missions/m-0000000000000000/definition").status == 404);
+  CHECK(c.get("/api/v1/missions/" + id + "/definition?x=1").status == 422);
+}

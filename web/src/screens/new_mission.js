@@ -1,0 +1,6 @@
+// Placeholder until the screen lands.
+import { el } from '../dom.js';
+export function mountNewMission(root) {
+  root.append(el('p', {}, 'new_mission'));
+  return () => {};
+}
