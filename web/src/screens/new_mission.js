@@ -1,6 +1,329 @@
-// Placeholder until the screen lands.
+// The new-mission screen (#/new, #/new?scenario=NAME): the operator draws the workspace,
+// the prior clusters (and, for a simulated mission, optionally another truth), places the
+// agent, sets the parameters, and creates the mission (POST /missions), as a draft or
+// started at once (POST /missions/ID/start). A 422's JSON pointer puts the server's detail
+// beside the field it names.
+//
+// Test hook while mounted: window.__unisatEditor = {toScreen([x, y]) -> [clientX, clientY],
+// toWorld([clientX, clientY]) -> [x, y], clusters() and truthClusters() (as sent to the API),
+// definition() (the body of POST /missions), select(index, layer)}.
 import { el } from '../dom.js';
-export function mountNewMission(root) {
-  root.append(el('p', {}, 'new_mission'));
-  return () => {};
+import { ApiError, get, post } from '../api.js';
+import { createModel, definition, hasRandomClusters, isLive, loadDefinition, toApi, fromApi } from '../editor/model.js';
+import { createMapEditor } from '../editor/map_editor.js';
+import { createClusterPanel } from '../editor/cluster_panel.js';
+import { createParamsForm } from '../editor/params_form.js';
+import { createFieldErrors } from '../editor/field_errors.js';
+import '../editor/editor.css';
+
+export function mountNewMission(root, { query = {} } = {}) {
+  let mounted = true;
+  const model = createModel();
+  let layer = 'prior';
+  let selected = null;
+  let busy = false;
+  let scenarios = [];
+
+  const clusters = () => (layer === 'truth' ? model.truth : model.prior);
+  const base = () => (layer === 'truth' ? '/truth/clusters' : '/clusters');
+  const otherLayer = () => {
+    if (isLive(model) || hasRandomClusters(model) || model.truthMode !== 'other') return [];
+    return layer === 'truth' ? model.prior : model.truth;
+  };
+
+  // ---- layout -------------------------------------------------------------------------
+
+  const banner = el('div', { class: 'error-banner', 'data-testid': 'form-error', role: 'alert', hidden: true });
+  const status = el('div', { class: 'status-line muted', role: 'status', 'aria-live': 'polite' });
+  const scenarioSelect = el('select', { 'aria-label': 'Built-in scenario', 'data-testid': 'scenario-select' }, el('option', { value: '' }, 'loading\u2026'));
+  const loadBtn = el('button', { type: 'button', 'data-testid': 'scenario-load', title: 'Fill the whole editor from the scenario (clusters, truth, parameters)', onclick: () => loadScenario(scenarioSelect.value) }, 'Load');
+  const startAsIsBtn = el('button', { type: 'button', 'data-testid': 'scenario-start', title: 'Create and start {scenario: NAME} with the planner, seed and speed of the form', onclick: () => startScenario(scenarioSelect.value) }, 'Start as is');
+  const scenarioNote = el('div', { class: 'muted scenario-note' });
+  const draftBtn = el('button', { type: 'button', 'data-testid': 'create-draft', onclick: () => submit(false), title: 'POST /missions: the mission stays a draft' }, 'Create draft');
+  const startBtn = el('button', { type: 'button', class: 'primary', 'data-testid': 'create-start', onclick: () => submit(true), title: 'Create the mission and start it' }, 'Create and start');
+
+  // ---- parts --------------------------------------------------------------------------
+
+  let map = null;
+  let panel = null;
+  let form = null;
+  let errors = null;
+
+  function placeErrors() {
+    errors.place((ptr) => panel.slotFor(ptr));
+  }
+
+  function clearErrors(ptr) {
+    if (errors.clear(ptr)) placeErrors();
+  }
+
+  function select(i, opts = {}) {
+    selected = i;
+    panel.render();
+    map.render();
+    placeErrors();
+    if (opts.keepFocus) {
+      const input = panel.element.querySelector(`input[data-pointer="${base()}/${i}/name"]`);
+      if (input) {
+        input.focus();
+        input.setSelectionRange(input.value.length, input.value.length);
+      }
+    }
+  }
+
+  function setLayer(l) {
+    layer = l;
+    selected = null;
+    map.setTool(map.tool());
+    panel.render();
+    placeErrors();
+  }
+
+  map = createMapEditor({
+    model,
+    layer: () => layer,
+    // The placeholder cluster of random_clusters is not drawn: the clusters come per run.
+    clusters: () => (hasRandomClusters(model) ? [] : clusters()),
+    inactive: otherLayer,
+    selected: () => selected,
+    select: (i) => { selected = i; panel.render(); placeErrors(); },
+    clustersEditable: () => !hasRandomClusters(model),
+    changed(kind, i) {
+      if (kind === 'geometry') {
+        panel.refreshSelected();
+        clearErrors(`${base()}/${i}/spatial`);
+      } else if (kind === 'add' || kind === 'remove') {
+        panel.render();
+        errors.clear(base());
+        placeErrors();
+      } else if (kind === 'agent') {
+        form.refresh();
+        clearErrors('/agent/start');
+      } else if (kind === 'workspace') {
+        form.refresh();
+        clearErrors('/workspace');
+      }
+    },
+  });
+
+  panel = createClusterPanel({
+    model: () => model,
+    layer: () => layer,
+    setLayer,
+    clusters,
+    selected: () => selected,
+    select,
+    base,
+    remove(i) {
+      clusters().splice(i, 1);
+      selected = null;
+      panel.render();
+      map.render();
+      errors.clear(base());
+      placeErrors();
+    },
+    changed(kind, i, ptr) {
+      map.render();
+      if (kind === 'cardinality') panel.refreshSelected();
+      clearErrors(ptr);
+    },
+    setTruthMode(mode) {
+      model.truthMode = mode;
+      if (mode === 'other' && !model.truth.length) model.truth = model.prior.map((c) => fromApi(toApi(c)));
+      if (mode === 'prior') layer = 'prior';
+      selected = null;
+      panel.render();
+      map.render();
+      clearErrors('/truth');
+    },
+    dropRandomClusters() {
+      delete model.def.random_clusters;
+      panel.render();
+      map.render();
+      clearErrors('/random_clusters');
+    },
+  });
+
+  form = createParamsForm({
+    model: () => model,
+    onChange(ptr) {
+      clearErrors(ptr);
+      if (ptr === '/source') {
+        if (isLive(model)) layer = 'prior';
+        selected = layer === 'prior' ? selected : null;
+        panel.render();
+        placeErrors();
+      }
+      map.render();
+    },
+  });
+  errors = createFieldErrors({ root, banner });
+
+  const panelEl = el('aside', { class: 'nm-panel', 'aria-label': 'Mission definition' },
+    el('div', { class: 'nm-scroll' },
+      banner,
+      el('section', { class: 'nm-section scenario-bar' },
+        el('h3', {}, 'Built-in scenario'),
+        el('div', { class: 'row' }, scenarioSelect, loadBtn, startAsIsBtn),
+        scenarioNote),
+      el('section', { class: 'nm-section' }, el('h3', {}, 'Clusters'), panel.element),
+      el('section', { class: 'nm-section' }, el('h3', {}, 'Parameters'), form.element)),
+    el('div', { class: 'nm-actions' }, status, el('div', { class: 'row' }, draftBtn, startBtn)));
+
+  const screen = el('div', { class: 'new-mission' }, el('div', { class: 'nm-map' }, map.element), panelEl);
+  root.append(screen);
+  panel.render();
+
+  // ---- actions ------------------------------------------------------------------------
+
+  function setBusy(b, text = '') {
+    busy = b;
+    for (const btn of [draftBtn, startBtn, startAsIsBtn, loadBtn]) btn.disabled = b;
+    status.textContent = text;
+  }
+
+  function showBanner(text, extra) {
+    banner.replaceChildren(el('div', {}, text), extra ?? null);
+    banner.hidden = false;
+    banner.scrollIntoView({ block: 'nearest' });
+  }
+
+  // Puts the server's error beside its field: selects the cluster it names first.
+  function showProblem(e) {
+    const detail = e.problem?.detail || e.message;
+    const ptr = e.pointer;
+    if (!(e instanceof ApiError) || !ptr || !ptr.startsWith('/') || e.status !== 422) {
+      showBanner(`${e.status ? `${e.status} ` : ''}${detail}`);
+      return;
+    }
+    const m = ptr.match(/^(\/truth)?\/clusters\/(\d+)/);
+    if (m) {
+      const l = m[1] ? 'truth' : 'prior';
+      const list = l === 'truth' ? model.truth : model.prior;
+      if (list[Number(m[2])]) {
+        layer = l;
+        selected = Number(m[2]);
+        panel.render();
+        map.render();
+      }
+    }
+    errors.set(ptr, detail);
+    placeErrors();
+    const span = root.querySelector(`.field-error[data-pointer="${CSS.escape(ptr)}"]`);
+    const details = span?.closest('details');
+    if (details) details.open = true;
+    span?.scrollIntoView({ block: 'center' });
+  }
+
+  async function submit(start) {
+    if (busy) return;
+    errors.clear();
+    placeErrors();
+    setBusy(true, 'Creating the mission\u2026');
+    let mission;
+    try {
+      mission = await post('/missions', definition(model));
+    } catch (e) {
+      setBusy(false);
+      if (mounted) showProblem(e);
+      return;
+    }
+    if (start) {
+      setBusy(true, 'Starting\u2026');
+      try {
+        await post(`/missions/${mission.id}/start`);
+      } catch (e) {
+        setBusy(false);
+        if (mounted) showBanner(`Mission ${mission.id} was created but did not start: ${e.message}`, el('a', { href: `#/missions/${mission.id}` }, 'Open the draft'));
+        return;
+      }
+    }
+    setBusy(false);
+    if (mounted) location.hash = `#/missions/${mission.id}`;
+  }
+
+  async function startScenario(name) {
+    if (busy || !name) return;
+    errors.clear();
+    placeErrors();
+    const body = { scenario: name };
+    for (const k of ['planner', 'seed', 'speed']) if (model.def[k] !== undefined) body[k] = model.def[k];
+    setBusy(true, `Starting scenario ${name}\u2026`);
+    try {
+      const mission = await post('/missions', body);
+      await post(`/missions/${mission.id}/start`);
+      if (mounted) location.hash = `#/missions/${mission.id}`;
+    } catch (e) {
+      if (mounted) showProblem(e);
+    } finally {
+      setBusy(false);
+    }
+  }
+
+  function describeScenario(name) {
+    const sc = scenarios.find((x) => x.name === name);
+    if (!sc) return '';
+    const d = sc.definition;
+    if (d.random_clusters) return 'Draws its clusters at random for every run (no clusters to edit).';
+    const n = d.clusters?.length ?? 0;
+    return `${n} cluster${n === 1 ? '' : 's'}${d.truth ? ', with its own truth' : ', truth = prior'}${d.random_start ? ', random agent start' : ''}.`;
+  }
+
+  function loadScenario(name) {
+    const sc = scenarios.find((x) => x.name === name);
+    if (!sc) {
+      showBanner(`There is no built-in scenario "${name}".`);
+      return;
+    }
+    loadDefinition(model, sc.definition, sc.name);
+    layer = 'prior';
+    selected = null;
+    errors.clear();
+    banner.hidden = true;
+    form.refresh();
+    panel.render();
+    map.fit();
+    placeErrors();
+    screen.dataset.scenario = sc.name;
+    status.textContent = `Loaded scenario ${sc.name}.`;
+  }
+
+  scenarioSelect.addEventListener('change', () => { scenarioNote.textContent = describeScenario(scenarioSelect.value); });
+
+  (async () => {
+    try {
+      const data = await get('/scenarios');
+      if (!mounted) return;
+      scenarios = data.scenarios ?? [];
+      scenarioSelect.replaceChildren(...scenarios.map((sc) => el('option', { value: sc.name }, sc.name)));
+      const want = query.scenario;
+      if (want) {
+        scenarioSelect.value = want;
+        loadScenario(want);
+      }
+      scenarioNote.textContent = describeScenario(scenarioSelect.value);
+    } catch (e) {
+      if (!mounted) return;
+      scenarioSelect.replaceChildren(el('option', { value: '' }, 'unavailable'));
+      showBanner(`Could not load the built-in scenarios: ${e.message}`);
+    }
+  })();
+
+  window.__unisatEditor = {
+    toScreen: (p) => map.toScreen(p),
+    toWorld: (p) => map.toWorld(p),
+    clusters: () => model.prior.map(toApi),
+    truthClusters: () => model.truth.map(toApi),
+    definition: () => definition(model),
+    select(i, l = 'prior') {
+      if (l !== layer) setLayer(l);
+      select(i);
+    },
+  };
+
+  return () => {
+    mounted = false;
+    map.destroy();
+    delete window.__unisatEditor;
+  };
 }

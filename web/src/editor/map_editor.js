@@ -1,0 +1,618 @@
+// The planar map of the mission editor: an SVG in metres (x east, y north) with a grid, a
+// scale bar, pan and zoom, and the drawing tools (workspace, Gaussian cluster, uniform
+// polygon cluster, agent start). It edits the model it is given in place and reports each
+// change through ctx.changed(kind, index); kinds: geometry, add, remove, agent, workspace.
+//
+// ctx: {model, layer() -> 'prior'|'truth', clusters() (the layer being edited),
+//       inactive() (the other layer's clusters to draw faintly, or []), selected() -> index|null,
+//       select(index|null), changed(kind, index), clustersEditable() -> bool}
+import { el } from '../dom.js';
+import { s } from './svg.js';
+import { createView, toLocal, toWorld, zoomAt, fitBox, resize } from './view.js';
+import { axesFromCov, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
+import { freshName, newGaussian, newPolygon, setAxes } from './model.js';
+
+export const TOOLS = [
+  { id: 'select', key: 'v', label: 'Select', title: 'Select / move (V): click a cluster to select it, drag it or its handles; drag empty ground to pan' },
+  { id: 'workspace', key: 'w', label: 'Workspace', title: 'Workspace (W): drag out the rectangle [0, width] x [0, height]; it is anchored at the origin (the API has no polygon workspace)' },
+  { id: 'gaussian', key: 'g', label: 'Gaussian', title: 'Gaussian cluster (G): press at the mean and drag out the first axis of the 2-sigma ellipse; the second axis has its own handle' },
+  { id: 'polygon', key: 'p', label: 'Polygon', title: 'Uniform polygon cluster (P): click the vertices; double-click, Enter or a click on the first vertex closes; Backspace removes the last; Esc cancels' },
+  { id: 'agent', key: 'a', label: 'Agent', title: 'Agent start (A): click where the agent starts' },
+  { id: 'pan', key: 'h', label: 'Pan', title: 'Pan (H): drag to move the map (or the middle button, or Space + drag, with any tool); wheel zooms' },
+];
+
+const HINTS = {
+  select: 'Click a cluster to select it; drag it or its handles. Delete removes it.',
+  workspace: 'Drag from anywhere: the workspace is [0, x] x [0, y] of the pointer.',
+  gaussian: 'Press at the mean, drag out the first 2-sigma axis.',
+  polygon: 'Click vertices; double-click or Enter closes, Esc cancels.',
+  agent: 'Click where the agent starts.',
+  pan: 'Drag to pan, wheel to zoom.',
+};
+
+const HANDLE_R = 6;
+
+const isEditable = (t) => t && (t.isContentEditable || /^(INPUT|TEXTAREA|SELECT)$/.test(t.tagName));
+
+export function createMapEditor(ctx) {
+  const view = createView();
+  let tool = 'select';
+  let drag = null; // the gesture in progress
+  let draft = null; // polygon vertices being clicked
+  let hover = null; // world point under the pointer
+  let spaceHeld = false;
+  let pointerInside = false;
+  let lastPress = { t: 0, x: 0, y: 0, count: 0 };
+  let fitted = false;
+  let toastTimer = null;
+
+  const toolButtons = TOOLS.map((t) =>
+    el('button', {
+      type: 'button', class: 'tool', dataset: { tool: t.id }, title: t.title, 'aria-pressed': 'false',
+      onclick: () => setTool(t.id),
+    }, t.label, el('kbd', {}, t.key.toUpperCase())));
+  const hint = el('span', { class: 'map-hint muted' });
+  const toolbar = el('div', { class: 'map-toolbar', role: 'toolbar', 'aria-label': 'Map tools' },
+    toolButtons,
+    el('span', { class: 'sep' }),
+    el('button', { type: 'button', title: 'Fit the workspace and clusters (F)', dataset: { action: 'fit' }, onclick: () => fit() }, 'Fit'),
+    el('button', { type: 'button', title: 'Zoom in (+)', 'aria-label': 'Zoom in', onclick: () => zoomCentre(1.25) }, '+'),
+    el('button', { type: 'button', title: 'Zoom out (-)', 'aria-label': 'Zoom out', onclick: () => zoomCentre(0.8) }, '\u2212'),
+    hint);
+
+  const svg = s('svg', { class: 'editor-map', 'data-testid': 'editor-map', role: 'application', 'aria-label': 'Mission map (metres, x east, y north)' });
+  const readout = el('div', { class: 'map-readout', 'data-testid': 'cursor-readout', hidden: true });
+  const toast = el('div', { class: 'map-toast', role: 'status', 'aria-live': 'polite', hidden: true });
+  const stage = el('div', { class: 'map-stage' }, svg, readout, toast);
+  const element = el('div', { class: 'map-wrap' }, toolbar, stage);
+
+  function message(text) {
+    toast.textContent = text;
+    toast.hidden = false;
+    clearTimeout(toastTimer);
+    toastTimer = setTimeout(() => { toast.hidden = true; }, 4000);
+  }
+
+  function setTool(id) {
+    if (id !== 'polygon' && draft) draft = null;
+    tool = id;
+    for (const b of toolButtons) b.setAttribute('aria-pressed', String(b.dataset.tool === id));
+    hint.textContent = HINTS[id];
+    hint.title = HINTS[id];
+    svg.dataset.tool = id;
+    render();
+  }
+
+  const ws = () => ctx.model.def.workspace ?? { width: 1216, height: 1230 };
+  const agentStart = () => ctx.model.def.agent?.start ?? [600, 600];
+
+  function localOf(e) {
+    const r = svg.getBoundingClientRect();
+    return [e.clientX - r.left, e.clientY - r.top];
+  }
+  const worldOf = (e) => toWorld(view, localOf(e));
+  const snapped = ([x, y]) => [snap(x, view.k), snap(y, view.k)];
+
+  // Bounds of everything there is to see: the workspace, the clusters, the agent.
+  function bounds() {
+    const w = ws();
+    let b = [Math.min(0, w.width), Math.min(0, w.height), Math.max(0, w.width), Math.max(0, w.height)];
+    const add = ([x, y]) => { b = [Math.min(b[0], x), Math.min(b[1], y), Math.max(b[2], x), Math.max(b[3], y)]; };
+    for (const c of [...ctx.clusters(), ...ctx.inactive()]) {
+      const sp = c.spatial;
+      if (sp?.type === 'gaussian' && c.axes) {
+        const r = 2 * Math.max(c.axes.s1, c.axes.s2);
+        add([sp.mean[0] - r, sp.mean[1] - r]);
+        add([sp.mean[0] + r, sp.mean[1] + r]);
+      } else if (sp?.type === 'uniform_polygon') sp.vertices.forEach(add);
+    }
+    add(agentStart());
+    return b;
+  }
+
+  function fit() {
+    fitBox(view, bounds());
+    render();
+  }
+
+  function zoomCentre(f) {
+    zoomAt(view, f, view.w / 2, view.h / 2);
+    render();
+  }
+
+  // ---- drawing ------------------------------------------------------------------------
+
+  function gridLayer() {
+    const g = s('g', { class: 'grid' });
+    const step = niceStep(70 / view.k);
+    const [xa, yb] = toWorld(view, [0, view.h]);
+    const [xb, ya] = toWorld(view, [view.w, 0]);
+    for (let x = Math.ceil(xa / step) * step; x <= xb; x += step) {
+      const [px] = toLocal(view, [x, 0]);
+      g.append(s('line', { x1: px, y1: 0, x2: px, y2: view.h, class: Math.abs(x) < step / 2 ? 'axis' : null }));
+      g.append(s('text', { x: px + 3, y: 12, class: 'grid-label' }, +x.toFixed(6)));
+    }
+    for (let y = Math.ceil(yb / step) * step; y <= ya; y += step) {
+      const [, py] = toLocal(view, [0, y]);
+      g.append(s('line', { x1: 0, y1: py, x2: view.w, y2: py, class: Math.abs(y) < step / 2 ? 'axis' : null }));
+      g.append(s('text', { x: 3, y: py - 3, class: 'grid-label' }, +y.toFixed(6)));
+    }
+    return g;
+  }
+
+  function scaleBar() {
+    const len = niceStep(90 / view.k);
+    const px = len * view.k;
+    const x = 12;
+    const y = view.h - 12;
+    return s('g', { class: 'scalebar', 'data-testid': 'scale-bar' },
+      s('rect', { x: x - 4, y: y - 18, width: px + 8, height: 24, class: 'scalebar-bg' }),
+      s('path', { d: `M${x} ${y - 6} V${y} H${x + px} V${y - 6}` }),
+      s('text', { x: x + px / 2, y: y - 8, 'text-anchor': 'middle' }, formatMetres(len)));
+  }
+
+  function workspaceLayer() {
+    const w = ws();
+    const [x0, y0] = toLocal(view, [0, w.height]);
+    const [x1, y1] = toLocal(view, [w.width, 0]);
+    const g = s('g', { class: 'workspace', 'data-testid': 'workspace' },
+      s('rect', { x: Math.min(x0, x1), y: Math.min(y0, y1), width: Math.abs(x1 - x0), height: Math.abs(y1 - y0) }));
+    g.append(s('text', { x: Math.min(x0, x1) + 6, y: Math.min(y0, y1) + 16, class: 'ws-label' },
+      `workspace ${+(+w.width).toFixed(1)} \u00d7 ${+(+w.height).toFixed(1)} m${ctx.clustersEditable() ? '' : ' \u00b7 clusters drawn at random per run'}`));
+    const [ox, oy] = toLocal(view, [0, 0]);
+    g.append(s('circle', { cx: ox, cy: oy, r: 3, class: 'origin' }));
+    g.append(s('text', { x: ox + 5, y: oy + 14, class: 'ws-label' }, '(0, 0)'));
+    if (tool === 'select' || tool === 'workspace') {
+      g.append(s('rect', { x: x1 - HANDLE_R, y: y0 - HANDLE_R, width: 2 * HANDLE_R, height: 2 * HANDLE_R, class: 'handle ws-handle', dataset: { handle: 'ws' } },
+        s('title', {}, 'Drag to resize the workspace')));
+    }
+    return g;
+  }
+
+  function clusterShape(c, i, { active, truth, selected }) {
+    const sp = c.spatial ?? {};
+    const cls = ['cl', truth ? 'truth' : 'prior', active ? 'active' : 'inactive', selected ? 'selected' : ''].join(' ');
+    const attrs = { class: cls, dataset: { index: i, layer: truth ? 'truth' : 'prior', role: active ? 'cluster' : 'ghost' } };
+    attrs['data-testid'] = truth ? 'truth-cluster' : 'cluster';
+    const g = s('g', attrs);
+    let labelAt = null;
+    if (sp.type === 'gaussian') {
+      const a = c.axes;
+      const [cx, cy] = toLocal(view, sp.mean);
+      const deg = (-a.angle * 180) / Math.PI;
+      g.append(s('ellipse', { cx, cy, rx: Math.max(2 * a.s1 * view.k, 1), ry: Math.max(2 * a.s2 * view.k, 1), transform: `rotate(${deg} ${cx} ${cy})`, class: 'shape' }));
+      g.append(s('ellipse', { cx, cy, rx: Math.max(a.s1 * view.k, 0.5), ry: Math.max(a.s2 * view.k, 0.5), transform: `rotate(${deg} ${cx} ${cy})`, class: 'inner' }));
+      g.append(s('path', { d: `M${cx - 4} ${cy}H${cx + 4}M${cx} ${cy - 4}V${cy + 4}`, class: 'cross' }));
+      labelAt = [cx, cy - 2 * Math.max(a.s1, a.s2) * view.k - 6];
+    } else if (sp.type === 'uniform_polygon') {
+      const pts = sp.vertices.map((v) => toLocal(view, v));
+      g.append(s('path', { d: `M${pts.map((p) => p.join(' ')).join('L')}Z`, class: 'shape' }));
+      const top = pts.reduce((m, p) => (p[1] < m[1] ? p : m), pts[0]);
+      labelAt = [pts.reduce((t, p) => t + p[0], 0) / pts.length, top[1] - 6];
+    } else if (sp.type === 'grid') {
+      const o = sp.origin ?? [0, 0];
+      const cell = sp.cell ?? 10;
+      const rows = sp.weights?.length ?? 0;
+      const cols = sp.weights?.[0]?.length ?? 0;
+      const [x0, y0] = toLocal(view, [o[0], o[1] + rows * cell]);
+      const [x1, y1] = toLocal(view, [o[0] + cols * cell, o[1]]);
+      g.append(s('rect', { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: 'shape' }));
+      labelAt = [(x0 + x1) / 2, y0 - 6];
+    } else if (sp.type === 'mixture') {
+      // Drawn as its Gaussian and polygon components (not editable here).
+      for (const comp of sp.components ?? []) {
+        const sub = clusterShape({ spatial: comp.spatial, axes: comp.spatial?.type === 'gaussian' ? axesFromCov(comp.spatial.cov) : undefined }, i, { active, truth, selected });
+        for (const n of [...sub.childNodes]) if (n.tagName !== 'text') g.append(n);
+      }
+      const [cx, cy] = toLocal(view, mixtureCentre(sp));
+      labelAt = [cx, cy - 10];
+    }
+    if (labelAt && c.name !== undefined) g.append(s('text', { x: labelAt[0], y: labelAt[1], 'text-anchor': 'middle', class: 'cl-label' }, c.name || `cluster${i}`));
+    return g;
+  }
+
+  function handlesOf(c) {
+    const sp = c.spatial;
+    const g = s('g', { class: 'handles' });
+    if (sp.type === 'gaussian') {
+      const a = c.axes;
+      const u = [Math.cos(a.angle), Math.sin(a.angle)];
+      const p1 = [sp.mean[0] + 2 * a.s1 * u[0], sp.mean[1] + 2 * a.s1 * u[1]];
+      const p2 = [sp.mean[0] - 2 * a.s2 * u[1], sp.mean[1] + 2 * a.s2 * u[0]];
+      const [cx, cy] = toLocal(view, sp.mean);
+      const [x1, y1] = toLocal(view, p1);
+      const [x2, y2] = toLocal(view, p2);
+      g.append(s('path', { d: `M${cx} ${cy}L${x1} ${y1}M${cx} ${cy}L${x2} ${y2}`, class: 'axis-line' }));
+      g.append(s('rect', { x: cx - HANDLE_R, y: cy - HANDLE_R, width: 2 * HANDLE_R, height: 2 * HANDLE_R, class: 'handle', dataset: { handle: 'center' } }, s('title', {}, 'Move the mean')));
+      g.append(s('circle', { cx: x1, cy: y1, r: HANDLE_R, class: 'handle axis1', dataset: { handle: 'axis1' } }, s('title', {}, 'First axis (2 sigma): length and rotation')));
+      g.append(s('circle', { cx: x2, cy: y2, r: HANDLE_R, class: 'handle axis2', dataset: { handle: 'axis2' } }, s('title', {}, 'Second axis (2 sigma)')));
+    } else if (sp.type === 'uniform_polygon') {
+      sp.vertices.forEach((v, vi) => {
+        const [x, y] = toLocal(view, v);
+        g.append(s('circle', { cx: x, cy: y, r: HANDLE_R - 1, class: 'handle', dataset: { handle: 'vertex', vi } }, s('title', {}, `Vertex ${vi}`)));
+      });
+    }
+    return g;
+  }
+
+  function agentLayer() {
+    const start = agentStart();
+    const [x, y] = toLocal(view, start);
+    const sensor = ctx.model.def.sensor ?? {};
+    const random = ctx.model.def.random_start && ctx.model.def.source !== 'live';
+    const g = s('g', { class: `agent${random ? ' random' : ''}`, 'data-testid': 'agent-start', dataset: { role: 'agent' } });
+    const rout = Number(sensor.r_out) || 0;
+    const rin = Number(sensor.r_in) || 0;
+    if (rout > 0) g.append(s('circle', { cx: x, cy: y, r: rout * view.k, class: 'ring out' }));
+    if (rin > 0) g.append(s('circle', { cx: x, cy: y, r: rin * view.k, class: 'ring in' }));
+    g.append(s('path', { d: `M${x} ${y - 9}L${x + 7} ${y + 6}L${x} ${y + 2}L${x - 7} ${y + 6}Z`, class: 'marker' }));
+    g.append(s('text', { x: x + 10, y: y - 8, class: 'agent-label' }, random ? 'agent (random start)' : 'agent'));
+    return g;
+  }
+
+  function draftLayer() {
+    const g = s('g', { class: 'draft' });
+    if (!draft) return g;
+    const pts = draft.map((v) => toLocal(view, v));
+    const all = hover ? [...pts, toLocal(view, hover)] : pts;
+    if (all.length > 1) g.append(s('path', { d: `M${all.map((p) => p.join(' ')).join('L')}` }));
+    pts.forEach(([x, y], i) => g.append(s('circle', { cx: x, cy: y, r: i === 0 ? 6 : 4, class: i === 0 ? 'first' : null })));
+    return g;
+  }
+
+  function render() {
+    if (view.w <= 0) return;
+    const list = ctx.clusters();
+    const truthLayer = ctx.layer() === 'truth';
+    const sel = ctx.selected();
+    const nodes = [s('rect', { x: 0, y: 0, width: view.w, height: view.h, class: 'ground' }), workspaceLayer(), gridLayer()];
+    const ghosts = s('g', { class: 'ghosts' });
+    ctx.inactive().forEach((c, i) => ghosts.append(clusterShape(c, i, { active: false, truth: !truthLayer, selected: false })));
+    const active = s('g', { class: 'clusters' });
+    list.forEach((c, i) => active.append(clusterShape(c, i, { active: true, truth: truthLayer, selected: i === sel })));
+    nodes.push(agentLayer(), ghosts, active);
+    if (sel !== null && list[sel] && !draft && tool !== 'pan') nodes.push(handlesOf(list[sel]));
+    nodes.push(draftLayer(), scaleBar());
+    svg.replaceChildren(...nodes);
+    svg.dataset.world = JSON.stringify({ k: view.k, x0: view.x0, y0: view.y0 });
+  }
+
+  // ---- gestures -----------------------------------------------------------------------
+
+  function pressCount(e) {
+    const now = e.timeStamp;
+    const near = Math.hypot(e.clientX - lastPress.x, e.clientY - lastPress.y) < 6;
+    lastPress = { t: now, x: e.clientX, y: e.clientY, count: near && now - lastPress.t < 450 ? lastPress.count + 1 : 1 };
+    return lastPress.count;
+  }
+
+  function closeDraft() {
+    if (!draft) return;
+    const problem = polygonProblem(draft);
+    if (problem) {
+      message(`Polygon refused: ${problem}. Keep clicking, Backspace removes the last vertex, Esc cancels.`);
+      return;
+    }
+    const list = ctx.clusters();
+    list.push(newPolygon(freshName(list), draft));
+    draft = null;
+    toast.hidden = true;
+    ctx.select(list.length - 1);
+    ctx.changed('add', list.length - 1);
+    render();
+  }
+
+  function clusterIndexAt(target) {
+    const g = target.closest?.('[data-role="cluster"]');
+    return g ? Number(g.dataset.index) : null;
+  }
+
+  function onPointerDown(e) {
+    svg.focus({ preventScroll: true });
+    const local = localOf(e);
+    const p = toWorld(view, local);
+    const count = pressCount(e);
+    if (e.button === 1 || (e.button === 0 && (tool === 'pan' || spaceHeld))) {
+      e.preventDefault();
+      drag = { kind: 'pan', start: local, x0: view.x0, y0: view.y0 };
+      svg.setPointerCapture(e.pointerId);
+      svg.classList.add('panning');
+      return;
+    }
+    if (e.button !== 0) return;
+    e.preventDefault();
+    const list = ctx.clusters();
+    const sel = ctx.selected();
+    const handle = e.target.closest?.('[data-handle]');
+    if (handle && !draft) {
+      const kind = handle.dataset.handle;
+      if (kind === 'ws') drag = { kind: 'workspace' };
+      else if (kind === 'center') drag = { kind: 'move', i: sel, start: p, orig: JSON.parse(JSON.stringify(list[sel].spatial)) };
+      else if (kind === 'axis1' || kind === 'axis2') drag = { kind, i: sel };
+      else if (kind === 'vertex') drag = { kind: 'vertex', i: sel, vi: Number(handle.dataset.vi), orig: list[sel].spatial.vertices.map((v) => [...v]) };
+      svg.setPointerCapture(e.pointerId);
+      return;
+    }
+    const editable = ctx.clustersEditable();
+    if (tool === 'select') {
+      const i = clusterIndexAt(e.target);
+      if (i !== null) {
+        ctx.select(i);
+        const sp = list[i].spatial;
+        if (sp.type === 'gaussian' || sp.type === 'uniform_polygon') drag = { kind: 'move', i, start: p, orig: JSON.parse(JSON.stringify(sp)) };
+      } else if (e.target.closest?.('[data-role="agent"]')) {
+        drag = { kind: 'agent', offset: [agentStart()[0] - p[0], agentStart()[1] - p[1]] };
+      } else {
+        if (sel !== null) ctx.select(null);
+        drag = { kind: 'pan', start: local, x0: view.x0, y0: view.y0 };
+        svg.classList.add('panning');
+      }
+      render();
+    } else if (tool === 'workspace') {
+      drag = { kind: 'workspace' };
+      onDragMove(p, local);
+    } else if (tool === 'gaussian') {
+      if (!editable) return message('This mission draws its clusters per run: there are no clusters to edit.');
+      const mean = snapped(p);
+      list.push(newGaussian(freshName(list), mean, 50, 50, 0));
+      const i = list.length - 1;
+      ctx.select(i);
+      ctx.changed('add', i);
+      drag = { kind: 'create', i, start: local };
+      render();
+    } else if (tool === 'polygon') {
+      if (!editable) return message('This mission draws its clusters per run: there are no clusters to edit.');
+      const q = snapped(p);
+      if (!draft) {
+        if (count > 1) return; // the rest of the double-click that closed the last polygon
+        draft = [q];
+        ctx.select(null);
+      } else {
+        const [fx, fy] = toLocal(view, draft[0]);
+        const [lx, ly] = toLocal(view, draft[draft.length - 1]);
+        if (count > 1 || (draft.length >= 3 && Math.hypot(local[0] - fx, local[1] - fy) < 8)) return closeDraft();
+        if (Math.hypot(local[0] - lx, local[1] - ly) >= 3) draft.push(q);
+      }
+      render();
+      return;
+    } else if (tool === 'agent') {
+      drag = { kind: 'agent', offset: [0, 0] };
+      onDragMove(p, local);
+    }
+    if (drag) svg.setPointerCapture(e.pointerId);
+  }
+
+  function onDragMove(p, local) {
+    const list = ctx.clusters();
+    const q = snapped(p);
+    switch (drag.kind) {
+      case 'pan':
+        view.x0 = drag.x0 - (local[0] - drag.start[0]) / view.k;
+        view.y0 = drag.y0 + (local[1] - drag.start[1]) / view.k;
+        break;
+      case 'workspace': {
+        const w = ctx.model.def.workspace ?? (ctx.model.def.workspace = {});
+        w.width = Math.max(q[0], 1);
+        w.height = Math.max(q[1], 1);
+        ctx.changed('workspace');
+        break;
+      }
+      case 'agent': {
+        const a = ctx.model.def.agent ?? (ctx.model.def.agent = {});
+        a.start = snapped([p[0] + drag.offset[0], p[1] + drag.offset[1]]);
+        ctx.changed('agent');
+        break;
+      }
+      case 'move': {
+        const c = list[drag.i];
+        const dx = snap(p[0] - drag.start[0], view.k);
+        const dy = snap(p[1] - drag.start[1], view.k);
+        if (c.spatial.type === 'gaussian') c.spatial.mean = [drag.orig.mean[0] + dx, drag.orig.mean[1] + dy];
+        else c.spatial.vertices = drag.orig.vertices.map(([x, y]) => [x + dx, y + dy]);
+        ctx.changed('geometry', drag.i);
+        break;
+      }
+      case 'create':
+      case 'axis1':
+      case 'axis2': {
+        const c = list[drag.i];
+        if (drag.kind === 'create' && Math.hypot(local[0] - drag.start[0], local[1] - drag.start[1]) < 4) return;
+        const m = c.spatial.mean;
+        const v = [p[0] - m[0], p[1] - m[1]];
+        const len = Math.round((Math.hypot(v[0], v[1]) / 2) * 10) / 10;
+        const dir = Math.atan2(v[1], v[0]);
+        if (drag.kind === 'create') setAxes(c, { s1: len, s2: len / 2, angle: dir });
+        else if (drag.kind === 'axis1') setAxes(c, { ...c.axes, s1: len, angle: dir });
+        else setAxes(c, { ...c.axes, s2: len, angle: dir - Math.PI / 2 });
+        ctx.changed('geometry', drag.i);
+        break;
+      }
+      case 'vertex': {
+        const c = list[drag.i];
+        c.spatial.vertices[drag.vi] = q;
+        ctx.changed('geometry', drag.i);
+        break;
+      }
+      default:
+    }
+    render();
+  }
+
+  function onPointerMove(e) {
+    const local = localOf(e);
+    const p = toWorld(view, local);
+    hover = p;
+    readout.hidden = false;
+    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m`;
+    if (drag) onDragMove(p, local);
+    else if (draft) render();
+  }
+
+  function onPointerUp(e) {
+    if (!drag) return;
+    const d = drag;
+    drag = null;
+    svg.classList.remove('panning');
+    if (svg.hasPointerCapture?.(e.pointerId)) svg.releasePointerCapture(e.pointerId);
+    if (d.kind === 'vertex') {
+      const c = ctx.clusters()[d.i];
+      const problem = polygonProblem(c.spatial.vertices);
+      if (problem) {
+        c.spatial.vertices = d.orig;
+        message(`Vertex move refused: ${problem}.`);
+        ctx.changed('geometry', d.i);
+        render();
+      }
+    }
+  }
+
+  function onWheel(e) {
+    e.preventDefault();
+    const [px, py] = localOf(e);
+    const dy = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaY;
+    zoomAt(view, Math.exp(-dy * 0.0015), px, py);
+    render();
+  }
+
+  function onDblClick(e) {
+    e.preventDefault();
+    if (tool === 'polygon' && draft && draft.length >= 3) closeDraft();
+  }
+
+  function removeSelected() {
+    const sel = ctx.selected();
+    const list = ctx.clusters();
+    if (sel === null || !list[sel]) return;
+    list.splice(sel, 1);
+    ctx.select(null);
+    ctx.changed('remove', sel);
+    render();
+  }
+
+  function nudge(dx, dy) {
+    const sel = ctx.selected();
+    const c = ctx.clusters()[sel];
+    if (!c) return false;
+    const sp = c.spatial;
+    if (sp.type === 'gaussian') sp.mean = [sp.mean[0] + dx, sp.mean[1] + dy];
+    else if (sp.type === 'uniform_polygon') sp.vertices = sp.vertices.map(([x, y]) => [x + dx, y + dy]);
+    else return false;
+    ctx.changed('geometry', sel);
+    render();
+    return true;
+  }
+
+  function onKeyDown(e) {
+    if (isEditable(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
+    if (document.querySelector('dialog[open]')) return;
+    const k = e.key;
+    if (k === ' ' && (pointerInside || e.target === svg)) {
+      e.preventDefault();
+      spaceHeld = true;
+      svg.classList.add('space');
+      return;
+    }
+    if (draft) {
+      if (k === 'Enter') { e.preventDefault(); closeDraft(); return; }
+      if (k === 'Escape') { draft = null; render(); return; }
+      if (k === 'Backspace' || k === 'Delete') {
+        e.preventDefault();
+        draft.pop();
+        if (!draft.length) draft = null;
+        render();
+        return;
+      }
+    }
+    if (k === 'Delete' || k === 'Backspace') {
+      if (ctx.selected() !== null) { e.preventDefault(); removeSelected(); }
+      return;
+    }
+    if (k === 'Escape') {
+      if (ctx.selected() !== null) { ctx.select(null); render(); }
+      return;
+    }
+    if (k.startsWith('Arrow') && ctx.selected() !== null && e.target === svg) {
+      const step = e.shiftKey ? 10 : 1;
+      const d = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] }[k];
+      if (nudge(...d)) e.preventDefault();
+      return;
+    }
+    if (k === 'f' || k === 'F') { fit(); return; }
+    if (k === '+' || k === '=') { zoomCentre(1.25); return; }
+    if (k === '-') { zoomCentre(0.8); return; }
+    const t = TOOLS.find((x) => x.key === k.toLowerCase());
+    if (t && !e.shiftKey) setTool(t.id);
+  }
+
+  function onKeyUp(e) {
+    if (e.key === ' ') {
+      spaceHeld = false;
+      svg.classList.remove('space');
+    }
+  }
+
+  svg.setAttribute('tabindex', '0');
+  svg.addEventListener('pointerdown', onPointerDown);
+  svg.addEventListener('pointermove', onPointerMove);
+  svg.addEventListener('pointerup', onPointerUp);
+  svg.addEventListener('pointercancel', onPointerUp);
+  svg.addEventListener('wheel', onWheel, { passive: false });
+  svg.addEventListener('dblclick', onDblClick);
+  svg.addEventListener('contextmenu', (e) => e.preventDefault());
+  svg.addEventListener('pointerenter', () => { pointerInside = true; });
+  svg.addEventListener('pointerleave', () => { pointerInside = false; hover = null; readout.hidden = true; if (draft) render(); });
+  window.addEventListener('keydown', onKeyDown);
+  window.addEventListener('keyup', onKeyUp);
+
+  const observer = new ResizeObserver(() => {
+    const r = stage.getBoundingClientRect();
+    if (r.width <= 0 || r.height <= 0) return;
+    resize(view, r.width, r.height);
+    svg.setAttribute('width', r.width);
+    svg.setAttribute('height', r.height);
+    if (!fitted) {
+      fitted = true;
+      fitBox(view, bounds());
+    }
+    render();
+  });
+  observer.observe(stage);
+  setTool('select');
+
+  return {
+    element,
+    render,
+    fit,
+    setTool,
+    message,
+    tool: () => tool,
+    // World [x, y] (m) -> client pixel coordinates.
+    toScreen([x, y]) {
+      const r = svg.getBoundingClientRect();
+      const [px, py] = toLocal(view, [x, y]);
+      return [r.left + px, r.top + py];
+    },
+    toWorld([cx, cy]) {
+      const r = svg.getBoundingClientRect();
+      return toWorld(view, [cx - r.left, cy - r.top]);
+    },
+    destroy() {
+      observer.disconnect();
+      clearTimeout(toastTimer);
+      window.removeEventListener('keydown', onKeyDown);
+      window.removeEventListener('keyup', onKeyUp);
+    },
+  };
+}
+
+function mixtureCentre(sp) {
+  const pts = [];
+  for (const comp of sp.components ?? []) {
+    const c = comp.spatial;
+    if (c?.type === 'gaussian') pts.push(c.mean);
+    else if (c?.type === 'uniform_polygon') pts.push(...c.vertices);
+  }
+  if (!pts.length) return [0, 0];
+  return [pts.reduce((t, p) => t + p[0], 0) / pts.length, pts.reduce((t, p) => t + p[1], 0) / pts.length];
+}
+

@@ -1,0 +1,117 @@
+// The parameters form of the mission editor: one input per definition field, each carrying
+// data-pointer (its JSON pointer in the definition), filled from and written to model.def.
+// An emptied number field is left out of the body (the server's default applies).
+//
+// createParamsForm({model, onChange(pointer)}) -> {element, refresh(), update()}
+import { el } from '../dom.js';
+import { getAt, setAt } from './pointer.js';
+import { PLANNERS } from './model.js';
+
+const simulated = (m) => m.def.source !== 'live';
+
+const SECTIONS = [
+  { title: 'Mission', fields: [
+    { ptr: '/name', label: 'Name', type: 'text' },
+    { ptr: '/source', label: 'Source', type: 'select', options: ['simulated', 'live'] },
+    { ptr: '/duration', label: 'Duration (steps)', type: 'int', min: 1 },
+    { ptr: '/speed', label: 'Speed (ticks/s)', type: 'number', min: 0, step: 1, title: '0 = as fast as possible', when: simulated },
+    { ptr: '/seed', label: 'Seed', type: 'int', min: 0 },
+    { ptr: '/random_start', label: 'Random agent start', type: 'checkbox', when: simulated, title: 'The agent starts at a uniform random point (agent start ignored)' },
+  ] },
+  { title: 'Workspace (m)', fields: [
+    { ptr: '/workspace/width', label: 'Width', type: 'number', min: 0, step: 1 },
+    { ptr: '/workspace/height', label: 'Height', type: 'number', min: 0, step: 1 },
+  ] },
+  { title: 'Agent', fields: [
+    { ptr: '/agent/start/0', label: 'Start x (m)', type: 'number', step: 1 },
+    { ptr: '/agent/start/1', label: 'Start y (m)', type: 'number', step: 1 },
+    { ptr: '/agent/speed', label: 'Speed (m/s)', type: 'number', min: 0, step: 1 },
+    { ptr: '/agent/headings', label: 'Headings', type: 'int', min: 1, max: 360 },
+  ] },
+  { title: 'Sensor', fields: [
+    { ptr: '/sensor/p_d', label: 'P_D', type: 'number', min: 0, max: 1, step: 0.01, title: 'Detection probability inside r_in, in (0, 1]' },
+    { ptr: '/sensor/r_in', label: 'r_in (m)', type: 'number', min: 0, step: 1, title: 'Full-detection radius' },
+    { ptr: '/sensor/r_out', label: 'r_out (m)', type: 'number', min: 0, step: 1, title: 'Field-of-view radius (>= r_in)' },
+    { ptr: '/sensor/sigma', label: 'Noise sigma (m)', type: 'number', min: 0, step: 0.5 },
+    { ptr: '/sensor/clutter_rate', label: 'Clutter rate', type: 'number', min: 0, step: 0.01, title: 'Mean false detections per scan' },
+  ] },
+  { title: 'Planner', fields: [
+    { ptr: '/planner', label: 'Planner', type: 'select', options: PLANNERS },
+    { ptr: '/planner_params/horizon', label: 'Horizon (steps)', type: 'int', min: 1 },
+    { ptr: '/planner_params/sample_interval', label: 'Sample interval', type: 'int', min: 1 },
+    { ptr: '/planner_params/replan_interval', label: 'Replan interval', type: 'int', min: 1 },
+    { ptr: '/planner_params/grid_cell', label: 'Grid cell (m)', type: 'number', min: 1, step: 1, when: (m) => m.def.planner === 'multiobjective' },
+    { ptr: '/planner_params/lane_spacing', label: 'Lane spacing (m)', type: 'number', min: 0, step: 1, title: '0 = 2 r_in', when: (m) => m.def.planner === 'lawnmower' },
+  ] },
+  { title: 'Filter and dynamics', fields: [
+    { ptr: '/filter/particles', label: 'Particles', type: 'int', min: 1 },
+    { ptr: '/filter/max_hypotheses', label: 'Max hypotheses', type: 'int', min: 1 },
+    { ptr: '/survival', label: 'Survival P_S', type: 'number', min: 0, max: 1, step: 0.01 },
+    { ptr: '/birth/enabled', label: 'Adaptive birth', type: 'checkbox' },
+    { ptr: '/birth/r_b', label: 'Birth r_b', type: 'number', min: 0, max: 1, step: 0.01, when: (m) => m.def.birth?.enabled !== false },
+    { ptr: '/motion/sigma', label: 'Motion sigma', type: 'number', min: 0, step: 0.1, title: 'Process noise (m per step for a random walk)' },
+  ] },
+];
+
+const idOf = (ptr) => `f${ptr.replace(/[^a-z0-9]+/gi, '-')}`;
+
+export function createParamsForm({ model, onChange }) {
+  const rows = [];
+
+  function readInput(f, input) {
+    if (f.type === 'checkbox') return input.checked;
+    if (f.type === 'text' || f.type === 'select') return input.value;
+    if (input.value.trim() === '') return undefined;
+    return Number(input.value);
+  }
+
+  function writeInput(f, input) {
+    const v = getAt(model().def, f.ptr);
+    if (f.type === 'checkbox') input.checked = f.ptr === '/birth/enabled' ? v !== false : !!v;
+    else input.value = v === undefined || v === null ? '' : String(v);
+  }
+
+  const sections = SECTIONS.map((sec) => {
+    const body = el('div', { class: 'form-grid' });
+    for (const f of sec.fields) {
+      const id = idOf(f.ptr);
+      let input;
+      if (f.type === 'select') input = el('select', { id }, f.options.map((o) => el('option', { value: o }, o)));
+      else if (f.type === 'checkbox') input = el('input', { id, type: 'checkbox' });
+      else if (f.type === 'text') input = el('input', { id, type: 'text', autocomplete: 'off' });
+      else input = el('input', { id, type: 'number', step: f.type === 'int' ? 1 : (f.step ?? 'any'), min: f.min, max: f.max });
+      input.dataset.pointer = f.ptr;
+      if (f.title) input.title = f.title;
+      const handler = () => {
+        setAt(model().def, f.ptr, readInput(f, input));
+        update();
+        onChange(f.ptr);
+      };
+      input.addEventListener(f.type === 'select' || f.type === 'checkbox' ? 'change' : 'input', handler);
+      const label = el('label', { for: id, title: f.title }, f.label);
+      const row = el('div', { class: 'form-row' }, label, el('div', { class: 'form-input' }, input));
+      rows.push({ f, input, row });
+      body.append(row);
+    }
+    return el('details', { class: 'form-section', open: true }, el('summary', {}, sec.title), body);
+  });
+
+  const liveNote = el('p', { class: 'note', 'data-testid': 'live-note', hidden: true },
+    'Live mission: no simulated truth. Scans (agent pose and detections) come through the API: POST /api/v1/missions/ID/scans; each scan makes a tick.');
+  const element = el('div', { class: 'params-form' }, liveNote, sections);
+
+  // Shows the fields that apply (planner-specific ones, simulated-only ones).
+  function update() {
+    for (const { f, row } of rows) row.hidden = f.when ? !f.when(model()) : false;
+    liveNote.hidden = simulated(model());
+  }
+
+  // Fills every input from the model (but the one being typed in).
+  function refresh() {
+    for (const { f, input } of rows) if (document.activeElement !== input) writeInput(f, input);
+    update();
+  }
+
+  refresh();
+  return { element, refresh, update };
+}

@@ -1,0 +1,62 @@
+// The map's legend: what each mark means, with a checkbox per layer group
+// (`data-layer="prior|particles|plan|agent|tracks|detections|truth|grid"`).
+import { el } from '../dom.js';
+import { COLORS, RAMP_CSS, cssColor } from './colors.js';
+
+const GROUPS = [
+  { key: 'tracks', label: 'Tracks (2σ): GM ●, SMC ○', swatch: 'tracks' },
+  { key: 'particles', label: 'Particles (colour per label)', swatch: 'particles' },
+  { key: 'plan', label: 'Candidates by value, chosen plan', swatch: 'plan' },
+  { key: 'agent', label: 'Agent, trail, sensor r_in / r_out', swatch: 'agent' },
+  { key: 'detections', label: 'Detections', swatch: 'detections' },
+  { key: 'truth', label: 'Ground truth ×', swatch: 'truth' },
+  { key: 'prior', label: 'Prior clusters (2σ)', swatch: 'prior' },
+  { key: 'grid', label: 'Grid', swatch: 'grid' },
+];
+
+function swatch(kind) {
+  const s = el('span', { class: `swatch swatch-${kind}`, 'aria-hidden': 'true' });
+  if (kind === 'plan') s.style.background = RAMP_CSS;
+  if (kind === 'agent') s.style.background = cssColor(COLORS.agent);
+  if (kind === 'detections') s.style.background = cssColor(COLORS.detection);
+  if (kind === 'prior') s.style.borderColor = cssColor(COLORS.prior, 0.6);
+  return s;
+}
+
+export function createLegend(container, { visible, onToggle, onResize, hasTruth = true }) {
+  const range = el('span', { class: 'legend-range muted' });
+  const rows = GROUPS.map((g) => {
+    const box = el('input', { type: 'checkbox', checked: visible[g.key] !== false, 'data-layer': g.key });
+    box.addEventListener('change', () => onToggle(g.key, box.checked));
+    const row = el('label', { class: 'legend-row', dataset: { group: g.key } }, box, swatch(g.swatch), el('span', {}, g.label));
+    if (g.key === 'plan') row.append(range);
+    return row;
+  });
+  const node = el('details', { class: 'map-legend', open: true, 'data-testid': 'legend' }, el('summary', {}, 'Legend'), rows,
+    el('div', { class: 'legend-row legend-note muted' }, el('span', { class: 'swatch swatch-best', 'aria-hidden': 'true' }), 'chosen plan and waypoints'));
+  container.append(node);
+  node.addEventListener('toggle', () => onResize?.());
+  const api = {
+    // The pixels the legend covers at the map's left edge.
+    insets() {
+      return { left: node.offsetLeft + node.offsetWidth + 8 };
+    },
+    setTruthAvailable(on) {
+      const row = node.querySelector('[data-group=truth]');
+      if (row) row.hidden = !on;
+    },
+    setRange(r) {
+      range.textContent = r && Number.isFinite(r[0]) ? ` ${fmt(r[0])} … ${fmt(r[1])}` : '';
+    },
+    destroy() {
+      node.remove();
+    },
+  };
+  api.setTruthAvailable(hasTruth);
+  return api;
+}
+
+function fmt(v) {
+  const a = Math.abs(v);
+  return a >= 1000 || (a < 0.01 && a > 0) ? v.toExponential(1) : v.toFixed(a >= 10 ? 0 : 2);
+}

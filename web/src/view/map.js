@@ -1,0 +1,191 @@
+// The map: a deck.gl Deck in an orthographic view over the mission's planar metric frame
+// (x east, y north, metres), with pan and zoom by mouse, a grid whose step follows the
+// zoom, a scale bar and a Fit button. The caller hands it layer lists (setLayers) only when
+// its data changes; between changes nothing runs (see idle_frames.js).
+import { Deck, OrthographicView } from '@deck.gl/core';
+import { SegmentLayer, segmentData } from './segment_layer.js';
+import { el } from '../dom.js';
+import { COLORS } from './colors.js';
+import { formatMetres, niceBelow, niceStep } from './geometry.js';
+import { idleFrames } from './idle_frames.js';
+
+const MIN_ZOOM = -6;
+const MAX_ZOOM = 7;
+
+// opts.insets() -> {left, right, top, bottom}: pixels of the map covered by overlays (the
+// legend), kept clear when fitting.
+export function createMap(container, { onHover, onZoom, onError, keyboard = true, insets = () => ({}) } = {}) {
+  const host = el('div', { class: 'map-canvas' });
+  const scale = el('div', { class: 'map-scale', 'aria-hidden': 'true' }, el('span', { class: 'bar' }), el('span', { class: 'text' }));
+  const fitButton = el('button', { type: 'button', class: 'map-fit', title: 'Fit the workspace in view', 'data-action': 'fit' }, 'Fit');
+  container.append(host, scale, fitButton);
+
+  let workspace = { width: 1000, height: 1000 };
+  let viewState = { target: [500, 500, 0], zoom: 0, minZoom: MIN_ZOOM, maxZoom: MAX_ZOOM };
+  let gridStep = 0;
+  let baseLayers = [];
+  let dataLayers = [];
+  let userFitted = false;
+  let gridVisible = true;
+  let hot = false;
+
+  const deck = new Deck({
+    parent: host,
+    views: new OrthographicView({ id: 'map', flipY: false }),
+    controller: { dragRotate: false, keyboard, doubleClickZoom: true },
+    viewState,
+    useDevicePixels: true,
+    deviceProps: { type: 'webgl', webgl: { preserveDrawingBuffer: true, antialias: true } },
+    pickingRadius: 4,
+    // onHover(info) returns whether the thing under the pointer is interactive
+    getCursor: ({ isDragging }) => (isDragging ? 'grabbing' : hot ? 'pointer' : 'grab'),
+    onViewStateChange: ({ viewState: vs }) => {
+      setViewState(vs);
+      return vs;
+    },
+    onHover: (info) => {
+      hot = Boolean(onHover?.(info));
+    },
+    onError: (e) => onError?.(e),
+    onLoad: () => {
+      frames.wake(500);
+      fit();
+    },
+    layers: [],
+  });
+  const frames = idleFrames(deck);
+
+  const wakeEvents = ['pointermove', 'pointerdown', 'pointerup', 'wheel', 'pointerleave', 'keydown'];
+  const wake = () => frames.wake();
+  for (const e of wakeEvents) host.addEventListener(e, wake, { capture: true, passive: true });
+  const resize = new ResizeObserver(() => {
+    frames.wake(500);
+    if (!userFitted) fit();
+    else updateScale();
+  });
+  resize.observe(host);
+
+  function size() {
+    return { w: host.clientWidth || 1, h: host.clientHeight || 1 };
+  }
+
+  function setViewState(vs) {
+    const zoomed = vs.zoom !== viewState.zoom;
+    viewState = { ...vs, minZoom: MIN_ZOOM, maxZoom: MAX_ZOOM };
+    deck.setProps({ viewState });
+    frames.wake();
+    updateScale();
+    const step = gridStepFor(viewState.zoom);
+    if (step !== gridStep) {
+      gridStep = step;
+      baseLayers = makeBase();
+      push();
+    }
+    if (zoomed) onZoom?.(viewState.zoom);
+  }
+
+  // The grid step: a nice number of metres near 80 px at the current zoom.
+  function gridStepFor(zoom) {
+    return niceStep(80 / 2 ** zoom);
+  }
+
+  function updateScale() {
+    const pxPerM = 2 ** viewState.zoom;
+    const metres = niceBelow(120 / pxPerM);
+    scale.querySelector('.bar').style.width = `${Math.round(metres * pxPerM)}px`;
+    scale.querySelector('.text').textContent = formatMetres(metres);
+  }
+
+  // The grid (when shown) and the workspace's border: one segment layer.
+  function makeBase() {
+    const { width: w, height: h } = workspace;
+    const paths = [];
+    if (gridVisible && gridStep > 0 && w / gridStep < 2000 && h / gridStep < 2000) {
+      for (let x = gridStep; x < w; x += gridStep) paths.push({ path: [[x, 0], [x, h]], color: COLORS.grid, width: 1 });
+      for (let y = gridStep; y < h; y += gridStep) paths.push({ path: [[0, y], [w, y]], color: COLORS.grid, width: 1 });
+    }
+    paths.push({ path: [[0, 0], [w, 0], [w, h], [0, h], [0, 0]], color: COLORS.workspace, width: 2 });
+    return [new SegmentLayer({ id: 'workspace', data: segmentData(paths) })];
+  }
+
+  function push() {
+    deck.setProps({ layers: [...baseLayers, ...dataLayers] });
+    frames.wake();
+  }
+
+  // Fits the workspace (plus a margin) into the map.
+  function fit(byUser = false) {
+    if (byUser) userFitted = false;
+    const { w, h } = size();
+    const { width, height } = workspace;
+    let { left = 0, right = 0, top = 0, bottom = 0 } = insets() ?? {};
+    if (w - left - right < w * 0.55) left = right = 0; // a narrow map: overlap the overlay
+    if (h - top - bottom < h * 0.55) top = bottom = 0;
+    const aw = w - left - right;
+    const ah = h - top - bottom;
+    const zoom = Math.max(MIN_ZOOM, Math.min(MAX_ZOOM, Math.log2(Math.min(aw / (width * 1.06), ah / (height * 1.06)))));
+    const s = 2 ** zoom;
+    // the workspace centred in the free area: shift the view's centre by half the insets
+    const cx = width / 2 - (left - right) / 2 / s;
+    const cy = height / 2 + (top - bottom) / 2 / s;
+    setViewState({ target: [cx, cy, 0], zoom });
+  }
+  fitButton.onclick = () => fit(true);
+  host.addEventListener('wheel', () => { userFitted = true; }, { passive: true });
+  host.addEventListener('pointerdown', () => { userFitted = true; });
+
+  return {
+    deck,
+    frames,
+    setWorkspace(ws) {
+      workspace = { width: ws.width, height: ws.height };
+      gridStep = gridStepFor(viewState.zoom);
+      baseLayers = makeBase();
+      if (!userFitted) fit();
+      push();
+    },
+    setGridVisible(on) {
+      if (gridVisible === on) return;
+      gridVisible = on;
+      baseLayers = makeBase();
+      push();
+    },
+    setLayers(layers) {
+      dataLayers = layers;
+      push();
+    },
+    fit: () => fit(true),
+    get pxPerM() {
+      return 2 ** viewState.zoom;
+    },
+    // Fits again unless the user panned or zoomed since the last fit.
+    refit() {
+      if (!userFitted) fit();
+    },
+    // Client pixel coordinates of a world point [x, y].
+    toScreen([x, y]) {
+      const vp = deck.getViewports?.()[0];
+      const rect = host.getBoundingClientRect();
+      if (!vp) return null;
+      const [px, py] = vp.project([x, y, 0]);
+      return [rect.left + px, rect.top + py];
+    },
+    // The world point under client pixel coordinates.
+    toWorld([cx, cy]) {
+      const vp = deck.getViewports?.()[0];
+      const rect = host.getBoundingClientRect();
+      if (!vp) return null;
+      const [x, y] = vp.unproject([cx - rect.left, cy - rect.top]);
+      return [x, y];
+    },
+    destroy() {
+      resize.disconnect();
+      for (const e of wakeEvents) host.removeEventListener(e, wake, { capture: true });
+      frames.detach();
+      deck.finalize();
+      host.remove();
+      scale.remove();
+      fitButton.remove();
+    },
+  };
+}
