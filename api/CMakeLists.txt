@@ -80,6 +80,9 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 add_library(unisat_api
   base64.cpp
   belief_json.cpp
+  cot.cpp
+  geo_export.cpp
+  geodetic.cpp
   http_message.cpp
   json_reader.cpp
   mission_json.cpp
@@ -92,6 +95,7 @@ add_library(unisat_api
   router.cpp
   tick_json.cpp
   tracks_csv.cpp
+  tracks_geojson.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 )

@@ -14,7 +14,7 @@ using json_reader::fail;
 using json_reader::Object;
 
 const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name",
-                                          "rerun_of"};
+                                          "rerun_of", "origin"};
 constexpr std::uint64_t kMaxSeed = 1ull << 53;  // exact in a JSON double
 
 std::uint64_t read_seed(const json& v, const std::string& at) {
@@ -64,10 +64,15 @@ void read_server_fields(const json& j, MissionRequest& r) {
   if (auto it = j.find("planner_params"); it != j.end()) r.planner_params = read_planner_params(*it, "/planner_params");
   if (auto it = j.find("seed"); it != j.end()) r.seed = read_seed(*it, "/seed");
   if (auto it = j.find("speed"); it != j.end()) r.speed = read_speed(*it, "/speed");
+  if (auto it = j.find("origin"); it != j.end()) {
+    auto o = geo_origin_from_json(*it, "/origin");
+    if (auto* e = std::get_if<ParamError>(&o)) throw Bad{*e};
+    r.origin = std::get<GeoOrigin>(o);
+  }
 }
 
 MissionRequest read_builtin(const json& j) {
-  const Object o(j, "", {"scenario", "seed", "planner", "planner_params", "speed", "name", "source"},
+  const Object o(j, "", {"scenario", "seed", "planner", "planner_params", "speed", "name", "source", "origin"},
                  {}, "is not allowed with \"scenario\" (a built-in scenario is used as it is)");
   MissionRequest r;
   r.scenario_name = o.req("scenario", json_reader::str);
@@ -157,6 +162,7 @@ json mission_request_to_json(const MissionRequest& r) {
   j["speed"] = r.speed;
   if (!r.scenario_name.empty()) j["scenario_name"] = r.scenario_name;
   if (!r.rerun_of.empty()) j["rerun_of"] = r.rerun_of;
+  if (r.origin) j["origin"] = geo_origin_to_json(*r.origin);
   return j;
 }
 

@@ -14,15 +14,18 @@
 // planner_names()), "planner_params": {"horizon", "sample_interval", "replan_interval",
 // "grid_cell", "lane_spacing"} (PlannerParams' defaults), "seed" (default 1, an integer in
 // 0..2^53), "speed" (ticks per second of a simulated mission, 0 = as fast as possible,
-// default 10; at most 1000).
+// default 10; at most 1000), "origin" (optional {"lat", "lon", "alt"?}: the WGS84 point of
+// local (0, 0, 0), for the GeoJSON and CoT exports; api/geodetic.h).
 // Errors name the field with a JSON pointer into the body ("/clusters/0/cardinality/2").
 #pragma once
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <variant>
 
+#include "api/geodetic.h"
 #include "engine/param_error.h"
 #include "engine/planner.h"
 #include "engine/scenario.h"
@@ -41,6 +44,7 @@ struct MissionRequest {
   std::uint64_t seed = 1;
   double speed = 10.0;
   std::string rerun_of;       ///< id of the mission this one re-runs, or ""
+  std::optional<GeoOrigin> origin;  ///< geodetic origin of the local frame, when given
 };
 
 inline constexpr double kMaxSpeed = 1000.0;

@@ -1,8 +1,10 @@
 #include "api/mission_routes.h"
 
 #include <charconv>
+#include <chrono>
 #include <utility>
 
+#include "api/geo_export.h"
 #include "api/json_reader.h"
 #include "api/mission_bundle.h"
 #include "api/mission_json.h"
@@ -93,6 +95,24 @@ bool known_params(const HttpRequest& req, std::initializer_list<const char*> nam
     }
   }
   return true;
+}
+
+/// GET .../tracks or .../plan with ?format=geojson|cot [&t=N] (api/geo_export.h).
+void geo_view(MissionService& s, const HttpRequest& req, const std::string& id, MissionView v,
+              const std::string& format, const Responder& respond) {
+  const bool tracks = v == MissionView::Tracks;
+  if (format != "geojson" && !(tracks && format == "cot"))
+    return respond(problem(422, std::string("query parameter format must be ") +
+                                    (tracks ? "json, geojson or cot" : "json or geojson") + ", got '" + format + "'",
+                           "?format"));
+  HttpResponse err;
+  int t = -1;
+  if (!int_param(req, "t", 0, 1000000000, -1, t, err)) return respond(std::move(err));
+  auto snap = s.snapshot(id, t >= 0 ? std::optional<int>(t) : std::nullopt);
+  if (const auto* e = std::get_if<ApiError>(&snap)) return respond(from_error(*e));
+  const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  respond(geo_export(std::get<TickSnapshot>(snap), id, tracks ? GeoView::Tracks : GeoView::Plan, format, now_ms));
 }
 
 }  // namespace
@@ -255,7 +275,12 @@ void add_mission_routes(Router& router, MissionService& svc) {
     router.add("GET", base + "/missions/{id}/" + name, Role::Viewer, std::string("the mission's ") + name,
                [s, v](const HttpRequest& req, const PathParams& p, Responder respond) {
                  HttpResponse err;
-                 if (!known_params(req, {}, err)) return respond(std::move(err));
+                 if (v == MissionView::Belief ? !known_params(req, {}, err) : !known_params(req, {"format", "t"}, err))
+                   return respond(std::move(err));
+                 const std::string* format = req.param("format");
+                 if (format && *format != "json") return geo_view(*s, req, p.at("id"), v, *format, respond);
+                 if (req.param("t"))
+                   return respond(problem(422, "query parameter t is only for format=geojson or format=cot", "?t"));
                  auto r = s->view(p.at("id"), v);
                  if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
                  respond(json_response(200, std::get<std::string>(std::move(r))));

@@ -42,6 +42,12 @@ inline constexpr const char* kMissionStates[] = {"draft",   "running", "paused",
 
 enum class MissionView { Belief, Tracks, Plan };
 
+/// A mission's definition and one of its ticks, as stored.
+struct TickSnapshot {
+  nlohmann::json definition;
+  nlohmann::json tick;  ///< null when the mission has no tick yet
+};
+
 /// GET /missions/{id}/replay: where to start, how fast, which way (api/replay_command.h has
 /// the commands the socket then takes).
 struct ReplayQuery {
@@ -96,6 +102,9 @@ class MissionService {
   virtual Result<std::string> tracks_csv(const std::string& id) = 0;
   /// The mission's stored definition (every default filled in), JSON text.
   virtual Result<std::string> definition(const std::string& id) = 0;
+  /// The stored definition and stored tick `t` (the latest when absent; null before the
+  /// first), for the exports that need both (GeoJSON, CoT). 404 for an unknown tick.
+  virtual Result<TickSnapshot> snapshot(const std::string& id, std::optional<int> t) = 0;
   virtual std::size_t max_stream_particles() const = 0;
 
   virtual bool ready(std::string& why) const = 0;

@@ -516,4 +516,19 @@ api::Result<std::string> MissionManager::definition(const std::string& id) {
   return row->definition_json;
 }
 
+api::Result<api::TickSnapshot> MissionManager::snapshot(const std::string& id, std::optional<int> t) {
+  auto row = store_.mission(id);
+  if (!row) return not_found(id);
+  api::TickSnapshot snap{json::parse(row->definition_json), json()};
+  if (!t) {
+    if (const auto range = store_.tick_range(id)) t = range->second;
+  }
+  if (t) {
+    const auto tick = store_.tick(id, *t);
+    if (!tick) return ApiError{404, "mission '" + id + "' has no stored tick " + std::to_string(*t), "?t"};
+    snap.tick = json::parse(tick->json);
+  }
+  return snap;
+}
+
 }  // namespace unisat::server

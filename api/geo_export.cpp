@@ -1,0 +1,30 @@
+#include "api/geo_export.h"
+
+#include "api/cot.h"
+#include "api/tracks_geojson.h"
+
+namespace unisat::api {
+
+HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
+                        std::int64_t now_ms) {
+  const auto it = snap.definition.find("origin");
+  if (it == snap.definition.end())
+    return problem(409, "mission '" + id + "' has no geodetic origin: give \"origin\": {\"lat\", \"lon\", \"alt\"} in its "
+                   "definition for GeoJSON and CoT exports", "?format");
+  auto parsed = geo_origin_from_json(*it, "/origin");
+  if (auto* e = std::get_if<ParamError>(&parsed)) return problem(500, "the stored origin is invalid: " + e->reason);
+  const GeoOrigin origin = std::get<GeoOrigin>(parsed);
+  const nlohmann::json tick = snap.tick.is_null() ? nlohmann::json{{"estimates", nlohmann::json::array()}, {"plan", nullptr}}
+                                                  : snap.tick;
+  HttpResponse r;
+  if (format == "cot") {
+    r.content_type = "application/xml; charset=utf-8";
+    r.body = cot_events(origin, tick, id, now_ms, kCotStaleSeconds);
+    return r;
+  }
+  r.content_type = "application/geo+json";
+  r.body = (view == GeoView::Tracks ? tracks_geojson(origin, tick, snap.definition) : plan_geojson(origin, tick)).dump();
+  return r;
+}
+
+}  // namespace unisat::api

@@ -1,0 +1,25 @@
+// The geodetic exports of a mission's tick, as HTTP answers: GET .../tracks?format=geojson
+// (RFC 7946, application/geo+json: tracks with their 2-sigma ellipses, the search area and
+// the clusters; api/tracks_geojson.h), .../tracks?format=cot (Cursor on Target events, one
+// per line; api/cot.h) and .../plan?format=geojson (the chosen path and every candidate).
+// They need the mission's geodetic origin ("origin" in its definition): 409 without one.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "api/http_message.h"
+#include "api/mission_service.h"
+
+namespace unisat::api {
+
+enum class GeoView { Tracks, Plan };
+
+/// Seconds a CoT event stays valid after it is produced (its `stale`).
+inline constexpr double kCotStaleSeconds = 5.0;
+
+/// The answer for `format` ("geojson" or "cot"; cot only for Tracks) of mission `id`'s snapshot.
+HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
+                        std::int64_t now_ms);
+
+}  // namespace unisat::api

@@ -1,0 +1,129 @@
+// The geodetic exports of a running server (api/geo_export.h): a mission with an origin gives
+// its tracks as GeoJSON (read back by GDAL's ogrinfo) and as CoT events, and its plan as
+// GeoJSON; a mission without one is 409, bad formats 422, unknown ticks 404.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "cli_runner.h"
+#include "http_client.h"
+#include "mission_helpers.h"
+#include "server_process.h"
+
+using nlohmann::json;
+using namespace unisat::test;
+
+namespace {
+
+// Near Zurich: 1 degree of latitude ~ 111 km, of longitude ~ 75 km.
+const json kOrigin = {{"lat", 47.3769}, {"lon", 8.5417}, {"alt", 408.0}};
+
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  while (const std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  CHECK(pclose(p) == 0);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJSON and CoT", "[geo]") {
+  ServerProcess server(fresh_db("geo.db"));
+  HttpClient c(server.port());
+  json def = short_mission(30, 0);
+  def["origin"] = kOrigin;
+  const std::string id = create(c, def);
+  CHECK(c.get("/api/v1/missions/" + id + "/definition").json().at("origin") == json({{"lat", 47.3769}, {"lon", 8.5417}, {"alt", 408.0}}));
+
+  // Before any tick: the search area and clusters, no tracks; an empty plan.
+  const auto empty = c.get("/api/v1/missions/" + id + "/tracks?format=geojson");
+  REQUIRE(empty.status == 200);
+  CHECK(empty.header("content-type") == "application/geo+json");
+  const json no_plan = c.get("/api/v1/missions/" + id + "/plan?format=geojson").json();
+  CHECK(no_plan.at("features").empty());
+
+  REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
+  wait_for(c, id, [](const json& m) { return in_state(m, "finished"); });
+
+  const auto r = c.get("/api/v1/missions/" + id + "/tracks?format=geojson");
+  REQUIRE(r.status == 200);
+  const json fc = r.json();
+  CHECK(fc.at("type") == "FeatureCollection");
+  const json last = c.get("/api/v1/missions/" + id + "/ticks?from=29&to=29").json().at("ticks").at(0);
+  std::size_t points = 0, areas = 0, clusters = 0;
+  for (const auto& f : fc.at("features")) {
+    const std::string role = f.at("properties").value("role", "");
+    if (f.at("geometry").is_object() && f.at("geometry").at("type") == "Point") {
+      ++points;
+      const auto& ll = f.at("geometry").at("coordinates");
+      CHECK(ll.at(0).get<double>() == Approx(8.5417).margin(0.05));  // lon first
+      CHECK(ll.at(1).get<double>() == Approx(47.3769).margin(0.05));
+    }
+    areas += role == "search_area";
+    clusters += role == "cluster";
+  }
+  CHECK(points == last.at("estimates").size());
+  CHECK(areas == 1);
+  CHECK(clusters == def.at("clusters").size());
+
+  // GDAL reads it: a FeatureCollection with every feature, lon/lat near the origin.
+  const auto file = scratch_dir() / "geo-tracks.geojson";
+  std::ofstream(file) << r.body;
+  REQUIRE(std::filesystem::exists("/usr/bin/ogrinfo"));  // Debian gdal-bin (scripts/setup.sh)
+  const std::string info = run("/usr/bin/ogrinfo -ro -al -so " + file.string() + " 2>&1");
+  std::smatch m;
+  REQUIRE(std::regex_search(info, m, std::regex("Feature Count: ([0-9]+)")));
+  CHECK(std::stoul(m[1]) == fc.at("features").size());
+  const std::string all = run("/usr/bin/ogrinfo -ro -al " + file.string() + " 2>&1");
+  CHECK(all.find("POINT (8.5") != std::string::npos);
+  CHECK(all.find("POLYGON ((8.5") != std::string::npos);
+
+  // A given tick, and CoT events: one per estimate with a stable uid.
+  const json at10 = c.get("/api/v1/missions/" + id + "/tracks?format=geojson&t=10").json();
+  CHECK(at10.at("type") == "FeatureCollection");
+  const auto cot = c.get("/api/v1/missions/" + id + "/tracks?format=cot");
+  REQUIRE(cot.status == 200);
+  CHECK(cot.header("content-type") == "application/xml; charset=utf-8");
+  std::size_t events = 0;
+  for (std::size_t at = 0; (at = cot.body.find("<event ", at)) != std::string::npos; ++at) ++events;
+  CHECK(events == last.at("estimates").size());
+  CHECK(cot.body.find("type=\"a-u-G\"") != std::string::npos);
+  CHECK(cot.body.find("how=\"m-f\"") != std::string::npos);
+  CHECK(cot.body.find("uid=\"unisat-" + id + "-") != std::string::npos);
+  CHECK(cot.body.find("hae=\"9999999.0\"") != std::string::npos);
+
+  const auto plan = c.get("/api/v1/missions/" + id + "/plan?format=geojson&t=10");
+  REQUIRE(plan.status == 200);
+  INFO(plan.body.substr(0, 400));
+  const json plan_fc = plan.json();
+  std::size_t lines = 0, chosen = 0;
+  for (const auto& f : plan_fc.at("features")) {
+    lines += f.at("geometry").at("type") == "LineString";
+    chosen += f.at("properties").value("chosen", false);
+  }
+  CHECK(lines >= 13);  // the chosen path and every candidate
+  CHECK(chosen == 1);
+
+  // Wrong uses.
+  CHECK(c.get("/api/v1/missions/" + id + "/plan?format=cot").status == 422);
+  CHECK(c.get("/api/v1/missions/" + id + "/tracks?format=kml").status == 422);
+  CHECK(c.get("/api/v1/missions/" + id + "/tracks?t=3").status == 422);
+  CHECK(c.get("/api/v1/missions/" + id + "/tracks?format=geojson&t=999").status == 404);
+  CHECK(c.get("/api/v1/missions/" + id + "/tracks?format=json").status == 200);
+  const std::string plain = create(c, short_mission(5, 0));
+  const auto no_origin = c.get("/api/v1/missions/" + plain + "/tracks?format=geojson");
+  CHECK(no_origin.status == 409);
+  CHECK(no_origin.body.find("origin") != std::string::npos);
+  json bad = short_mission(5, 0);
+  bad["origin"] = {{"lat", 91}, {"lon", 0}};
+  const auto refused = c.post("/api/v1/missions", bad.dump());
+  CHECK(refused.status == 422);
+  CHECK(refused.json().at("pointer") == "/origin/lat");
+}
