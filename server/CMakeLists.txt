@@ -12,6 +12,7 @@ add_library(unisat_cli
   mission_manager.cpp
   mission_session.cpp
   replay_session.cpp
+  serve_config.cpp
   static_files.cpp
   svg_plot.cpp
 )
@@ -29,6 +30,7 @@ find_package(Boost 1.74 REQUIRED)
 add_library(unisat_net
   http_server.cpp
   http_session.cpp
+  log_format.cpp
   server_core.cpp
   ws_session.cpp
 )

@@ -14,39 +14,22 @@
 #include "server/auth.h"
 #include "server/cli_args.h"
 #include "server/http_server.h"
+#include "server/log_format.h"
 #include "server/metrics.h"
 #include "server/mission_manager.h"
+#include "server/serve_config.h"
 #include "server/static_files.h"
 
 namespace unisat::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: unisat serve [--host 127.0.0.1] [--port 8080] [--db PATH] [--threads N] [--workers N]\n"
-    "                    [--tokens FILE] [--particles N] [--max-missions N] [--retain-days D]\n"
-    "                    [--retain-missions N] [--max-import-mb N] [--web-root DIR] [--demo]\n"
-    "                    [--log-level LEVEL]\n"
-    "  Starts the mission server: REST API and WebSocket stream under /api/v1 on one port.\n"
-    "  --host          address to bind (default 127.0.0.1; another address needs --tokens)\n"
-    "  --port          TCP port (default 8080; 0 = any free port, printed at start)\n"
-    "  --db            SQLite database file, created and migrated on first start (default unisat.db)\n"
-    "  --threads       I/O threads (default 2)\n"
-    "  --workers       mission worker threads (default: the number of cores)\n"
-    "  --tokens        bearer tokens file: {\"tokens\": [{\"name\", \"token\", \"role\"}]}, roles\n"
-    "                  viewer, operator, admin; without it the server is loopback only, no auth\n"
-    "  --particles     particle points stored per label per tick, the stream's cap (default 256)\n"
-    "  --max-missions  missions in draft, running or paused at once (default 64)\n"
-    "  --retain-days   delete ended missions (finished, stopped, failed, interrupted) not updated\n"
-    "                  for D days (a number; default: keep them), at start and every hour\n"
-    "  --retain-missions  keep only the N most recently updated ended missions (default: all)\n"
-    "  --max-import-mb largest mission bundle POST /api/v1/missions/import takes (default 256)\n"
-    "  --web-root      the built browser app served at / (default: the `web` folder beside this\n"
-    "                  executable, which `make build` fills; without one, / lists the API routes)\n"
-    "  --demo          create and start a simulated Base Config mission at start\n"
-    "  --log-level     trace, debug, info (default), warn, error\n"
-    "  SIGINT or SIGTERM: running missions finish their tick, are stored and marked interrupted.";
+// Generated from the option table (server/serve_config.h), so it matches the README's table.
+const std::string& usage() {
+  static const std::string text = serve_usage();
+  return text;
+}
 
-int fail(const std::string& msg) { return usage_error("serve", kUsage, msg); }
+int fail(const std::string& msg) { return usage_error("serve", usage().c_str(), msg); }
 
 // The web app's folder: --web-root, or `web` beside the executable when it holds the app.
 std::optional<server::StaticFiles> web_root(const std::optional<std::string>& flag, std::string& err) {
@@ -86,29 +69,38 @@ bool parse_int(const std::optional<std::string>& v, long lo, long hi, long& out)
 
 int run_serve(const std::vector<std::string>& argv) {
   std::string err;
-  auto args = parse_args(argv,
-                         {"--host", "--port", "--db", "--threads", "--workers", "--tokens", "--particles",
-                          "--max-missions", "--log-level", "--retain-days", "--retain-missions", "--max-import-mb", "--web-root"},
-                         {"--help", "--demo"}, err);
-  if (!args) return fail(err);
+  auto config = resolve_serve_config(argv, unisat_environment(), err);
+  if (!config) return fail(err);
+  const Args* args = &config->args;
   if (args->has("--help")) {
-    std::fprintf(stdout, "%s\n", kUsage);
+    std::fprintf(stdout, "%s\n", usage().c_str());
     return 0;
   }
+  if (args->has("--help-markdown")) {
+    std::fputs(serve_options_markdown().c_str(), stdout);
+    return 0;
+  }
+  const auto from = [&config](const char* flag) { return config->source_note(flag); };
+  if (!server::set_log_format(args->get("--log-format").value_or("text")))
+    return fail("--log-format must be text or json" + from("--log-format"));
   server::HttpServerOptions http_opts;
   http_opts.host = args->get("--host").value_or("127.0.0.1");
   long port = 8080, threads = 2, workers = 0, particles = 256, max_missions = 64;
-  if (!parse_int(args->get("--port"), 0, 65535, port)) return fail("--port must be an integer in 0..65535");
-  if (!parse_int(args->get("--threads"), 1, 64, threads)) return fail("--threads must be an integer in 1..64");
-  if (!parse_int(args->get("--workers"), 0, 256, workers)) return fail("--workers must be an integer in 0..256");
-  if (!parse_int(args->get("--particles"), 0, 5000, particles)) return fail("--particles must be an integer in 0..5000");
+  if (!parse_int(args->get("--port"), 0, 65535, port))
+    return fail("--port must be an integer in 0..65535" + from("--port"));
+  if (!parse_int(args->get("--threads"), 1, 64, threads))
+    return fail("--threads must be an integer in 1..64" + from("--threads"));
+  if (!parse_int(args->get("--workers"), 0, 256, workers))
+    return fail("--workers must be an integer in 0..256" + from("--workers"));
+  if (!parse_int(args->get("--particles"), 0, 5000, particles))
+    return fail("--particles must be an integer in 0..5000" + from("--particles"));
   if (!parse_int(args->get("--max-missions"), 1, 10000, max_missions))
-    return fail("--max-missions must be an integer in 1..10000");
+    return fail("--max-missions must be an integer in 1..10000" + from("--max-missions"));
   long retain_missions = -1, max_import_mb = 256;
   if (!parse_int(args->get("--retain-missions"), 0, 100000000, retain_missions))
-    return fail("--retain-missions must be an integer in 0..100000000");
+    return fail("--retain-missions must be an integer in 0..100000000" + from("--retain-missions"));
   if (!parse_int(args->get("--max-import-mb"), 1, 4096, max_import_mb))
-    return fail("--max-import-mb must be an integer in 1..4096");
+    return fail("--max-import-mb must be an integer in 1..4096" + from("--max-import-mb"));
   std::optional<double> retain_days;
   if (auto v = args->get("--retain-days")) {
     std::size_t used = 0;
@@ -118,12 +110,13 @@ int run_serve(const std::vector<std::string>& argv) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != v->size() || !(d > 0 && d <= 100000)) return fail("--retain-days must be a number of days in (0, 100000]");
+    if (used != v->size() || !(d > 0 && d <= 100000))
+      return fail("--retain-days must be a number of days in (0, 100000]" + from("--retain-days"));
     retain_days = d;
   }
   std::string web_err;
   const auto web = web_root(args->get("--web-root"), web_err);
-  if (!web_err.empty()) return fail(web_err);
+  if (!web_err.empty()) return fail(web_err + from("--web-root"));
   if (web) spdlog::info("web: serving the browser app from {}", web->root().string());
   http_opts.port = static_cast<std::uint16_t>(port);
   const std::size_t import_bytes = static_cast<std::size_t>(max_import_mb) << 20;
@@ -135,18 +128,24 @@ int run_serve(const std::vector<std::string>& argv) {
   if (auto lvl = args->get("--log-level")) {
     const auto level = spdlog::level::from_str(*lvl);
     if (level == spdlog::level::off && *lvl != "off")
-      return fail("--log-level must be trace, debug, info, warn, error or off");
+      return fail("--log-level must be trace, debug, info, warn, error or off" +
+                  from("--log-level"));
     spdlog::set_level(level);
   }
+  for (const auto& note : config->notes) spdlog::debug("{}", note);
+  for (const auto& [flag, src] : config->source)
+    if (src.kind != ConfigSource::Default)
+      spdlog::debug("config: {} from {}", flag, src.describe());
 
   server::TokenTable tokens;
   if (auto path = args->get("--tokens")) {
     auto t = server::TokenTable::load(*path);
-    if (auto* e = std::get_if<std::string>(&t)) return fail(*e);
+    if (auto* e = std::get_if<std::string>(&t)) return fail(*e + from("--tokens"));
     tokens = std::get<server::TokenTable>(std::move(t));
     spdlog::info("auth: {} bearer tokens from {}", tokens.size(), *path);
   } else if (!server::is_loopback(http_opts.host)) {
-    return fail("--host " + http_opts.host + " is not a loopback address: give --tokens so that clients authenticate");
+    return fail("--host " + http_opts.host + from("--host") +
+                " is not a loopback address: give --tokens so that clients authenticate");
   } else {
     spdlog::warn("auth: no --tokens given: the server answers loopback clients only, without authentication");
   }
@@ -186,6 +185,7 @@ int run_serve(const std::vector<std::string>& argv) {
   api::add_mission_routes(router, missions);
 
   auto on_http = [&](api::HttpRequest req, api::Responder respond) {
+    const server::ScopedRequestId scoped_id(req.request_id);  // this thread's part only
     std::string who;
     req.role = tokens.role_of(req, &who);
     spdlog::debug("{} {} {} ({})", req.request_id, req.method, req.target, who);
@@ -202,6 +202,7 @@ int run_serve(const std::vector<std::string>& argv) {
   };
   auto on_upgrade = [&](const api::HttpRequest& r) {
     api::HttpRequest req = r;
+    const server::ScopedRequestId scoped_id(req.request_id);
     req.role = tokens.role_of(req);
     spdlog::debug("{} WebSocket {}", req.request_id, req.target);
     return router.upgrade(req);

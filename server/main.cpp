@@ -11,6 +11,7 @@
 #include "server/cli_ospa2.h"
 #include "server/cli_serve.h"
 #include "server/cli_simulate.h"
+#include "server/log_format.h"
 
 namespace {
 
@@ -29,7 +30,7 @@ constexpr const char* kUsage =
 int main(int argc, char** argv) {
   // Logs go to stderr so that stdout carries only the command's output.
   spdlog::set_default_logger(spdlog::stderr_color_mt("unisat"));
-  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %v");
+  unisat::server::set_log_format("text");  // `unisat serve --log-format json` switches to JSON lines
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     return 2;

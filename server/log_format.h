@@ -1,0 +1,44 @@
+// The server's log line formats (spdlog): `text`, the human-readable pattern, or `json`, one
+// JSON object per line for log collectors. Also the request id of the request being handled
+// on this thread, which every json line written meanwhile carries.
+#pragma once
+
+#include <spdlog/formatter.h>
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+namespace unisat::server {
+
+/// The text pattern: `[2026-12-13 19:33:04.540] [info] message` (local time).
+inline constexpr const char* kTextLogPattern = "[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %v";
+
+/// Sets the format of every registered logger and of those made later: "text" or "json".
+/// Returns false (and changes nothing) for another name.
+bool set_log_format(std::string_view name);
+
+/// The json format: `{"time": "2026-12-13T19:33:04.540Z", "level": "info", "msg": "...",
+/// "request_id": "..."}` and a newline. `time` is UTC with milliseconds, `level` is spdlog's
+/// level name, `msg` is JSON-escaped (invalid UTF-8 becomes U+FFFD), `request_id` is present
+/// only while a ScopedRequestId is alive on the logging thread.
+std::unique_ptr<spdlog::formatter> make_json_log_formatter();
+
+/// The request id set on this thread by the innermost live ScopedRequestId, or "".
+const std::string& current_request_id();
+
+/// Sets this thread's current request id for its lifetime; restores the previous one after.
+/// Only the thread that creates it sees the id: work handed to another thread (a mission
+/// strand, a later completion handler) does not carry it.
+class ScopedRequestId {
+ public:
+  explicit ScopedRequestId(std::string id);
+  ~ScopedRequestId();
+  ScopedRequestId(const ScopedRequestId&) = delete;
+  ScopedRequestId& operator=(const ScopedRequestId&) = delete;
+
+ private:
+  std::string previous_;
+};
+
+}  // namespace unisat::server
