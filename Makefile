@@ -28,9 +28,11 @@ test: build
 	$(MAKE) --no-print-directory asan
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, running every C++ test
-# (the browser tests run in the Release tree only).
+# (the browser tests run in the Release tree only). -g1: line tables for the sanitizers'
+# stack traces, without the full debug info that doubles compile time.
 asan: setup
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNISAT_SANITIZE=ON -DUNISAT_WEB=OFF $(CMAKE_ARGS)
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	  -DUNISAT_SANITIZE=ON -DUNISAT_WEB=OFF $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)

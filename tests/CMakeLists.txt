@@ -17,6 +17,10 @@ function(unisat_test name)
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
   if(UNISAT_SANITIZE)
     target_compile_definitions(${name} PRIVATE UNISAT_SANITIZED=1)
+    # The test bodies are not the hot code (the libraries they call stay -O2): at -O0 a
+    # Catch+Beast test file compiles 3x faster under the sanitizers (test_server.cpp: 240 s
+    # at -O2 -g, 72 s at -O0 -g1, measured), which is most of the sanitizer build.
+    target_compile_options(${name} PRIVATE -O0)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
@@ -29,7 +33,11 @@ foreach(t
     test_cli_bench
     test_cli_filter
     test_cli_ospa2
+    test_cot
     test_entropy
+    test_geo_export
+    test_geodetic
+    test_geojson
     test_glmb_filter
     test_history
     test_http_server
@@ -45,6 +53,7 @@ foreach(t
     test_replay_command
     test_router
     test_scenario_json
+    test_serve_config
     test_server
     test_simulation
     test_spatial_density
@@ -101,4 +110,20 @@ if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
     set_tests_properties("web: ${_name}" PROPERTIES TIMEOUT 300
       ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_WEB_ROOT=${UNISAT_WEB_ROOT};UNISAT_SHOTS=${PROJECT_BINARY_DIR}/screenshots")
   endforeach()
+endif()
+
+# Packaging (docker/, scripts/build-release.sh) without Docker, which CI does not have: the
+# runtime layout installed from this tree (no rebuild) and served with the image's CMD, the
+# Dockerfile's steps, the compose file; and the Kubernetes bench Jobs run as local processes.
+# Release tree only: the layout needs the web app, and the sanitizer build has none.
+if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
+  add_test(NAME "packaging: runtime layout, image start command and Dockerfile steps"
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_packaging.sh")
+  set_tests_properties("packaging: runtime layout, image start command and Dockerfile steps" PROPERTIES
+    TIMEOUT 60 ENVIRONMENT "UNISAT_BUILD_DIR=${PROJECT_BINARY_DIR};UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME "bench job: the k8s shards merge to the single-process study"
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_bench_job.sh")
+  set_tests_properties("bench job: the k8s shards merge to the single-process study" PROPERTIES
+    TIMEOUT 120 PROCESSORS 2
+    ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
