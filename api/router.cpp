@@ -113,6 +113,15 @@ WsUpgrade Router::upgrade(const HttpRequest& req) const {
   return problem(404, "no WebSocket endpoint at " + req.path);
 }
 
+std::string Router::route_of(const HttpRequest& req) const {
+  const auto segs = split(req.path);
+  for (const auto& r : routes_) {
+    PathParams params;
+    if (match(r, segs, params)) return r.info.pattern;
+  }
+  return "";
+}
+
 std::vector<RouteInfo> Router::routes() const {
   std::vector<RouteInfo> out;
   for (const auto& r : routes_) out.push_back(r.info);

@@ -36,6 +36,8 @@ class Router {
   /// otherwise the handler's answer. A WebSocket-only path asked over plain HTTP is 426.
   void dispatch(const HttpRequest& req, Responder respond) const;
   WsUpgrade upgrade(const HttpRequest& req) const;
+  /// The pattern of the route `req`'s path matches (any method), or "" (for metrics).
+  std::string route_of(const HttpRequest& req) const;
 
   std::vector<RouteInfo> routes() const;
 

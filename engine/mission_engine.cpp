@@ -1,6 +1,7 @@
 #include "engine/mission_engine.h"
 
 #include <cassert>
+#include <chrono>
 
 #include "engine/entropy.h"
 #include "engine/estimator.h"
@@ -32,6 +33,11 @@ MissionEngine::MissionEngine(const Mission& mission, const std::string& planner,
 }
 
 Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  const auto f0 = Clock::now();
   if (auto e = filter_->step(scan)) return e;
   last_t_ = scan.t;
   planner_->observe(scan);
@@ -43,6 +49,7 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   out.cardinality = filter_->belief().cardinality();
   out.entropy = lmb_entropy(out.lmb, mission_.filter.entropy_cell_m);
   out.hypotheses = static_cast<int>(filter_->belief().hyps.size());
+  out.filter_seconds = seconds_since(f0);
   bool cancelled = false;
   if (scan.t % planner_->replan_interval() == 0) {
     PlanRequest req;
@@ -50,7 +57,9 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
     req.agent_m = scan.agent_m;
     req.lmb = &out.lmb;
     req.estimates = &out.estimates;
+    const auto p0 = Clock::now();
     PlanResult p = planner_->plan(req, cancel);
+    out.plan_seconds = seconds_since(p0);
     cancelled = p.status == PlanStatus::Cancelled;
     if (!cancelled) {
       plan_ = std::move(p);

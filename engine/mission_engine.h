@@ -37,6 +37,10 @@ struct EngineStep {
   std::vector<double> cardinality;
   double entropy = 0.0;
   int hypotheses = 0;
+  /// Wall time of this step's filter update (with the estimate, cardinality and entropy) and
+  /// of its plan (0 when it did not plan), in seconds: for metrics, never in the tick.
+  double filter_seconds = 0.0;
+  double plan_seconds = 0.0;
 };
 
 class MissionEngine {

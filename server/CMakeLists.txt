@@ -8,6 +8,7 @@ add_library(unisat_cli
   cli_ospa2.cpp
   cli_serve.cpp
   cli_simulate.cpp
+  cot_push.cpp
   metrics.cpp
   mission_manager.cpp
   mission_session.cpp

@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <memory>
 
+#include "api/cot.h"
+#include "api/geo_export.h"
 #include "api/mission_routes.h"
 #include "api/router.h"
 #include "db/store.h"
 #include "server/auth.h"
+#include "server/cot_push.h"
 #include "server/cli_args.h"
 #include "server/http_server.h"
 #include "server/log_format.h"
@@ -179,6 +182,17 @@ int run_serve(const std::vector<std::string>& argv) {
   if (retain_days)
     mopts.retain_age = std::chrono::milliseconds(static_cast<std::int64_t>(*retain_days * 86400e3));
   if (retain_missions >= 0) mopts.retain_count = static_cast<int>(retain_missions);
+  // The CoT pusher outlives the missions that feed it (declared before the manager).
+  std::unique_ptr<server::CotPush> cot;
+  if (auto url = args->get("--cot-push")) {
+    auto made = server::CotPush::create(*url);
+    if (auto* e = std::get_if<std::string>(&made)) return fail(*e);
+    cot = std::get<std::unique_ptr<server::CotPush>>(std::move(made));
+    mopts.limits.on_tick = [push = cot.get()](const std::string& id, const api::MissionRequest& req,
+                                              const nlohmann::json& tick) {
+      if (req.origin) push->send(api::cot_events(*req.origin, tick, id, server::now_ms(), api::kCotStaleSeconds));
+    };
+  }
   server::MissionManager missions(*store, metrics, mopts);
 
   api::Router router;
@@ -192,10 +206,15 @@ int run_serve(const std::vector<std::string>& argv) {
     if (web && server::StaticFiles::handles(req)) {
       api::HttpResponse r = web->serve(req);
       metrics.count_response(r.status);
+      metrics.count_route(req.method, "static", r.status);
       return respond(std::move(r));
     }
-    router.dispatch(req, [&metrics, respond = std::move(respond), id = req.request_id](api::HttpResponse r) {
+    std::string route = router.route_of(req);
+    if (route.empty()) route = "unmatched";
+    router.dispatch(req, [&metrics, respond = std::move(respond), id = req.request_id, method = req.method,
+                          route = std::move(route)](api::HttpResponse r) {
       metrics.count_response(r.status);
+      metrics.count_route(method, route, r.status);
       if (r.status >= 500) spdlog::warn("{} answered {}", id, r.status);
       respond(std::move(r));
     });
@@ -213,8 +232,13 @@ int run_serve(const std::vector<std::string>& argv) {
     missions.shutdown();
     return 1;
   }
-  missions.set_net_stats({[&http] { return http.connections(); }, [&http] { return http.websockets(); },
-                          [&http] { return http.dropped_frames(); }});
+  server::NetStats net{[&http] { return http.connections(); }, [&http] { return http.websockets(); },
+                       [&http] { return http.dropped_frames(); }, nullptr, nullptr};
+  if (cot) {
+    net.cot_sent = [push = cot.get()] { return push->sent(); };
+    net.cot_dropped = [push = cot.get()] { return push->dropped(); };
+  }
+  missions.set_net_stats(std::move(net));
 
   if (args->has("--demo")) {
     auto req = api::mission_request_from_json({{"scenario", "base"}, {"seed", 1}, {"name", "demo: Base Config"}});

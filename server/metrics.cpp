@@ -42,6 +42,23 @@ void Metrics::count_response(int status) {
   if (c >= 1 && c <= 5) http_by_class[static_cast<std::size_t>(c)].fetch_add(1, std::memory_order_relaxed);
 }
 
+void Metrics::count_route(const std::string& method, const std::string& route, int status) {
+  std::lock_guard lock(routes_m_);
+  ++by_route_[{method, route, status}];
+}
+
+std::string Metrics::render_routes() const {
+  std::string out = "# HELP unisat_http_requests_total HTTP requests by method, route and status\n"
+                    "# TYPE unisat_http_requests_total counter\n";
+  std::lock_guard lock(routes_m_);
+  for (const auto& [key, n] : by_route_) {
+    const auto& [method, route, status] = key;
+    out += "unisat_http_requests_total{method=\"" + method + "\",route=\"" + route + "\",status=\"" +
+           std::to_string(status) + "\"} " + std::to_string(n) + "\n";
+  }
+  return out;
+}
+
 std::string metric_line(const std::string& name, const std::string& type, const std::string& help, double value) {
   std::string out = "# HELP " + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
   out.append(name).append(" ").append(number(value)).append("\n");

@@ -5,7 +5,10 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <string>
+#include <tuple>
 
 namespace unisat::server {
 
@@ -30,9 +33,19 @@ struct Metrics {
   std::array<std::atomic<std::uint64_t>, 6> http_by_class{};  ///< 1xx..5xx at [1..5]
   Histogram tick_seconds;      ///< a whole tick: engine, database, broadcast
   Histogram engine_seconds;    ///< filter + planner
+  Histogram filter_seconds;    ///< the filter update of a tick
+  Histogram plan_seconds;      ///< a plan (ticks that replanned)
   Histogram db_write_seconds;  ///< write_tick
 
   void count_response(int status);
+  /// One answered request of `route` (a route pattern, "static" or "unmatched").
+  void count_route(const std::string& method, const std::string& route, int status);
+  /// unisat_http_requests_total{method, route, status} lines.
+  std::string render_routes() const;
+
+ private:
+  mutable std::mutex routes_m_;
+  std::map<std::tuple<std::string, std::string, int>, std::uint64_t> by_route_;
 };
 
 /// "# HELP name help\n# TYPE name TYPE\nname value\n".

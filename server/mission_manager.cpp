@@ -320,6 +320,8 @@ std::string MissionManager::metrics() const {
                      static_cast<double>(metrics_.tick_failures.load()));
   out += metrics_.tick_seconds.render("unisat_tick_seconds", "Whole tick: engine, database and broadcast");
   out += metrics_.engine_seconds.render("unisat_engine_seconds", "Filter and planner time per tick");
+  out += metrics_.filter_seconds.render("unisat_filter_seconds", "Filter update time per tick");
+  out += metrics_.plan_seconds.render("unisat_plan_seconds", "Planning time per plan");
   out += metrics_.db_write_seconds.render("unisat_db_write_seconds", "Database write per tick");
   out += "# HELP unisat_missions Missions loaded in this process, by state\n# TYPE unisat_missions gauge\n";
   for (const auto& [k, v] : by_state) out += "unisat_missions{state=\"" + k + "\"} " + std::to_string(v) + "\n";
@@ -327,11 +329,18 @@ std::string MissionManager::metrics() const {
   for (int c = 1; c <= 5; ++c)
     out += "unisat_http_responses_total{class=\"" + std::to_string(c) + "xx\"} " +
            std::to_string(metrics_.http_by_class[static_cast<std::size_t>(c)].load()) + "\n";
+  out += metrics_.render_routes();
   if (net.connections) out += metric_line("unisat_http_connections", "gauge", "Open connections", static_cast<double>(net.connections()));
   if (net.websockets) out += metric_line("unisat_websocket_clients", "gauge", "Open WebSocket clients", static_cast<double>(net.websockets()));
   if (net.dropped_frames)
     out += metric_line("unisat_dropped_frames_total", "counter", "Stream frames coalesced away for slow clients",
                        static_cast<double>(net.dropped_frames()));
+  if (net.cot_sent)
+    out += metric_line("unisat_cot_events_sent_total", "counter", "CoT events sent by --cot-push",
+                       static_cast<double>(net.cot_sent()));
+  if (net.cot_dropped)
+    out += metric_line("unisat_cot_events_dropped_total", "counter", "CoT events --cot-push could not send",
+                       static_cast<double>(net.cot_dropped()));
   return out;
 }
 

@@ -39,6 +39,7 @@ struct ManagerOptions {
 struct NetStats {
   std::function<std::size_t()> connections, websockets;
   std::function<std::uint64_t()> dropped_frames;
+  std::function<std::uint64_t()> cot_sent, cot_dropped;  ///< the CoT push, when configured
 };
 
 class MissionManager : public api::MissionService {

@@ -402,6 +402,8 @@ void MissionSession::finish_if_done(int t) {
 
 bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
                              std::optional<double> ospa2, json* tick_out) {
+  metrics_.filter_seconds.observe(step.filter_seconds);
+  if (step.plan_seconds > 0) metrics_.plan_seconds.observe(step.plan_seconds);
   const api::TickContext ctx{*agent_, req_.planner_params.sample_interval};
   const json tj = api::tick_json(ctx, step, scan, truth, ospa2);
   db::TickWrite w;
@@ -455,6 +457,7 @@ bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std
     s.conn->send_frame(0, latest_.tick_text);
     if (s.particles > 0) s.conn->send_frame(1, frame_for(s.particles));
   }
+  if (limits_.on_tick) limits_.on_tick(id_, req_, tj);
   if (tick_out) *tick_out = tj;
   return true;
 }

@@ -36,6 +36,9 @@ namespace unisat::server {
 struct SessionLimits {
   std::size_t stored_particles = 256;  ///< points per label in the database and the stream's cap
   std::size_t clients = 128;           ///< WebSocket subscribers per mission
+  /// Called on the mission's strand after each tick is stored and sent (the CoT push);
+  /// empty = nothing. Must not block.
+  std::function<void(const std::string& id, const api::MissionRequest& req, const nlohmann::json& tick)> on_tick;
 };
 
 /// Unix milliseconds now.

@@ -61,6 +61,9 @@ constexpr std::array kOptions = {
         "--web-root", "DIR", "`web` beside the executable", false, true, true,
         "the built browser app served at `/` (`make build` fills the default folder); without "
         "one, `/` lists the API routes"},
+    ServeOption{"--cot-push", "URL", "none", false, true, true,
+                "`udp://HOST:PORT` or `tcp://HOST:PORT`: after every tick of a mission with an "
+                "`origin`, its tracks as Cursor on Target events to that receiver"},
     ServeOption{"--demo", "", "off", false, true, true,
                 "create and start a simulated Base Config mission at start"},
     ServeOption{"--log-level", "L", "info", true, true, true,

@@ -34,6 +34,7 @@ foreach(t
     test_cli_filter
     test_cli_ospa2
     test_cot
+    test_cot_push
     test_entropy
     test_geo_export
     test_geodetic

@@ -397,3 +397,25 @@ TEST_CASE("a mission's stored definition is served with every default, and creat
   CHECK(c.get("/api/v1/missions/m-0000000000000000/definition").status == 404);
   CHECK(c.get("/api/v1/missions/" + id + "/definition?x=1").status == 422);
 }
+
+TEST_CASE("/metrics counts requests by method, route and status, and times filter and plan", "[server]") {
+  ServerProcess server(fresh_db("metrics.db"));
+  HttpClient c(server.port());
+  const std::string id = create(c, short_mission(12, 0));
+  REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
+  wait_for(c, id, [](const json& m) { return in_state(m, "finished"); });
+  CHECK(c.get("/api/v1/missions/m-0000000000000000").status == 404);
+  CHECK(c.get("/no/such/path").status == 404);
+  const std::string m = c.get("/metrics").body;
+  INFO(m);
+  CHECK(m.find("unisat_http_requests_total{method=\"POST\",route=\"/api/v1/missions\",status=\"201\"} 1\n") !=
+        std::string::npos);
+  CHECK(m.find("unisat_http_requests_total{method=\"POST\",route=\"/api/v1/missions/{id}/start\",status=\"200\"} 1\n") !=
+        std::string::npos);
+  CHECK(m.find("unisat_http_requests_total{method=\"GET\",route=\"/api/v1/missions/{id}\",status=\"404\"} 1\n") !=
+        std::string::npos);
+  CHECK(m.find("status=\"404\"} 1\n") != std::string::npos);
+  CHECK(m.find("unisat_filter_seconds_count 12\n") != std::string::npos);
+  CHECK(m.find("unisat_plan_seconds_count 2\n") != std::string::npos);  // t = 0 and 10 (replan every 10)
+  CHECK(m.find("unisat_missions{state=\"finished\"} 1\n") != std::string::npos);
+}
