@@ -11,6 +11,11 @@ function(unisat_test name)
   if(_semicolon_names)
     message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name contains ';' (ctest would split it)")
   endif()
+  # A name starting with '-' is taken by Catch for an option: the test prints its usage and passes.
+  file(STRINGS ${name}.cpp _dash_names REGEX "TEST_CASE\\(\"-")
+  if(_dash_names)
+    message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name starts with '-' (Catch would read it as an option)")
+  endif()
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
   target_link_libraries(${name} PRIVATE unisat_cli Catch2::Catch2 unisat_warnings)
   target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

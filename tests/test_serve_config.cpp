@@ -213,7 +213,7 @@ TEST_CASE(
   CHECK(help.args.has("--help"));
 }
 
-TEST_CASE("--help and the Markdown table are generated from the table, one row per option",
+TEST_CASE("the --help text and the Markdown table are generated from the table, one row per option",
           "[serve_config]") {
   const std::string usage = serve_usage();
   const std::string md = serve_options_markdown();
