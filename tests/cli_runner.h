@@ -38,16 +38,21 @@ inline std::filesystem::path write_scratch(const std::string& name, const std::s
   return p;
 }
 
-inline CliResult run_cli(const std::string& args) {
+/// Runs a shell command line with stdout and stderr captured, stdin from /dev/null.
+inline CliResult run_command(const std::string& command) {
   const auto d = scratch_dir();
-  const std::string cmd = std::string(UNISAT_BINARY) + " " + args + " >" + (d / "out").string() + " 2>" +
-                          (d / "err").string() + " </dev/null";
+  const std::string cmd = command + " >" + (d / "out").string() + " 2>" + (d / "err").string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(d / "out");
   r.err = slurp(d / "err");
   return r;
+}
+
+/// The unisat binary with `args`; `env` (NAME=VALUE ...) is added to its environment.
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
+  return run_command((env.empty() ? "" : "env " + env + " ") + UNISAT_BINARY + " " + args);
 }
 
 }  // namespace unisat::test

@@ -3,7 +3,6 @@
 // GeoJSON; a mission without one is 409, bad formats 422, unknown ticks 404.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,14 +21,11 @@ namespace {
 // Near Zurich: 1 degree of latitude ~ 111 km, of longitude ~ 75 km.
 const json kOrigin = {{"lat", 47.3769}, {"lon", 8.5417}, {"alt", 408.0}};
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (const std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  CHECK(pclose(p) == 0);
-  return out;
+std::string ogrinfo(const std::string& args) {
+  const auto r = run_command("/usr/bin/ogrinfo " + args);
+  INFO(args << "\n" << r.out << r.err);
+  CHECK(r.exit_code == 0);
+  return r.out;
 }
 
 }  // namespace
@@ -77,11 +73,11 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
   const auto file = scratch_dir() / "geo-tracks.geojson";
   std::ofstream(file) << r.body;
   REQUIRE(std::filesystem::exists("/usr/bin/ogrinfo"));  // Debian gdal-bin (scripts/setup.sh)
-  const std::string info = run("/usr/bin/ogrinfo -ro -al -so " + file.string() + " 2>&1");
+  const std::string info = ogrinfo("-ro -al -so " + file.string());
   std::smatch m;
   REQUIRE(std::regex_search(info, m, std::regex("Feature Count: ([0-9]+)")));
   CHECK(std::stoul(m[1]) == fc.at("features").size());
-  const std::string all = run("/usr/bin/ogrinfo -ro -al " + file.string() + " 2>&1");
+  const std::string all = ogrinfo("-ro -al " + file.string());
   CHECK(all.find("POINT (8.5") != std::string::npos);
   CHECK(all.find("POLYGON ((8.5") != std::string::npos);
 

@@ -534,13 +534,10 @@ TEST_CASE("GDAL reads the FeatureCollections back (ogrinfo, Debian package gdal-
   if (!std::filesystem::exists(ogrinfo))
     FAIL("/usr/bin/ogrinfo is missing: install the Debian package gdal-bin (scripts/setup.sh)");
   auto run = [&](const std::string& args) {
-    const auto out = unisat::test::scratch_dir() / "ogrinfo.out";
-    const std::string cmd = std::string(ogrinfo) + " " + args + " >" + out.string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    const std::string text = unisat::test::slurp(out);
-    INFO(cmd << "\n" << text);
-    REQUIRE(status == 0);
-    return text;
+    const auto r = unisat::test::run_command(std::string(ogrinfo) + " " + args);
+    INFO(args << "\n" << r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    return r.out;
   };
   auto count = [](const std::string& text, const std::string& what) {
     std::size_t n = 0;

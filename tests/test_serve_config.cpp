@@ -49,19 +49,6 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-// Like run_cli, with `env` (NAME=VALUE ...) in the command's environment.
-CliResult run_with_env(const std::string& env, const std::string& args) {
-  const auto d = scratch_dir();
-  const std::string cmd = "env " + env + " " + UNISAT_BINARY + " " + args + " >" +
-                          (d / "out").string() + " 2>" + (d / "err").string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(d / "out");
-  r.err = slurp(d / "err");
-  return r;
-}
-
 // Every line must be one JSON object with the three fields.
 std::vector<json> json_lines(const std::string& log) {
   std::vector<json> out;
@@ -358,7 +345,7 @@ TEST_CASE("a bad config file or environment value stops the server at start with
   CHECK(bad_key.err.find(cfg.string() + ": unknown key 'prot'") != std::string::npos);
   CHECK(bad_key.err.find("usage: unisat serve") != std::string::npos);
 
-  const auto bad_env = run_with_env("UNISAT_PORT=99999", "serve --db " + db.string());
+  const auto bad_env = run_cli("serve --db " + db.string(), "UNISAT_PORT=99999");
   CHECK(bad_env.exit_code == 2);
   CHECK(bad_env.err.find("--port must be an integer in 0..65535 (from UNISAT_PORT)") !=
         std::string::npos);
@@ -370,7 +357,7 @@ TEST_CASE("a bad config file or environment value stops the server at start with
   CHECK(bad_range.err.find("--max-missions must be an integer in 1..10000 (from " +
                            out_of_range.string() + ", key 'max-missions')") != std::string::npos);
 
-  const auto bad_format = run_with_env("UNISAT_LOG_FORMAT=yaml", "serve --db " + db.string());
+  const auto bad_format = run_cli("serve --db " + db.string(), "UNISAT_LOG_FORMAT=yaml");
   CHECK(bad_format.exit_code == 2);
   CHECK(bad_format.err.find("--log-format must be text or json (from UNISAT_LOG_FORMAT)") !=
         std::string::npos);
