@@ -36,6 +36,12 @@ void answer(const Responder& respond, const JsonResult& r, int status = 200) {
   respond(json_response(status, std::get<json>(r).dump()));
 }
 
+/// 200 with JSON text the service rendered, or the error.
+void answer_text(const Responder& respond, Result<std::string> r) {
+  if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+  respond(json_response(200, std::get<std::string>(std::move(r))));
+}
+
 /// 201 with the new mission and its Location, or the error.
 void answer_created(const Responder& respond, const JsonResult& r) {
   if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
@@ -281,9 +287,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                  if (format && *format != "json") return geo_view(*s, req, p.at("id"), v, *format, respond);
                  if (req.param("t"))
                    return respond(problem(422, "query parameter t is only for format=geojson or format=cot", "?t"));
-                 auto r = s->view(p.at("id"), v);
-                 if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
-                 respond(json_response(200, std::get<std::string>(std::move(r))));
+                 answer_text(respond, s->view(p.at("id"), v));
                });
   }
 
@@ -402,9 +406,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
              [s](const HttpRequest& req, const PathParams& p, Responder respond) {
                HttpResponse err;
                if (!known_params(req, {}, err)) return respond(std::move(err));
-               auto r = s->definition(p.at("id"));
-               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
-               respond(json_response(200, std::get<std::string>(std::move(r))));
+               answer_text(respond, s->definition(p.at("id")));
              });
   router.add_ws(base + "/missions/{id}/stream", Role::Viewer, "WebSocket: a message per tick and particle frames",
                 [s](const HttpRequest& req, const PathParams& p) -> WsUpgrade {
