@@ -5,8 +5,8 @@
 // are one cheap draw. Data: binary attributes {length, attributes: {getPosition: {value:
 // Float32Array (x, y), size: 2}, getColor: {value: Uint8Array (RGBA), size: 4, normalized:
 // true}}}. Not pickable.
-import { Layer, project32 } from '@deck.gl/core';
-import { Model } from '@luma.gl/engine';
+import { project32 } from '@deck.gl/core';
+import { VertexLayer } from './vertex_layer.js';
 
 const uniformBlock = `\
 layout(std140) uniform particleUniforms {
@@ -51,7 +51,7 @@ void main(void) {
 }
 `;
 
-export class ParticleLayer extends Layer {
+export class ParticleLayer extends VertexLayer {
   getShaders() {
     return super.getShaders({ vs, fs, modules: [project32, particleUniforms] });
   }
@@ -63,36 +63,12 @@ export class ParticleLayer extends Layer {
     });
   }
 
-  updateState(params) {
-    super.updateState(params);
-    if (params.changeFlags.extensionsChanged || !this.state.model) {
-      this.state.model?.destroy();
-      this.state.model = this._getModel();
-      this.getAttributeManager().invalidateAll();
-    }
-  }
-
-  draw() {
-    const { model } = this.state;
-    const n = this.getNumInstances();
-    if (!model || !n) return;
+  setShaderProps(model) {
     const ratio = this.context.device?.canvasContext?.cssToDeviceRatio?.() ?? window.devicePixelRatio ?? 1;
-    model.setVertexCount(n);
     model.shaderInputs.setProps({ particle: { radius: this.props.radius, pixelRatio: ratio } });
-    model.draw(this.context.renderPass);
-  }
-
-  _getModel() {
-    return new Model(this.context.device, {
-      ...this.getShaders(),
-      id: this.props.id,
-      bufferLayout: this.getAttributeManager().getBufferLayouts(),
-      topology: 'point-list',
-      isInstanced: false,
-      vertexCount: 0,
-    });
   }
 }
+ParticleLayer.topology = 'point-list';
 ParticleLayer.layerName = 'ParticleLayer';
 ParticleLayer.defaultProps = {
   radius: { type: 'number', min: 0, value: 1.6 },

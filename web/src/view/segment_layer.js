@@ -4,8 +4,8 @@
 // (SwiftShader, headless Chromium) runs at ~30 µs per instance; the map's ~1500 segments
 // (ellipses, rings, trail, candidates, grid) were most of a frame there. No joints: lines
 // of 3 px and more get square ends half their width long, so corners close. Not pickable.
-import { Layer, project32 } from '@deck.gl/core';
-import { Model } from '@luma.gl/engine';
+import { project32 } from '@deck.gl/core';
+import { VertexLayer } from './vertex_layer.js';
 
 // paths: [{path: [[x, y], ...], color: [r, g, b, a], width: px}] -> binary data
 export function segmentData(paths) {
@@ -94,7 +94,7 @@ void main(void) {
 }
 `;
 
-export class SegmentLayer extends Layer {
+export class SegmentLayer extends VertexLayer {
   getShaders() {
     return super.getShaders({ vs, fs, modules: [project32] });
   }
@@ -108,35 +108,8 @@ export class SegmentLayer extends Layer {
       colors: { size: 4, type: 'unorm8', accessor: 'getColor', defaultValue: [0, 0, 0, 255] },
     });
   }
-
-  updateState(params) {
-    super.updateState(params);
-    if (params.changeFlags.extensionsChanged || !this.state.model) {
-      this.state.model?.destroy();
-      this.state.model = this._getModel();
-      this.getAttributeManager().invalidateAll();
-    }
-  }
-
-  draw() {
-    const { model } = this.state;
-    const n = this.getNumInstances();
-    if (!model || !n) return;
-    model.setVertexCount(n);
-    model.draw(this.context.renderPass);
-  }
-
-  _getModel() {
-    return new Model(this.context.device, {
-      ...this.getShaders(),
-      id: this.props.id,
-      bufferLayout: this.getAttributeManager().getBufferLayouts(),
-      topology: 'triangle-list',
-      isInstanced: false,
-      vertexCount: 0,
-    });
-  }
 }
+SegmentLayer.topology = 'triangle-list';
 SegmentLayer.layerName = 'SegmentLayer';
 SegmentLayer.defaultProps = {
   getPosition: { type: 'accessor', value: (d) => d },
