@@ -12,6 +12,7 @@ add_library(unisat_cli
   metrics.cpp
   mission_manager.cpp
   mission_session.cpp
+  origin_policy.cpp
   replay_session.cpp
   serve_config.cpp
   static_files.cpp

@@ -19,6 +19,7 @@
 #include "server/http_server.h"
 #include "server/log_format.h"
 #include "server/metrics.h"
+#include "server/origin_policy.h"
 #include "server/mission_manager.h"
 #include "server/serve_config.h"
 #include "server/static_files.h"
@@ -153,6 +154,14 @@ int run_serve(const std::vector<std::string>& argv) {
     spdlog::warn("auth: no --tokens given: the server answers loopback clients only, without authentication");
   }
 
+  server::OriginPolicy origins;
+  if (auto list = args->get("--allowed-origins")) {
+    std::string err;
+    auto parsed = server::OriginPolicy::parse(*list, err);
+    if (!parsed) return fail("--allowed-origins: " + err + from("--allowed-origins"));
+    origins = std::move(*parsed);
+  }
+
   // SIGINT and SIGTERM are taken by this thread with sigwait; every thread started below
   // inherits the mask, so none of them is interrupted by the signal.
   sigset_t signals;
@@ -203,6 +212,13 @@ int run_serve(const std::vector<std::string>& argv) {
     std::string who;
     req.role = tokens.role_of(req, &who);
     spdlog::debug("{} {} {} ({})", req.request_id, req.method, req.target, who);
+    if (auto why = origins.refusal(req, false); !why.empty()) {
+      api::HttpResponse r = api::problem(403, why);
+      metrics.count_response(r.status);
+      metrics.count_route(req.method, "origin", r.status);
+      spdlog::warn("{} {} {}: refused: {}", req.request_id, req.method, req.target, why);
+      return respond(std::move(r));
+    }
     if (web && server::StaticFiles::handles(req)) {
       api::HttpResponse r = web->serve(req);
       metrics.count_response(r.status);
@@ -222,6 +238,10 @@ int run_serve(const std::vector<std::string>& argv) {
   auto on_upgrade = [&](const api::HttpRequest& r) {
     api::HttpRequest req = r;
     const server::ScopedRequestId scoped_id(req.request_id);
+    if (auto why = origins.refusal(req, true); !why.empty()) {
+      spdlog::warn("{} WebSocket {}: refused: {}", req.request_id, req.target, why);
+      return api::WsUpgrade(api::problem(403, why));
+    }
     req.role = tokens.role_of(req);
     spdlog::debug("{} WebSocket {}", req.request_id, req.target);
     return router.upgrade(req);

@@ -61,6 +61,10 @@ constexpr std::array kOptions = {
         "--web-root", "DIR", "`web` beside the executable", false, true, true,
         "the built browser app served at `/` (`make build` fills the default folder); without "
         "one, `/` lists the API routes"},
+    ServeOption{"--allowed-origins", "O", "the server's own", false, true, true,
+                "`O`: comma-separated `scheme://host[:port]` origins whose pages may open WebSockets and "
+                "send non-GET requests besides the server's own, or `*`; other browser origins get "
+                "403 (no CORS headers are ever sent)"},
     ServeOption{"--cot-push", "URL", "none", false, true, true,
                 "`udp://HOST:PORT` or `tcp://HOST:PORT`: after every tick of a mission with an "
                 "`origin`, its tracks as Cursor on Target events to that receiver"},

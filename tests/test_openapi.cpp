@@ -473,3 +473,89 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
   }
   CHECK(server.stop() == 0);
 }
+
+TEST_CASE("openapi: every documented operation of a real server, asked with each role, admits exactly its least role and above") {
+  const json& doc = document();
+  const auto tokens = write_scratch("roles_tokens.json", R"({"tokens": [
+    {"name": "watch", "token": "viewer-token-0123456789", "role": "viewer"},
+    {"name": "ops", "token": "operator-token-0123456789", "role": "operator"},
+    {"name": "boss", "token": "admin-token-0123456789ab", "role": "admin"}]})");
+  ServerProcess server(fresh_db("openapi_roles.db"), {"--tokens", tokens.string()});
+  const std::vector<std::pair<std::string, std::string>> roles = {
+      {"none", ""},
+      {"viewer", "viewer-token-0123456789"},
+      {"operator", "operator-token-0123456789"},
+      {"admin", "admin-token-0123456789ab"}};
+  const auto rank = [&roles](const std::string& name) {
+    for (std::size_t i = 0; i < roles.size(); ++i)
+      if (roles[i].first == name) return static_cast<int>(i);
+    FAIL("unknown role " << name);
+    return -1;
+  };
+  const auto headers_for = [](const std::string& token) {
+    std::map<std::string, std::string> h{{"Content-Type", "application/json"}};
+    if (!token.empty()) h["Authorization"] = "Bearer " + token;
+    return h;
+  };
+  HttpClient admin(server.port());
+  const auto created = admin.request("POST", "/api/v1/missions", R"({"scenario": "base", "seed": 1, "speed": 0})",
+                                     headers_for(roles[3].second));
+  REQUIRE(created.status == 201);
+  const std::string id = created.json().at("id").get<std::string>();
+
+  // The least role of each operation as the document states it: "security": [] is public,
+  // otherwise its description's "Least role: **R**".
+  std::vector<std::pair<Operation, int>> ops;
+  for (const auto& o : documented_operations(doc)) {
+    const json& op = doc.at("paths").at(o.second).at(lower(o.first));
+    int least = 0;
+    if (!(op.contains("security") && op.at("security") == json::array())) {
+      const std::string desc = op.value("description", "");
+      const auto at = desc.find("Least role: **");
+      INFO(o.first << " " << o.second << ": " << desc);
+      REQUIRE(at != std::string::npos);
+      const auto from = at + 14;
+      least = rank(desc.substr(from, desc.find("**", from) - from));
+      REQUIRE(least >= 1);
+    }
+    ops.push_back({o, least});
+  }
+  // The delete last, so every other request finds the mission.
+  std::stable_partition(ops.begin(), ops.end(), [](const auto& p) { return p.first.first != "DELETE"; });
+  REQUIRE(ops.size() >= 20);
+
+  int refused = 0, admitted = 0;
+  for (int role = 0; role < static_cast<int>(roles.size()); ++role) {
+    for (const auto& [o, least] : ops) {
+      const auto& [method, pattern] = o;
+      const bool ws = doc.at("paths").at(pattern).at(lower(method)).at("responses").contains("101");
+      auto headers = headers_for(roles[role].second);
+      if (ws) {
+        headers["Connection"] = "Upgrade";
+        headers["Upgrade"] = "websocket";
+        headers["Sec-WebSocket-Version"] = "13";
+        headers["Sec-WebSocket-Key"] = "dGhlIHNhbXBsZSBub25jZQ==";
+      }
+      const std::string body = method == "POST" ? "{}" : "";
+      HttpClient c(server.port());  // a fresh connection: an accepted upgrade ends its HTTP life
+      const auto r = c.request(method, replace_id(pattern, id), body, headers);
+      INFO(method << " " << pattern << " as " << roles[role].first << " (least " << roles[least].first
+                  << ") answered " << r.status << ": " << r.body.substr(0, 300));
+      if (role < least) {
+        CHECK(r.status == (role == 0 ? 401 : 403));
+        CHECK(media_type(r.header("content-type")) == "application/problem+json");
+        if (role == 0) CHECK(r.header("www-authenticate").rfind("Bearer", 0) == 0);
+        ++refused;
+      } else {
+        CHECK(r.status != 401);
+        CHECK(r.status != 403);
+        CHECK(r.status < 500);
+        if (ws) CHECK(r.status == 101);
+        ++admitted;
+      }
+    }
+  }
+  CHECK(refused > 0);
+  CHECK(admitted > 0);
+  CHECK(server.stop() == 0);
+}

@@ -350,6 +350,57 @@ TEST_CASE("bearer tokens: roles are enforced, and without tokens only loopback i
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("browser origins: other sites cannot open streams or change missions, and no CORS header is sent", "[server]") {
+  ServerProcess server(fresh_db("origins.db"), {"--allowed-origins", "https://ops.example:8443, http://c2.example"});
+  HttpClient c(server.port());
+  const std::string own = "http://127.0.0.1:" + std::to_string(server.port());
+  auto from = [](const std::string& origin) { return std::map<std::string, std::string>{{"Origin", origin}}; };
+  const auto before = c.get("/api/v1/missions").json().at("missions").size();
+
+  // A page elsewhere may not create, and its refusal says why; nothing was created.
+  const auto evil = c.post("/api/v1/missions", short_mission(5, 0).dump(), from("http://evil.example"));
+  CHECK(evil.status == 403);
+  CHECK(evil.json().at("detail").get<std::string>().find("http://evil.example") != std::string::npos);
+  CHECK(c.post("/api/v1/missions", short_mission(5, 0).dump(), from("null")).status == 403);
+  CHECK(c.get("/api/v1/missions").json().at("missions").size() == before);
+  // The server's own page and a listed origin (default port spelled out) may.
+  const auto mine = c.post("/api/v1/missions", short_mission(5, 0).dump(), from(own));
+  REQUIRE(mine.status == 201);
+  const std::string id = mine.json().at("id");
+  CHECK(c.post("/api/v1/missions/" + id + "/step", "{}", from("HTTP://C2.Example:80")).status == 200);
+  CHECK(c.del("/api/v1/missions/" + id, from("https://ops.example")).status == 403);  // port differs
+  // Reads carry no CORS grant, for any origin, and a preflight is not answered with one.
+  const auto read = c.get("/api/v1/missions/" + id, from("http://evil.example"));
+  CHECK(read.status == 200);
+  CHECK(read.header("access-control-allow-origin").empty());
+  const auto preflight = c.request("OPTIONS", "/api/v1/missions", "",
+                                   {{"Origin", "http://evil.example"}, {"Access-Control-Request-Method", "POST"}});
+  CHECK(preflight.status >= 400);
+  CHECK(preflight.header("access-control-allow-origin").empty());
+  CHECK(preflight.header("access-control-allow-methods").empty());
+
+  // WebSockets: no Origin (a tool), the server's own and a listed one open; another is refused.
+  const std::string stream = "/api/v1/missions/" + id + "/stream";
+  for (const std::string& origin : {std::string(), own, std::string("https://ops.example:8443")}) {
+    INFO("origin '" << origin << "'");
+    WsClient ws(server.port(), stream, origin.empty() ? std::map<std::string, std::string>{} : from(origin));
+    const auto hello = ws.read(5s);
+    REQUIRE(hello);
+    CHECK(json::parse(*hello).at("type") == "hello");
+    ws.close();
+  }
+  CHECK_THROWS(WsClient(server.port(), stream, from("http://evil.example")));
+  CHECK_THROWS(WsClient(server.port(), stream, from("http://127.0.0.1:1")));
+  CHECK(server.log().find("refused: Origin http://evil.example") != std::string::npos);
+  CHECK(c.get("/healthz").status == 200);
+  CHECK(server.stop() == 0);
+
+  const auto bad = run_cli("serve --port 0 --allowed-origins ftp://x --db " + (scratch_dir() / "never2.db").string());
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("--allowed-origins") != std::string::npos);
+  CHECK(bad.err.find("ftp://x") != std::string::npos);
+}
+
 TEST_CASE("missions survive a restart: finished ones keep their ticks, running ones are interrupted", "[server]") {
   const auto db = fresh_db("restart.db");
   std::string done, running;
