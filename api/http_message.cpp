@@ -18,7 +18,9 @@ int hex_value(char c) {
 
 // Percent-decodes in[begin, end) into `out`; `plus_is_space` for query components (form
 // encoding). False on a '%' not followed by two hex digits.
-bool decode(const std::string& in, std::size_t begin, std::size_t end, bool plus_is_space,
+// In a path (`in_path`), an encoded '/' or NUL is refused: "/missions/m-1%2Fstart" must not
+// reach the router as a different route, nor a NUL a file name.
+bool decode(const std::string& in, std::size_t begin, std::size_t end, bool plus_is_space, bool in_path,
             std::string& out) {
   out.clear();
   out.reserve(end - begin);
@@ -29,7 +31,9 @@ bool decode(const std::string& in, std::size_t begin, std::size_t end, bool plus
       const int hi = hex_value(in[i + 1]);
       const int lo = hex_value(in[i + 2]);
       if (hi < 0 || lo < 0) return false;
-      out += static_cast<char>(hi * 16 + lo);
+      const int byte = hi * 16 + lo;
+      if (in_path && (byte == '/' || byte == 0)) return false;
+      out += static_cast<char>(byte);
       i += 2;
     } else if (c == '+' && plus_is_space) {
       out += ' ';
@@ -132,14 +136,14 @@ bool split_target(const std::string& target, std::string& path,
   query.clear();
   const std::size_t end = std::min(target.find('#'), target.size());
   const std::size_t q = std::min(target.find('?'), end);
-  if (!decode(target, 0, q, false, path)) return false;
+  if (!decode(target, 0, q, false, true, path)) return false;
   std::string key, value;
   for (std::size_t begin = q + 1; begin < end;) {
     const std::size_t amp = std::min(target.find('&', begin), end);
     if (amp > begin) {
       const std::size_t eq = std::min(target.find('=', begin), amp);
-      if (!decode(target, begin, eq, true, key)) return false;
-      if (!decode(target, std::min(eq + 1, amp), amp, true, value)) return false;
+      if (!decode(target, begin, eq, true, false, key)) return false;
+      if (!decode(target, std::min(eq + 1, amp), amp, true, false, value)) return false;
       query[key] = value;
     }
     begin = amp + 1;

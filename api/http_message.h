@@ -56,8 +56,8 @@ std::string reason_phrase(int status);
 /// A JSON body with the given status.
 HttpResponse json_response(int status, const std::string& body);
 
-/// Splits "a%2Fb?x=1&y=%20" into the decoded path and query; false when the percent
-/// encoding is invalid.
+/// Splits "/a%20b?x=1&y=%2F" into the decoded path and query; false when the percent
+/// encoding is invalid or the path has an encoded '/' (%2F) or NUL (%00).
 bool split_target(const std::string& target, std::string& path, std::map<std::string, std::string>& query);
 
 }  // namespace unisat::api

@@ -87,6 +87,14 @@ std::string str(const json& v, const std::string& at) {
   return v.get<std::string>();
 }
 
+std::string name(const json& v, const std::string& at) {
+  std::string s = str(v, at);
+  if (s.size() > 200) fail(at, "must be at most 200 bytes long (has " + std::to_string(s.size()) + ")");
+  for (unsigned char c : s)
+    if (c < 0x20 || c == 0x7f) fail(at, "must not contain control characters (tab, newline, NUL, ...)");
+  return s;
+}
+
 const json& array(const json& v, const std::string& at, std::size_t max) {
   if (!v.is_array()) fail(at, "must be an array, not " + kind(v));
   if (v.size() > max) {

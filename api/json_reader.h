@@ -56,6 +56,9 @@ int integer(const nlohmann::json& v, const std::string& at);
 bool boolean(const nlohmann::json& v, const std::string& at);
 /// A string.
 std::string str(const nlohmann::json& v, const std::string& at);
+/// A name shown to people (mission, cluster): a string of at most 200 bytes with no control
+/// characters (U+0000 to U+001F, U+007F).
+std::string name(const nlohmann::json& v, const std::string& at);
 
 /// `v` itself, checked to be an array of at most `max` elements.
 const nlohmann::json& array(const nlohmann::json& v, const std::string& at,

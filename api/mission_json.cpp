@@ -130,7 +130,7 @@ Cluster cluster(const json& j, const std::string& at, std::size_t i) {
   Object o(j, at, {"name", "spatial", "cardinality"});
   Cluster c;
   c.name = "cluster" + std::to_string(i);
-  o.opt("name", c.name, str);
+  o.opt("name", c.name, json_reader::name);
   c.spatial = o.req("spatial", spatial_at(0));
   c.cardinality = o.req("cardinality", [](const json& v, const std::string& p) {
     return list(v, p, kMaxClusterCardinality + 1, num);
@@ -150,7 +150,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
                  {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor",
                   "birth", "agent", "filter", "duration"},
                  extra);
-  o.opt("name", m.name, str);
+  o.opt("name", m.name, json_reader::name);
   m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
     Object w(v, p, {"width", "height"});
     Workspace ws;

@@ -88,7 +88,7 @@ MissionRequest read_builtin(const json& j) {
   if (auto* e = std::get_if<ParamError>(&s)) fail("/scenario", "built-in scenario is invalid: " + e->field + ": " + e->reason);
   r.scenario = std::get<Scenario>(std::move(s));
   if (auto it = j.find("name"); it != j.end()) {
-    r.scenario.name = json_reader::str(*it, "/name");
+    r.scenario.name = json_reader::name(*it, "/name");
     r.scenario.mission.name = r.scenario.name;
   }
   read_server_fields(j, r);
@@ -126,8 +126,9 @@ const char* source_name(MissionSource s) { return s == MissionSource::Live ? "li
 std::variant<MissionRequest, ParamError> mission_request_from_json(const json& j) {
   try {
     if (!j.is_object()) fail("", "must be an object (a mission definition or {\"scenario\": NAME})");
-    if (j.contains("scenario")) return read_builtin(j);
-    return read_definition(j);
+    MissionRequest r = j.contains("scenario") ? read_builtin(j) : read_definition(j);
+    if (auto e = r.planner_params.validate_for(r.planner, r.scenario.mission)) throw Bad{e->prefixed("/planner_params")};
+    return r;
   } catch (const Bad& b) {
     return b.error;
   }

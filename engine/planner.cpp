@@ -1,6 +1,8 @@
 #include "engine/planner.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <set>
 #include <thread>
 
@@ -20,6 +22,22 @@ Validation PlannerParams::validate() const {
   if (!is_finite(grid_cell_m) || grid_cell_m < 1.0) return ParamError{"/grid_cell", "must be a number >= 1"};
   if (!is_finite(lane_spacing_m) || lane_spacing_m < 0.0)
     return ParamError{"/lane_spacing", "must be a number >= 0"};
+  return std::nullopt;
+}
+
+Validation PlannerParams::validate_for(const std::string& planner, const Mission& m) const {
+  if (planner == "multiobjective") {
+    const double cells = std::ceil(m.workspace.width_m / grid_cell_m) * std::ceil(m.workspace.height_m / grid_cell_m);
+    if (!(cells <= kMaxGridCells))
+      return ParamError{"/grid_cell", "gives " + std::to_string(static_cast<long long>(std::min(cells, 9e18))) +
+                                          " occupancy cells over the workspace; at most 4000000 (a larger cell)"};
+  }
+  if (planner != "lawnmower") return std::nullopt;
+  const double spacing = lane_spacing_m > 0 ? lane_spacing_m : 2.0 * m.sensor.r_in;
+  if (!(spacing > 0))
+    return ParamError{"/lane_spacing", "must be > 0 when the sensor's r_in is 0 (the default is 2 r_in)"};
+  if (!(std::ceil(m.workspace.height_m / spacing) <= kMaxLanes))
+    return ParamError{"/lane_spacing", "gives more than 100000 lawnmower lanes over the workspace's height"};
   return std::nullopt;
 }
 

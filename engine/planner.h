@@ -30,6 +30,13 @@ struct PlannerParams {
   double lane_spacing_m = 0;  ///< lawnmower lane spacing; 0 = 2 r_in
 
   Validation validate() const;
+  /// What `planner` would build over `m`'s workspace stays bounded: the multi-objective grid
+  /// at most kMaxGridCells cells, the lawnmower at most kMaxLanes lanes (whose default
+  /// spacing 2 r_in must then be > 0). Fields are named relative to the planner parameters.
+  Validation validate_for(const std::string& planner, const Mission& m) const;
+
+  static constexpr double kMaxGridCells = 4e6;
+  static constexpr double kMaxLanes = 1e5;
 };
 
 struct PlanCandidate {

@@ -12,10 +12,15 @@ struct Workspace {
   double width_m = 1216.0;
   double height_m = 1230.0;
 
+  /// 1000 km: far beyond a UAV search area, and small enough that every grid, lane and
+  /// sample count derived from it stays a bounded integer.
+  static constexpr double kMaxSideM = 1e6;
+
   Validation validate() const {
-    if (!is_finite(width_m) || width_m <= 0.0) return ParamError{"/width", "must be a finite number > 0"};
-    if (!is_finite(height_m) || height_m <= 0.0)
-      return ParamError{"/height", "must be a finite number > 0"};
+    if (!is_finite(width_m) || width_m <= 0.0 || width_m > kMaxSideM)
+      return ParamError{"/width", "must be a number in (0, 1000000] metres"};
+    if (!is_finite(height_m) || height_m <= 0.0 || height_m > kMaxSideM)
+      return ParamError{"/height", "must be a number in (0, 1000000] metres"};
     return std::nullopt;
   }
   bool contains(const Vec2& p) const {

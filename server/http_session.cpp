@@ -11,6 +11,7 @@
 #include <limits>
 #include <utility>
 
+#include "api/base64.h"
 #include "server/ws_session.h"
 
 namespace unisat::server {
@@ -281,10 +282,19 @@ void HttpSession::dispatch() {
   if (!api::split_target(r.target, r.path, r.query)) {
     slot.response =
         to_beast(slot.request_id, slot.version, slot.keep_alive, head,
-                 api::problem(400, "the request target has an invalid percent-encoding"));
+                 api::problem(400, "the request target has an invalid percent-encoding, or an encoded '/' "
+                                  "or NUL (%2F, %00) in its path"));
     return;
   }
   if (upgrade) {
+    // RFC 6455 4.2.1: the key is the base64 of 16 bytes; Beast would accept any text.
+    const auto key = api::base64_decode(r.header("sec-websocket-key"));
+    if (!key || key->size() != 16) {
+      slot.response = to_beast(slot.request_id, slot.version, false, head,
+                               api::problem(400, "Sec-WebSocket-Key must be the base64 of 16 bytes"));
+      read_done_ = true;
+      return;
+    }
     slot.upgrade_request = parser_->release();
     return call_upgrade(std::move(r), seq);
   }

@@ -46,6 +46,7 @@ foreach(t
     test_geojson
     test_glmb_filter
     test_history
+    test_hostile_input
     test_http_server
     test_lmb
     test_mission_bundle

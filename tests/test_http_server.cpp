@@ -186,12 +186,18 @@ TEST_CASE("problem() is an RFC 9457 problem+json with the status's reason phrase
 TEST_CASE("split_target decodes the path and the query", "[http]") {
   std::string path;
   std::map<std::string, std::string> query;
-  REQUIRE(unisat::api::split_target("/a%2Fb/c%20d?x=1&y=%20z+w&flag&x=2", path, query));
-  CHECK(path == "/a/b/c d");
+  REQUIRE(unisat::api::split_target("/a%2eb/c%20d?x=1&y=%20z+w&flag&x=2", path, query));
+  CHECK(path == "/a.b/c d");
   CHECK(query == std::map<std::string, std::string>{{"x", "2"}, {"y", " z w"}, {"flag", ""}});
   REQUIRE(unisat::api::split_target("/p+q", path, query));
   CHECK(path == "/p+q");
   CHECK(query.empty());
+  // An encoded slash or NUL in the path would be another route or a truncated file name.
+  CHECK_FALSE(unisat::api::split_target("/missions/m-1%2Fstart", path, query));
+  CHECK_FALSE(unisat::api::split_target("/missions/m-1%2fstart", path, query));
+  CHECK_FALSE(unisat::api::split_target("/a%00b", path, query));
+  REQUIRE(unisat::api::split_target("/a?to=%2F%00", path, query));
+  CHECK(query.at("to") == std::string("/\0", 2));
   CHECK_FALSE(unisat::api::split_target("/a%2", path, query));
   CHECK_FALSE(unisat::api::split_target("/a%zz", path, query));
   CHECK_FALSE(unisat::api::split_target("/a?x=%4", path, query));
