@@ -524,14 +524,14 @@ std::string Store::update_mission_speed(const std::string& id, double speed,
   });
 }
 
-bool Store::delete_mission(const std::string& id) {
+std::string Store::delete_mission(const std::string& id) {
   bool found = false;
   const std::string error = impl_->write([&] { found = delete_rows(impl_->db, id); });
   if (!error.empty()) {
     spdlog::error("{}: deleting mission {}: {}", impl_->path, id, error);
-    return false;
+    return error;
   }
-  return found;
+  return found ? "" : kNoSuchMission;
 }
 
 std::string Store::import_mission(const MissionImport& m) {

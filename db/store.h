@@ -22,6 +22,9 @@
 
 namespace unisat::db {
 
+/// The error text of a write or read that names a mission the file does not have.
+inline constexpr const char* kNoSuchMission = "no such mission";
+
 /// Schema version this binary migrates to.
 int current_schema_version();
 
@@ -135,8 +138,9 @@ class Store {
   std::string update_mission_state(const std::string& id, const std::string& state, std::int64_t updated_ms,
                                    const std::string& error = "");
   std::string update_mission_speed(const std::string& id, double speed, std::int64_t updated_ms);
-  /// Deletes the mission and all its rows in one transaction; false when absent.
-  bool delete_mission(const std::string& id);
+  /// Deletes the mission and all its rows in one transaction. "" when done; "no such
+  /// mission" when absent (kNoSuchMission); otherwise the SQLite error and nothing was deleted.
+  std::string delete_mission(const std::string& id);
   /// Writes the mission and all its rows in one transaction: "" when done, else the SQLite
   /// error text and nothing was written (a duplicate id is an error). Particle blobs are
   /// checked as write_tick() checks them; the rows are not checked against each other.

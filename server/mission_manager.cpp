@@ -219,7 +219,11 @@ api::JsonResult MissionManager::remove(const std::string& id) {
   if (st == "running" || st == "paused")
     return ApiError{409, "mission '" + id + "' is " + st + ": stop it before deleting it", ""};
   json before = s->resource();
-  if (!store_.delete_mission(id)) return not_found(id);
+  if (const std::string e = store_.delete_mission(id); e == db::kNoSuchMission) {
+    return not_found(id);
+  } else if (!e.empty()) {
+    return ApiError{503, "mission '" + id + "' could not be deleted (database error); it is unchanged", ""};
+  }
   {
     std::lock_guard lock(m_);
     sessions_.erase(id);

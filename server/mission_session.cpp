@@ -83,6 +83,7 @@ MissionSession::MissionSession(db::MissionRow row, api::MissionRequest req, Exec
       req_(std::move(req)),
       strand_(asio::make_strand(ex)),
       timer_(strand_),
+      state_retry_(strand_),
       store_(store),
       metrics_(metrics),
       limits_(limits),
@@ -153,14 +154,47 @@ void MissionSession::set_state(const std::string& to, const std::string& reason,
     if (!error.empty()) row_.error = error;
     last_t = row_.ticks - 1;
   }
-  if (auto e = store_.update_mission_state(id_, to, at, error); !e.empty())
-    spdlog::error("mission {}: storing state {} failed: {}", id_, to, e);
   json ev{{"type", "state"}, {"from", from}, {"state", to}, {"reason", reason}, {"t", last_t}};
   if (!error.empty()) ev["error"] = error;
-  if (auto e = store_.add_event(id_, db::EventRow{0, last_t, at, "state", ev.dump()}); !e.empty())
-    spdlog::error("mission {}: storing the state event failed: {}", id_, e);
   spdlog::info("mission {}: {} -> {} ({})", id_, from, to, reason);
   broadcast_event(ev.dump());
+  // A newer state supersedes one still waiting; its event is kept if it can be.
+  if (!unstored_event_.empty()) (void)store_.add_event(id_, db::EventRow{0, last_t, at, "state", unstored_event_});
+  unstored_event_ = ev.dump();
+  state_retry_.cancel();
+  store_state();
+}
+
+void MissionSession::store_state() {
+  db::MissionRow row;
+  {
+    std::lock_guard lock(m_);
+    row = row_;
+  }
+  std::string e = store_.update_mission_state(id_, row.state, row.updated_ms, row.error);
+  if (e.empty() && !unstored_event_.empty()) {
+    e = store_.add_event(id_, db::EventRow{0, row.ticks - 1, row.updated_ms, "state", unstored_event_});
+    if (e.empty()) unstored_event_.clear();
+  }
+  if (e == db::kNoSuchMission) {  // deleted meanwhile: nothing left to store
+    state_unstored_ = false;
+    unstored_event_.clear();
+    return;
+  }
+  if (e.empty()) {
+    if (state_unstored_) spdlog::info("mission {}: state {} stored after all", id_, row.state);
+    state_unstored_ = false;
+    return;
+  }
+  if (!state_unstored_)
+    spdlog::error("mission {}: storing state {} failed: {} (trying again every {} s)", id_, row.state, e,
+                  kStateRetry.count());
+  state_unstored_ = true;
+  if (shutting_down_) return;
+  state_retry_.expires_after(kStateRetry);
+  state_retry_.async_wait(asio::bind_executor(strand_, [self = shared_from_this()](const boost::system::error_code& ec) {
+    if (!ec && !self->shutting_down_ && self->state_unstored_) self->store_state();
+  }));
 }
 
 bool MissionSession::ensure_engine(std::string& error) {
@@ -549,6 +583,8 @@ void MissionSession::shutdown(std::function<void()> done) {
     self->shutting_down_ = true;
     ++self->pacing_epoch_;
     self->timer_.cancel();
+    self->state_retry_.cancel();
+    if (self->state_unstored_) self->store_state();  // a last try
     const std::string st = self->state();
     if (st == "running" || st == "paused") self->set_state("interrupted", "the server shut down");
     self->sim_.reset();

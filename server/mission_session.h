@@ -96,6 +96,11 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
 
   // On the strand.
   void set_state(const std::string& to, const std::string& reason, const std::string& error = "");
+  /// Stores row_'s state and unstored_event_; on failure tries again every kStateRetry until
+  /// both are stored or the server shuts down, so that a mission failed by a full disk is
+  /// still "failed" after a restart once there is room again.
+  void store_state();
+  static constexpr std::chrono::seconds kStateRetry{2};
   bool ensure_engine(std::string& error);
   /// A new engine brought to the state after the last stored tick by replaying the mission's
   /// inputs; false (and `error`, no engine) when the replay does not give the stored ticks.
@@ -117,6 +122,9 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   const api::MissionRequest req_;
   boost::asio::strand<Executor> strand_;
   boost::asio::steady_timer timer_;
+  boost::asio::steady_timer state_retry_;
+  bool state_unstored_ = false;  ///< row_'s state is not in the store yet
+  std::string unstored_event_;   ///< the state event still to store, or ""
   db::Store& store_;
   Metrics& metrics_;
   const SessionLimits limits_;

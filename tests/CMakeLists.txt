@@ -41,6 +41,7 @@ foreach(t
     test_cot
     test_cot_push
     test_entropy
+    test_faults
     test_geo_export
     test_geodetic
     test_geojson

@@ -70,5 +70,31 @@ inline std::vector<std::pair<std::string, std::int64_t>> counts(const std::files
   return std::get<std::unique_ptr<unisat::db::Store>>(s)->row_counts();
 }
 
+/// Every stored tick message of a mission, in t order.
+inline std::vector<std::string> stored_ticks(HttpClient& c, const std::string& id) {
+  std::vector<std::string> out;
+  for (int from = 0;;) {
+    const auto r = c.get("/api/v1/missions/" + id + "/ticks?limit=1000&from=" + std::to_string(from));
+    REQUIRE(r.status == 200);
+    const json page = r.json();
+    for (const auto& t : page.at("ticks")) out.push_back(t.dump());
+    if (page.at("next").is_null()) break;
+    from = page.at("next").get<int>();
+  }
+  return out;
+}
+
+/// Problems with the stored rows of every mission in the file.
+inline std::vector<std::string> stored_problems(const std::filesystem::path& db) {
+  auto opened = unisat::db::Store::open(db.string());
+  REQUIRE(std::holds_alternative<std::unique_ptr<unisat::db::Store>>(opened));
+  auto& store = *std::get<std::unique_ptr<unisat::db::Store>>(opened);
+  std::vector<std::string> out;
+  unisat::db::MissionFilter all;
+  all.limit = 100000;
+  for (const auto& m : store.missions(all))
+    for (const auto& p : store.check_mission(m.id)) out.push_back(m.id + ": " + p);
+  return out;
+}
 
 }  // namespace unisat::test

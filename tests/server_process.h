@@ -6,7 +6,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <grp.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,11 +23,23 @@
 
 namespace unisat::test {
 
+/// How the child runs, for the fault tests.
+struct ChildOptions {
+  /// RLIMIT_FSIZE in bytes (-1: unchanged), with SIGXFSZ ignored: a write that would make any
+  /// file larger fails with EFBIG, as on a full disk.
+  long long file_size_limit = -1;
+  /// Run as this user and group id (-1: unchanged), e.g. 65534 (nobody) so that file modes
+  /// bind even when the tests run as root.
+  int uid = -1;
+};
+
 class ServerProcess {
  public:
   /// Starts `unisat serve --port 0 --db DB ARGS...`; throws when it does not print its URL
   /// within 20 s. Its log goes to LOG (a file beside the database).
-  explicit ServerProcess(const std::filesystem::path& db, std::vector<std::string> args = {}) : db_(db) {
+  explicit ServerProcess(const std::filesystem::path& db, std::vector<std::string> args = {},
+                         ChildOptions child = {})
+      : db_(db) {
     log_ = db.string() + ".log";
     int out[2];
     if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
@@ -49,6 +63,16 @@ class ServerProcess {
       if (err >= 0) dup2(err, 2);
       const int in = open("/dev/null", O_RDONLY);
       if (in >= 0) dup2(in, 0);
+      if (child.file_size_limit >= 0) {
+        signal(SIGXFSZ, SIG_IGN);  // kept across exec: the write fails instead of killing
+        rlimit lim{};
+        getrlimit(RLIMIT_FSIZE, &lim);  // the soft limit only: lift_file_size_limit raises it again
+        lim.rlim_cur = static_cast<rlim_t>(child.file_size_limit);
+        if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(126);
+      }
+      if (child.uid >= 0 && (setgroups(0, nullptr) != 0 || setgid(static_cast<gid_t>(child.uid)) != 0 ||
+                             setuid(static_cast<uid_t>(child.uid)) != 0))
+        _exit(126);
       execv(UNISAT_BINARY, cargv.data());
       _exit(127);
     }
@@ -81,6 +105,13 @@ class ServerProcess {
     if (pid_ <= 0) return exit_code_;
     ::kill(pid_, SIGTERM);
     return wait_for(std::chrono::seconds(30));
+  }
+  /// Lifts the file size limit of ChildOptions (the disk has room again).
+  bool lift_file_size_limit() {
+    rlimit lim{};
+    if (prlimit(pid_, RLIMIT_FSIZE, nullptr, &lim) != 0) return false;
+    lim.rlim_cur = lim.rlim_max;
+    return prlimit(pid_, RLIMIT_FSIZE, &lim, nullptr) == 0;
   }
   /// SIGKILL: no chance to store anything.
   void kill_now() {

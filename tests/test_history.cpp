@@ -19,20 +19,6 @@ const std::string kApi = "/api/v1/missions/";
 /// (stored at the cap) for most of the mission: the large case (unisat: 29.8 MB, measured).
 const char* const kSizePlanner = "lawnmower";
 
-/// Every stored tick message of a mission, in t order.
-std::vector<std::string> stored_ticks(HttpClient& c, const std::string& id) {
-  std::vector<std::string> out;
-  for (int from = 0;;) {
-    const auto r = c.get(kApi + id + "/ticks?limit=1000&from=" + std::to_string(from));
-    REQUIRE(r.status == 200);
-    const json page = r.json();
-    for (const auto& t : page.at("ticks")) out.push_back(t.dump());
-    if (page.at("next").is_null()) break;
-    from = page.at("next").get<int>();
-  }
-  return out;
-}
-
 /// What a socket sent per tick: the tick message and its particle frame, as text.
 struct Frames {
   std::map<int, std::string> ticks, particles;
@@ -87,18 +73,6 @@ std::vector<std::string> demo_scans() {
   return out;
 }
 
-/// Problems with the stored rows of every mission in the file.
-std::vector<std::string> stored_problems(const std::filesystem::path& db) {
-  auto opened = unisat::db::Store::open(db.string());
-  REQUIRE(std::holds_alternative<std::unique_ptr<unisat::db::Store>>(opened));
-  auto& store = *std::get<std::unique_ptr<unisat::db::Store>>(opened);
-  std::vector<std::string> out;
-  unisat::db::MissionFilter all;
-  all.limit = 100000;
-  for (const auto& m : store.missions(all))
-    for (const auto& p : store.check_mission(m.id)) out.push_back(m.id + ": " + p);
-  return out;
-}
 
 }  // namespace
 

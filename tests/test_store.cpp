@@ -509,7 +509,7 @@ TEST_CASE("delete_mission removes every row of that mission and only those", "[d
   const Counts both = s->row_counts();
   CHECK(both ==
         Counts{{"missions", 2}, {"ticks", 6}, {"scans", 6}, {"particles", 12}, {"events", 8}});
-  CHECK(s->delete_mission("m-1"));
+  CHECK(s->delete_mission("m-1") == "");
   CHECK(s->row_counts() ==
         Counts{{"missions", 1}, {"ticks", 3}, {"scans", 3}, {"particles", 6}, {"events", 4}});
   CHECK(!s->mission("m-1"));
@@ -521,8 +521,8 @@ TEST_CASE("delete_mission removes every row of that mission and only those", "[d
   CHECK(s->ticks("m-2", 0, 10, 10).size() == 3);
   CHECK(s->particles("m-2", 2).size() == 2);
   CHECK(s->events("m-2").size() == 4);
-  CHECK(!s->delete_mission("m-1"));
-  CHECK(!s->delete_mission("m-none"));
+  CHECK(s->delete_mission("m-1") == unisat::db::kNoSuchMission);
+  CHECK(s->delete_mission("m-none") == unisat::db::kNoSuchMission);
 }
 
 TEST_CASE("add_event keeps events in order, with t = -1 for none", "[db]") {
@@ -664,7 +664,7 @@ int probe_read_only(const std::string& path) {
   if (s->add_event("m-1", db::EventRow{0, -1, 1, "state", "{}"}).find("readonly") ==
       std::string::npos)
     return 17;
-  if (s->delete_mission("m-1")) return 18;
+  if (s->delete_mission("m-1").find("readonly") == std::string::npos) return 18;
   if (!s->transition_all("draft", "running", 5).empty()) return 19;
   db::MissionImport imp;
   imp.row = mission_row("m-3", 3);

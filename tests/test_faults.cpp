@@ -1,0 +1,236 @@
+// Faults around a real `unisat serve`: a full disk (RLIMIT_FSIZE: writes fail with EFBIG as
+// they would with ENOSPC), a read-only database file, and WebSocket clients that disconnect
+// mid-frame, flood commands or never read. In each, the mission that cannot go on fails with
+// a clear event, everything else keeps working, nothing stored is lost, the server stays up.
+// (SIGKILL at random moments is test_history's.)
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "http_client.h"
+#include "mission_helpers.h"
+#include "server_process.h"
+
+using nlohmann::json;
+using namespace unisat::test;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kApi = "/api/v1/missions/";
+
+/// Runs a mission to its end over HTTP; REQUIREs that it finishes.
+void run_to_end(HttpClient& c, const std::string& id) {
+  REQUIRE(c.post(kApi + id + "/start", "").status == 200);
+  const json m = wait_for(c, id, [](const json& j) { return !in_state(j, "running"); }, 120s);
+  REQUIRE(m.at("state") == "finished");
+}
+
+/// The tick t of every "tick" message a viewer receives until the mission's state leaves
+/// running (or 60 s pass), and that final state.
+struct Watched {
+  std::vector<int> ticks;
+  std::string final_state;
+};
+Watched watch(WsClient& ws) {
+  Watched w;
+  while (auto msg = ws.read(60s)) {
+    const json j = json::parse(*msg);
+    if (j.at("type") == "tick") w.ticks.push_back(j.at("t").get<int>());
+    if (j.at("type") == "state" && j.at("state") != "running") {
+      w.final_state = j.at("state");
+      break;
+    }
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("a full disk fails the writing mission with a clear event, and stored missions, replays and the server carry on",
+          "[faults]") {
+  const auto db = fresh_db("disk_full.db");
+  std::string done_id;
+  std::vector<std::string> done_ticks;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    done_id = create(c, short_mission(10, 0));
+    run_to_end(c, done_id);
+    done_ticks = stored_ticks(c, done_id);
+    REQUIRE(done_ticks.size() == 10);
+    CHECK(server.stop() == 0);
+  }
+  // Room for about 1 MB more in any file (the WAL grows by ~60 kB per tick).
+  const auto limit = static_cast<long long>(fs::file_size(db)) + (1 << 20);
+  ServerProcess server(db, {}, ChildOptions{limit, -1});
+  HttpClient c(server.port());
+  const std::string big = create(c, short_mission(500, 0));
+  WsClient viewer(server.port(), kApi + big + "/stream");
+  REQUIRE(viewer.read(5s));  // hello
+  // A replay of the stored mission runs while the disk fills.
+  WsClient replay(server.port(), kApi + done_id + "/replay?speed=16");
+  REQUIRE(c.post(kApi + big + "/start", "").status == 200);
+
+  const Watched w = watch(viewer);
+  CHECK(w.final_state == "failed");
+  const json failed = wait_for(c, big, [](const json& j) { return !in_state(j, "running"); });
+  REQUIRE(failed.at("state") == "failed");
+  const std::string error = failed.at("error");
+  INFO(error);
+  CHECK(error.find("could not be stored") != std::string::npos);
+  CHECK(failed.at("ticks").get<int>() > 0);
+  CHECK(failed.at("ticks").get<int>() < 500);
+  // Every tick the viewer saw before the failure is stored, in order.
+  CHECK(static_cast<int>(stored_ticks(c, big).size()) == failed.at("ticks").get<int>());
+  CHECK(static_cast<int>(w.ticks.size()) >= failed.at("ticks").get<int>());
+  for (std::size_t i = 0; i < w.ticks.size(); ++i) CHECK(w.ticks[i] == static_cast<int>(i));
+  CHECK(server.log().find("could not be stored") != std::string::npos);
+
+  // The replay of the stored mission sends its ten ticks.
+  int replayed = 0;
+  while (auto msg = replay.read(10s)) {
+    const json j = json::parse(*msg);
+    if (j.at("type") == "tick") ++replayed;
+    if (j.at("type") == "replay" && j.value("state", "") == "ended") break;
+  }
+  CHECK(replayed == 10);
+  CHECK(stored_ticks(c, done_id) == done_ticks);
+  CHECK(c.get("/healthz").status == 200);
+  CHECK(c.get("/readyz").status == 200);
+
+  // Room again: new missions run to their end on the same server.
+  REQUIRE(server.lift_file_size_limit());
+  const std::string after = create(c, short_mission(10, 0));
+  run_to_end(c, after);
+  CHECK(stored_ticks(c, after).size() == 10);
+  CHECK(server.stop() == 0);
+  // When the failed state itself could not be stored on the full disk (it depends on where
+  // the limit fell), it was once there was room.
+  if (server.log().find("storing state failed failed") != std::string::npos)
+    CHECK(server.log().find("state failed stored after all") != std::string::npos);
+
+  CHECK(stored_problems(db).empty());
+  ServerProcess again(db);
+  HttpClient c2(again.port());
+  CHECK(stored_ticks(c2, done_id) == done_ticks);
+  CHECK(mission(c2, big).at("state") == "failed");
+  CHECK(again.stop() == 0);
+}
+
+TEST_CASE("a read-only database file: the server serves what is stored and refuses writes with 503, changing nothing",
+          "[faults]") {
+  const fs::path dir = scratch_dir() / "faults_ro";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto db = dir / "ro.db";
+  std::string id;
+  std::vector<std::string> ticks;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    id = create(c, short_mission(5, 0));
+    run_to_end(c, id);
+    ticks = stored_ticks(c, id);
+    CHECK(server.stop() == 0);
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().string().find("-wal") != std::string::npos || e.path().string().find("-shm") != std::string::npos)
+      fs::remove(e.path());
+  fs::permissions(db, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  // The folder stays writable: SQLite may make its -shm beside a read-only WAL database.
+  fs::permissions(dir, fs::perms::all);
+  const auto bytes_before = fs::file_size(db);
+  // Root writes through mode 0444: run the server as nobody then.
+  ServerProcess server(db, {}, ChildOptions{-1, ::geteuid() == 0 ? 65534 : -1});
+  HttpClient c(server.port());
+  CHECK(server.log().find("read-only") != std::string::npos);
+  CHECK(stored_ticks(c, id) == ticks);
+  const auto made = c.post("/api/v1/missions", short_mission(5, 0).dump());
+  CHECK(made.status == 503);
+  CHECK(made.json().at("detail").get<std::string>().find("could not be stored") != std::string::npos);
+  CHECK(made.body.find("readonly") == std::string::npos);  // no SQLite text in the answer
+  CHECK(c.post(kApi + id + "/rerun", "{}").status == 503);
+  const auto del = c.del(kApi + id);
+  CHECK(del.status == 503);
+  CHECK(del.json().at("detail").get<std::string>().find("unchanged") != std::string::npos);
+  CHECK(c.get(kApi + id).status == 200);  // still there
+  WsClient replay(server.port(), kApi + id + "/replay?speed=16");
+  int replayed = 0;
+  while (auto msg = replay.read(10s)) {
+    const json j = json::parse(*msg);
+    if (j.at("type") == "tick") ++replayed;
+    if (j.at("type") == "replay" && j.value("state", "") == "ended") break;
+  }
+  CHECK(replayed == 5);
+  CHECK(c.get("/healthz").status == 200);
+  CHECK(server.stop() == 0);
+  CHECK(fs::file_size(db) == bytes_before);
+  fs::permissions(db, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST_CASE("WebSocket clients that disconnect mid-frame, flood commands or never read leave other viewers and the mission alone",
+          "[faults]") {
+  ServerProcess server(fresh_db("ws_faults.db"), {"--particles", "256"});
+  HttpClient c(server.port());
+  const int n = 60;
+  const std::string id = create(c, short_mission(n, 30));
+  const std::string stream = kApi + id + "/stream";
+  WsClient good1(server.port(), stream);
+  WsClient good2(server.port(), stream + "?particles=256");
+  WsClient stalled(server.port(), stream + "?particles=256", {}, 4096);  // never reads
+  REQUIRE(good1.read(5s));
+  REQUIRE(good2.read(5s));
+  REQUIRE(c.post(kApi + id + "/start", "").status == 200);
+
+  std::thread bad([port = server.port(), stream] {
+    const std::string upgrade = "GET " + stream + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: Upgrade\r\n"
+                                "Upgrade: websocket\r\nSec-WebSocket-Version: 13\r\n"
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n";
+    for (int round = 0; round < 20; ++round) {
+      // Mid-frame: a masked text frame announcing 4096 bytes, 100 sent, then gone.
+      {
+        RawConnection raw(port);
+        raw.send(upgrade);
+        std::string frame = "\x81\xfe\x10\x00" + std::string("abcd") + std::string(100, 'x');
+        raw.send(frame);
+      }
+      // Mid-handshake: half the upgrade request.
+      {
+        RawConnection raw(port);
+        raw.send(upgrade.substr(0, upgrade.size() / 2));
+      }
+      // A flood of commands from a client that does not read the answers.
+      try {
+        WsClient flood(port, stream, {}, 4096);
+        for (int k = 0; k < 300; ++k) flood.send(R"({"type": "pause"})");
+      } catch (const std::exception&) {  // closed by the server for not reading: expected
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  const Watched w1 = watch(good1);
+  const Watched w2 = watch(good2);
+  bad.join();
+  CHECK(w1.final_state == "finished");
+  CHECK(w2.final_state == "finished");
+  std::vector<int> all(n);
+  for (int t = 0; t < n; ++t) all[static_cast<std::size_t>(t)] = t;
+  CHECK(w1.ticks == all);
+  CHECK(w2.ticks == all);
+  const json m = mission(c, id);
+  CHECK(m.at("state") == "finished");
+  CHECK(m.at("ticks") == n);
+  CHECK(c.get("/healthz").status == 200);
+  const std::string metrics = c.get("/metrics").body;
+  CHECK(metrics.find("unisat_websocket_clients") != std::string::npos);
+  CHECK(server.stop() == 0);
+}
