@@ -110,6 +110,12 @@ endif()
 
 # The browser app in Debian's Chromium (playwright-core), against a real `unisat serve`: one
 # ctest entry per test file in web/test. Release tree only (the sanitizer build skips them).
+
+add_executable(bench_soak bench/bench_soak.cpp)
+target_link_libraries(bench_soak PRIVATE unisat_cli unisat_warnings)
+target_compile_definitions(bench_soak PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
+                                              UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   file(GLOB _web_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/web/test/*.test.mjs")
   foreach(_t ${_web_tests})

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../cli_runner.h"
+#include "bench_util.h"
 #include "../http_client.h"
 #include "../server_process.h"
 
@@ -25,20 +26,8 @@ using nlohmann::json;
 using namespace unisat::test;
 using Clock = std::chrono::steady_clock;
 
-namespace {
-
-double metric(const std::string& text, const std::string& name) {
-  const auto at = text.find("\n" + name + " ");
-  return at == std::string::npos ? -1.0 : std::stod(text.substr(at + name.size() + 2));
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
-}
-
-}  // namespace
+using unisat::bench::metric;
+using unisat::bench::percentile;
 
 int main(int argc, char** argv) {
   const int viewers = argc > 1 ? std::atoi(argv[1]) : 50;
