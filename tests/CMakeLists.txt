@@ -4,6 +4,13 @@ include(Catch)
 add_library(unisat_catch_main OBJECT catch_main.cpp)
 target_link_libraries(unisat_catch_main PUBLIC Catch2::Catch2)
 
+# The tests' HTTP and WebSocket clients (http_client.h), compiled once: Beast's templates cost
+# ~45 s of compile time in each test file that instantiated them under the sanitizers.
+find_package(Boost 1.74 REQUIRED)
+add_library(unisat_test_client STATIC http_client.cpp)
+target_link_libraries(unisat_test_client PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
+                                         PRIVATE unisat_warnings)
+
 # One test executable per component, named after it.
 function(unisat_test name)
   # ctest splits a test name at ';' into entries whose filters match nothing (and pass).
@@ -17,7 +24,7 @@ function(unisat_test name)
     message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name starts with '-' (Catch would read it as an option)")
   endif()
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
-  target_link_libraries(${name} PRIVATE unisat_cli Catch2::Catch2 unisat_warnings)
+  target_link_libraries(${name} PRIVATE unisat_cli unisat_test_client Catch2::Catch2 unisat_warnings)
   target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
   if(UNISAT_SANITIZE)
@@ -97,22 +104,18 @@ set_target_properties(bench_planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 
 # The server benchmarks run a real `unisat serve` (tests/server_process.h).
 add_executable(bench_history bench/bench_history.cpp)
-target_link_libraries(bench_history PRIVATE unisat_cli unisat_warnings)
+target_link_libraries(bench_history PRIVATE unisat_cli unisat_test_client unisat_warnings)
 target_compile_definitions(bench_history PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
                                                  UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_history PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(bench_stream bench/bench_stream.cpp)
-target_link_libraries(bench_stream PRIVATE unisat_cli unisat_warnings)
+target_link_libraries(bench_stream PRIVATE unisat_cli unisat_test_client unisat_warnings)
 target_compile_definitions(bench_stream PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>")
 set_target_properties(bench_stream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-endif()
-
-# The browser app in Debian's Chromium (playwright-core), against a real `unisat serve`: one
-# ctest entry per test file in web/test. Release tree only (the sanitizer build skips them).
 
 add_executable(bench_soak bench/bench_soak.cpp)
-target_link_libraries(bench_soak PRIVATE unisat_cli unisat_warnings)
+target_link_libraries(bench_soak PRIVATE unisat_cli unisat_test_client unisat_warnings)
 target_compile_definitions(bench_soak PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
                                               UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -120,6 +123,10 @@ if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   file(GLOB _web_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/web/test/*.test.mjs")
   foreach(_t ${_web_tests})
     get_filename_component(_name "${_t}" NAME_WE)
+endif()
+
+# The browser app in Debian's Chromium (playwright-core), against a real `unisat serve`: one
+# ctest entry per test file in web/test. Release tree only (the sanitizer build skips them).
     add_test(NAME "web: ${_name}" COMMAND "${UNISAT_NODE}" --test --test-reporter=spec "${_t}")
     set_tests_properties("web: ${_name}" PROPERTIES TIMEOUT 300
       ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_WEB_ROOT=${UNISAT_WEB_ROOT};UNISAT_SHOTS=${PROJECT_BINARY_DIR}/screenshots")

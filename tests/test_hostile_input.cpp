@@ -5,10 +5,9 @@
 // written.
 #include <catch2/catch.hpp>
 
-#include <sys/socket.h>
-
-#include <boost/asio.hpp>
 #include <chrono>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -23,7 +22,6 @@
 using nlohmann::json;
 using namespace unisat::test;
 using namespace std::chrono_literals;
-namespace asio = boost::asio;
 
 namespace {
 
@@ -51,35 +49,16 @@ std::string mission_with(const std::function<void(json&)>& edit) {
   return m.dump();
 }
 
-/// Writes `bytes` and reads what comes back until the server closes or 5 s pass. Returns the
-/// status of the answer, 0 when the connection closed without one, -1 when nothing came in 5 s.
-int raw_exchange(std::uint16_t port, const std::string& bytes, std::string* reply = nullptr) {
-  asio::io_context ioc;
-  asio::ip::tcp::socket s(ioc);
-  s.connect({asio::ip::make_address("127.0.0.1"), port});
-  boost::system::error_code ec;
-  asio::write(s, asio::buffer(bytes), ec);
-  // Half-close: the server sees the end of the request stream too.
-  s.shutdown(asio::ip::tcp::socket::shutdown_send, ec);
-  std::string got;
-  const int fd = s.native_handle();
-  timeval tv{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n > 0) {
-      got.append(buf, static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      if (got.empty()) return -1;
-    }
-    break;
-  }
-  if (reply) *reply = got;
-  if (got.rfind("HTTP/1.1 ", 0) != 0) return 0;
-  return std::stoi(got.substr(9, 3));
+/// Writes `bytes`, half-closes, and reads until the server closes (at most 5 s). Returns the
+/// answer's status, 0 when the connection closed without one.
+int raw_status(std::uint16_t port, const std::string& bytes, std::string* reply = nullptr) {
+  RawConnection c(port);
+  c.send(bytes);
+  c.shutdown_write();
+  c.wait_closed(5s);
+  if (reply) *reply = c.received();
+  if (c.received().rfind("HTTP/1.1 ", 0) != 0) return 0;
+  return std::stoi(c.received().substr(9, 3));
 }
 
 std::string get_request(const std::string& target, const std::string& extra = "") {
@@ -191,7 +170,7 @@ TEST_CASE("hostile requests each get their 4xx naming the field, and the server 
   for (const auto& row : raw) {
     INFO(row.name);
     std::string reply;
-    const int status = raw_exchange(server.port(), row.bytes, &reply);
+    const int status = raw_status(server.port(), row.bytes, &reply);
     INFO("reply: " << reply.substr(0, 300));
     CHECK(row.status.count(status) == 1);
     CHECK(c.get("/healthz").status == 200);
@@ -200,18 +179,13 @@ TEST_CASE("hostile requests each get their 4xx naming the field, and the server 
   // Slowloris: 200 connections each trickling a header never finished; others are served
   // meanwhile (test_http_server checks that such a connection is closed after read_timeout).
   {
-    asio::io_context ioc;
-    std::vector<asio::ip::tcp::socket> slow;
+    std::vector<std::unique_ptr<RawConnection>> slow;
     for (int i = 0; i < 200; ++i) {
-      slow.emplace_back(ioc);
-      slow.back().connect({asio::ip::make_address("127.0.0.1"), server.port()});
-      asio::write(slow.back(), asio::buffer(std::string("GET /healthz HTTP/1.1\r\nX-Slow: ")));
+      slow.push_back(std::make_unique<RawConnection>(server.port()));
+      slow.back()->send("GET /healthz HTTP/1.1\r\nX-Slow: ");
     }
     for (int round = 0; round < 5; ++round) {
-      for (auto& s : slow) {
-        boost::system::error_code ec;
-        asio::write(s, asio::buffer(std::string("a")), ec);
-      }
+      for (auto& s : slow) s->send("a");
       HttpClient other(server.port());
       CHECK(other.get("/api/v1/missions/" + id).status == 200);
       std::this_thread::sleep_for(100ms);

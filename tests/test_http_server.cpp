@@ -202,8 +202,9 @@ TEST_CASE("split_target decodes the path and the query", "[http]") {
   CHECK_FALSE(unisat::api::split_target("/a%zz", path, query));
   CHECK_FALSE(unisat::api::split_target("/a?x=%4", path, query));
   HttpRequest r;
-  r.headers["x-a"] = "1";
-  r.query["n"] = "5";
+  // emplace, not operator[] = "1": g++ 12 gives a false -Wrestrict there (GCC PR 105651).
+  r.headers.emplace("x-a", "1");
+  r.query.emplace("n", "5");
   CHECK(r.header("x-a") == "1");
   CHECK(r.header("x-b").empty());
   REQUIRE(r.param("n") != nullptr);

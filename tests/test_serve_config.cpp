@@ -212,12 +212,17 @@ TEST_CASE("the --help text and the Markdown table are generated from the table, 
   for (const auto& o : serve_options()) {
     INFO(o.flag);
     const std::string flag(o.flag);
-    CHECK(usage.find("  " + flag + (o.takes_value() ? " " + std::string(o.metavar) : "") + " ") !=
-          std::string::npos);
+    // Appended piece by piece: g++ 12 misreads "literal" + std::string here (-Wrestrict).
+    std::string usage_line = "  ";
+    usage_line.append(flag);
+    if (o.takes_value()) usage_line.append(" ").append(o.metavar);
+    usage_line.append(" ");
+    CHECK(usage.find(usage_line) != std::string::npos);
     if (o.from_env) CHECK(usage.find(env_name(o)) != std::string::npos);
     const std::string& row = rows[i++];
-    CHECK(row.rfind("| `" + flag + "` | ", 0) == 0);
-    CHECK(row.find(o.from_env ? "`" + env_name(o) + "`" : " - ") != std::string::npos);
+    CHECK(row.rfind(std::string("| `").append(flag).append("` | "), 0) == 0);
+    CHECK(row.find(o.from_env ? std::string("`").append(env_name(o)).append("`") : std::string(" - ")) !=
+          std::string::npos);
     std::size_t cells = 0;
     for (std::size_t k = 0; k < row.size(); ++k)
       if (row[k] == '|' && (k == 0 || row[k - 1] != '\\')) ++cells;
