@@ -1340,3 +1340,27 @@ TEST_CASE("for_each_tick visits every tick in the range in t order across pages,
   CHECK(visit(0, 399, 130) == std::vector<int>(stored.begin(), stored.begin() + 130));
   CHECK(visit(0, 399, 1) == std::vector<int>{0});
 }
+
+TEST_CASE("every SQL statement of the store is a string literal: values reach SQL only as bound parameters",
+          "[db]") {
+  // A source check: each call of Db::stmt, Db::exec and Db::scalar in db/store.cpp starts its
+  // SQL with a literal ("..." or a column-list macro followed by one), never a built string.
+  std::ifstream f(UNISAT_SOURCE_DIR "/db/store.cpp");
+  const std::string src((std::istreambuf_iterator<char>(f)), {});
+  REQUIRE(src.size() > 1000);
+  int calls = 0;
+  for (const std::string call : {"stmt(", "exec(", "scalar("}) {
+    for (auto at = src.find(call); at != std::string::npos; at = src.find(call, at + 1)) {
+      const char before = at > 0 ? src[at - 1] : ' ';
+      if (before != '.' && before != '>') continue;  // a member call: db.exec(, impl_->db.stmt(
+      const auto arg = src.find_first_not_of(" \n", at + call.size());
+      const std::string head = src.substr(arg, 40);
+      INFO(call << " at offset " << at << ": " << head);
+      // The transaction's BEGIN picks one of two literals.
+      CHECK((head[0] == '"' || head.rfind("write ? \"BEGIN IMMEDIATE\" : \"BEGIN\"", 0) == 0));
+      ++calls;
+    }
+  }
+  CHECK(calls >= 20);
+  CHECK(src.find("sqlite3_exec(") == src.find("sqlite3_exec(db_.handle, \"ROLLBACK\""));  // the only raw one
+}
