@@ -273,7 +273,10 @@ TEST_CASE("SIGKILL at random moments leaves every stored mission consistent, rep
   const auto db = fresh_db("history-crash.db");
   std::mt19937 rng(20261213);  // seeded: the same kill points on every run
   std::uniform_int_distribution<int> delay_ms(30, 700);
-  for (int run = 0; run < 6; ++run) {
+  // UNISAT_CRASH_RUNS=N repeats the kill N times (6 in make test).
+  const char* runs_env = std::getenv("UNISAT_CRASH_RUNS");
+  const int runs = runs_env ? std::max(1, std::atoi(runs_env)) : 6;
+  for (int run = 0; run < runs; ++run) {
     ServerProcess server(db);
     HttpClient c(server.port());
     // One mission as fast as it goes, one at 60 ticks/s (still running at most kill points).
@@ -308,7 +311,7 @@ TEST_CASE("SIGKILL at random moments leaves every stored mission consistent, rep
   ServerProcess server(db);
   HttpClient c(server.port());
   const json all = c.get("/api/v1/missions?limit=500").json().at("missions");
-  REQUIRE(all.size() >= 6);
+  REQUIRE(static_cast<int>(all.size()) >= runs);
   int resumed = 0;
   for (const auto& m : all) {
     const std::string id = m.at("id");
