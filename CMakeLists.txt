@@ -11,6 +11,7 @@ endif()
 
 option(UNISAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNISAT_WEB "Build the browser app from web/ (node and web/node_modules) and run its browser tests" ON)
+option(UNISAT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; `make fuzz`)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
@@ -23,6 +24,19 @@ target_compile_options(unisat_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(UNISAT_SANITIZE)
   target_compile_options(unisat_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)
+  target_link_options(unisat_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(UNISAT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UNISAT_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  if(UNISAT_SANITIZE)
+    message(FATAL_ERROR "UNISAT_FUZZ brings its own sanitizers: do not combine it with UNISAT_SANITIZE")
+  endif()
+  # Every target of ours gets libFuzzer's coverage instrumentation and ASan+UBSan; the fuzz
+  # executables add -fsanitize=fuzzer (libFuzzer's main) at link time (tests/fuzz).
+  target_compile_options(unisat_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(unisat_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 

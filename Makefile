@@ -4,7 +4,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
-.PHONY: setup configure build run test asan bench clean
+.PHONY: setup configure build run test asan bench fuzz clean
 
 setup:
 	@bash scripts/setup.sh
@@ -48,5 +48,13 @@ bench: build
 	$(BUILD)/unisat bench --scenario base --planners unisat,multiobjective --runs 100 --seed 1 \
 	  --out $(BUILD)/bench/study-base.json --svg $(BUILD)/bench/study-base.svg
 
+# libFuzzer targets (tests/fuzz) built with clang in $(FUZZ_BUILD)/, each run for FUZZ_SECONDS
+# (default 600) on the committed corpus; fails on a crash, a hang (10 s) or a sanitizer report
+# (scripts/fuzz.sh: FUZZ_TARGETS, FUZZ_MERGE). `make test` replays the corpus without libFuzzer.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 600
+fuzz: setup
+	FUZZ_BUILD=$(FUZZ_BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/fuzz.sh
+
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

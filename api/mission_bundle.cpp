@@ -155,17 +155,78 @@ std::vector<BundleScan> read_scans(const json& v, int duration) {
   return out;
 }
 
-/// The labels of an array of {"label", ...} objects at `at` ("estimates", "lmb").
-std::vector<std::string> labels_of(const json& v, const std::string& at) {
+// The server reads a stored tick message back (the mission's views when it is loaded, the
+// particle frames, tracks.csv, the GeoJSON and CoT exports), so an imported message must have
+// the shape of api/tick_json.h wherever those readers look. A double of the engine may be null
+// (nlohmann writes a NaN as null), as the readers allow, except an LMB component's r.
+
+/// A number, or null.
+void number_or_null(const json& v, const std::string& at) {
+  if (!v.is_number() && !v.is_null())
+    fail(at, "must be a number or null, not " + json_reader::kind(v));
+}
+
+/// [x, y]: two numbers (or nulls).
+void point(const json& v, const std::string& at) {
+  if (!v.is_array() || v.size() != 2)
+    fail(at, "must be a point [x, y], not " + json_reader::kind(v));
+  number_or_null(v[0], at_index(at, 0));
+  number_or_null(v[1], at_index(at, 1));
+}
+
+/// An array of points.
+void points(const json& v, const std::string& at) {
+  json_reader::array(v, at);
+  for (std::size_t i = 0; i < v.size(); ++i) point(v[i], at_index(at, i));
+}
+
+/// The labels of an array of {"label", "kind", "r", "mean", "cov"} objects at `at`
+/// (api/belief_json.h: "estimates", "lmb"); `r_number`: r must be a number (the particle frames
+/// read it as one).
+std::vector<std::string> labels_of(const json& v, const std::string& at, bool r_number) {
   const json& a = json_reader::array(v, at);
   std::vector<std::string> out;
   out.reserve(a.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     const std::string ak = at_index(at, k);
-    require_object(a[k], ak, "with a \"label\"");
+    require_object(a[k], ak, "with a \"label\", \"kind\", \"r\", \"mean\" and \"cov\"");
     out.push_back(json_reader::str(member(a[k], ak, "label"), at_key(ak, "label")));
+    json_reader::str(member(a[k], ak, "kind"), at_key(ak, "kind"));
+    if (r_number)
+      json_reader::num(member(a[k], ak, "r"), at_key(ak, "r"));
+    else
+      number_or_null(member(a[k], ak, "r"), at_key(ak, "r"));
+    point(member(a[k], ak, "mean"), at_key(ak, "mean"));
+    const std::string cov_at = at_key(ak, "cov");
+    const json& cov = member(a[k], ak, "cov");
+    if (!cov.is_array() || cov.size() != 2)
+      fail(cov_at, "must be a 2x2 matrix [[a, b], [c, d]], not " + json_reader::kind(cov));
+    point(cov[0], at_index(cov_at, 0));
+    point(cov[1], at_index(cov_at, 1));
   }
   return out;
+}
+
+/// The plan of a tick message at `at`: null, or {"planned_at", "from", "best", "action_name",
+/// "waypoints", "candidates": [{"action", "action_name", "value", "path"}]}.
+void read_plan(const json& plan, const std::string& at) {
+  if (plan.is_null()) return;
+  require_object(plan, at, "the plan in force, or null");
+  json_reader::integer(member(plan, at, "planned_at"), at_key(at, "planned_at"));
+  point(member(plan, at, "from"), at_key(at, "from"));
+  json_reader::integer(member(plan, at, "best"), at_key(at, "best"));
+  json_reader::str(member(plan, at, "action_name"), at_key(at, "action_name"));
+  points(member(plan, at, "waypoints"), at_key(at, "waypoints"));
+  const std::string cat = at_key(at, "candidates");
+  const json& candidates = json_reader::array(member(plan, at, "candidates"), cat);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const std::string ci = at_index(cat, i);
+    require_object(candidates[i], ci, "a candidate trajectory");
+    json_reader::integer(member(candidates[i], ci, "action"), at_key(ci, "action"));
+    json_reader::str(member(candidates[i], ci, "action_name"), at_key(ci, "action_name"));
+    number_or_null(member(candidates[i], ci, "value"), at_key(ci, "value"));
+    points(member(candidates[i], ci, "path"), at_key(ci, "path"));
+  }
 }
 
 constexpr const char* kNotInBelief = " is not a label of this tick's belief";
@@ -186,12 +247,19 @@ std::set<std::string> read_message(const json& m, const std::string& at, BundleT
   bt.agent_x = json_reader::num(member(agent, agent_at, "x"), at_key(agent_at, "x"));
   bt.agent_y = json_reader::num(member(agent, agent_at, "y"), at_key(agent_at, "y"));
   bt.action = json_reader::integer(member(m, at, "action"), at_key(at, "action"));
+  json_reader::str(member(m, at, "action_name"), at_key(at, "action_name"));
+  read_plan(member(m, at, "plan"), at_key(at, "plan"));
   bt.entropy = json_reader::num(member(m, at, "entropy"), at_key(at, "entropy"));
   if (const auto it = m.find("ospa2"); it != m.end())
     bt.ospa2 = json_reader::num(*it, at_key(at, "ospa2"));
+  const std::string card_at = at_key(at, "cardinality");
+  const json& cardinality = json_reader::array(member(m, at, "cardinality"), card_at);
+  for (std::size_t n = 0; n < cardinality.size(); ++n)
+    number_or_null(cardinality[n], at_index(card_at, n));
+  json_reader::integer_in(member(m, at, "hypotheses"), at_key(at, "hypotheses"), 0, INT_MAX);
   const std::string est_at = at_key(at, "estimates");
-  const auto estimates = labels_of(member(m, at, "estimates"), est_at);
-  const auto lmb = labels_of(member(m, at, "lmb"), at_key(at, "lmb"));
+  const auto estimates = labels_of(member(m, at, "estimates"), est_at, false);
+  const auto lmb = labels_of(member(m, at, "lmb"), at_key(at, "lmb"), true);
   std::set<std::string> belief(lmb.begin(), lmb.end());
   for (std::size_t k = 0; k < estimates.size(); ++k)
     if (!belief.count(estimates[k]))

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build and the tests need, only those that are missing
-# (chromium: the browser tests drive Debian's /usr/bin/chromium headless).
+# (chromium: the browser tests drive Debian's /usr/bin/chromium headless; clang and its
+# libFuzzer and sanitizer runtimes, libclang-rt-14-dev: `make fuzz`).
 # Used by `make build`, `make run` and `make test`, so a fresh Debian 12 machine works.
 set -euo pipefail
 
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libboost-dev
-          libsqlite3-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin)
+          libsqlite3-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin clang libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

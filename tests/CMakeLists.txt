@@ -87,6 +87,10 @@ set_source_files_properties(test_history.cpp PROPERTIES COMPILE_OPTIONS -Wno-may
 target_link_libraries(test_store PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
 
+# Fuzz targets: "fuzz replay: NAME" runs each over its committed corpus (tests/fuzz/corpus);
+# `make fuzz` builds and runs the libFuzzer executables (clang, -DUNISAT_FUZZ=ON).
+add_subdirectory(fuzz)
+
 # Benchmarks and tools (not tests): `make bench` runs them. Not in the sanitizer build
 # (figures under ASan mean nothing, and `make test` builds that tree from scratch).
 if(NOT UNISAT_SANITIZE)
@@ -119,14 +123,14 @@ target_link_libraries(bench_soak PRIVATE unisat_cli unisat_test_client unisat_wa
 target_compile_definitions(bench_soak PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
                                               UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
-  file(GLOB _web_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/web/test/*.test.mjs")
-  foreach(_t ${_web_tests})
-    get_filename_component(_name "${_t}" NAME_WE)
 endif()
 
 # The browser app in Debian's Chromium (playwright-core), against a real `unisat serve`: one
 # ctest entry per test file in web/test. Release tree only (the sanitizer build skips them).
+if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
+  file(GLOB _web_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/web/test/*.test.mjs")
+  foreach(_t ${_web_tests})
+    get_filename_component(_name "${_t}" NAME_WE)
     add_test(NAME "web: ${_name}" COMMAND "${UNISAT_NODE}" --test --test-reporter=spec "${_t}")
     set_tests_properties("web: ${_name}" PROPERTIES TIMEOUT 300
       ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_WEB_ROOT=${UNISAT_WEB_ROOT};UNISAT_SHOTS=${PROJECT_BINARY_DIR}/screenshots")

@@ -68,6 +68,18 @@ json tick_message(int t, bool with_ospa2) {
   return j;
 }
 
+/// A plan in force (api/tick_json.h) whose one candidate flies `path`.
+json plan(const json& path) {
+  return {{"planned_at", 0},
+          {"from", {600.0, 600.25}},
+          {"best", 0},
+          {"action_name", "stay"},
+          {"waypoints", json::array({{600.0, 600.25}})},
+          {"candidates",
+           json::array(
+               {{{"action", 0}, {"action_name", "stay"}, {"value", nullptr}, {"path", path}}})}};
+}
+
 std::string blob(const std::vector<float>& xyw) {
   std::string b(xyw.size() * 4, '\0');
   std::memcpy(b.data(), xyw.data(), b.size());
@@ -310,6 +322,40 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
        "/ticks/0/tick/entropy", nullptr},
       {"ospa2 not a number", [](json& j) { j["ticks"][0]["tick"]["ospa2"] = "12"; },
        "/ticks/0/tick/ospa2", nullptr},
+      // The server reads these back from a stored tick (the views of a loaded mission, the
+      // particle frames, tracks.csv, GeoJSON, CoT): an import without them was a 500 on every
+      // later read of the mission (found by tests/fuzz/fuzz_http_path).
+      {"action_name missing", [](json& j) { j["ticks"][2]["tick"].erase("action_name"); },
+       "/ticks/2/tick/action_name", "is required"},
+      {"plan missing", [](json& j) { j["ticks"][2]["tick"].erase("plan"); }, "/ticks/2/tick/plan",
+       "is required"},
+      {"plan with a bad path",
+       [](json& j) {
+         j["ticks"][0]["tick"]["plan"] = plan(json::array({json::array({1, "x"})}));
+       },
+       "/ticks/0/tick/plan/candidates/0/path/0/1", nullptr},
+      {"plan without candidates",
+       [](json& j) {
+         j["ticks"][0]["tick"]["plan"] = plan(json::array());
+         j["ticks"][0]["tick"]["plan"].erase("candidates");
+       },
+       "/ticks/0/tick/plan/candidates", "is required"},
+      {"cardinality not an array", [](json& j) { j["ticks"][0]["tick"]["cardinality"] = 0.5; },
+       "/ticks/0/tick/cardinality", nullptr},
+      {"hypotheses missing", [](json& j) { j["ticks"][1]["tick"].erase("hypotheses"); },
+       "/ticks/1/tick/hypotheses", "is required"},
+      {"estimate without mean",
+       [](json& j) { j["ticks"][1]["tick"]["estimates"][0].erase("mean"); },
+       "/ticks/1/tick/estimates/0/mean", "is required"},
+      {"estimate kind a number", [](json& j) { j["ticks"][1]["tick"]["estimates"][0]["kind"] = 1; },
+       "/ticks/1/tick/estimates/0/kind", nullptr},
+      {"estimate cov not 2x2",
+       [](json& j) {
+         j["ticks"][0]["tick"]["estimates"][0]["cov"] = json::array({{1.0, 0.0}});
+       },
+       "/ticks/0/tick/estimates/0/cov", nullptr},
+      {"lmb r null", [](json& j) { j["ticks"][2]["tick"]["lmb"][0]["r"] = nullptr; },
+       "/ticks/2/tick/lmb/0/r", nullptr},
       {"lmb component without label",
        [](json& j) { j["ticks"][2]["tick"]["lmb"][1].erase("label"); }, "/ticks/2/tick/lmb/1/label",
        nullptr},
@@ -360,4 +406,12 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
     CHECK_FALSE(e.reason.empty());
   }
   ok(good);  // the cases broke copies
+
+  // What the engine may write is accepted: a NaN (null) where a reader takes null, and a plan.
+  json nan = good;
+  nan["ticks"][0]["tick"]["plan"] = plan(json::array({{610.0, 600.25}, {620.0, 600.25}}));
+  nan["ticks"][0]["tick"]["estimates"][0]["r"] = nullptr;
+  nan["ticks"][0]["tick"]["estimates"][0]["cov"][0][1] = nullptr;
+  nan["ticks"][0]["tick"]["cardinality"][1] = nullptr;
+  ok(nan);
 }
