@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "http_client.h"
@@ -32,6 +33,31 @@ void run_to_end(HttpClient& c, const std::string& id) {
   REQUIRE(c.post(kApi + id + "/start", "").status == 200);
   const json m = wait_for(c, id, [](const json& j) { return !in_state(j, "running"); }, 120s);
   REQUIRE(m.at("state") == "finished");
+}
+
+/// A mission of `ticks` ticks run to its end by a server of its own on `db`; its id and its
+/// stored tick messages.
+std::pair<std::string, std::vector<std::string>> stored_mission(const fs::path& db, int ticks) {
+  ServerProcess server(db);
+  HttpClient c(server.port());
+  const std::string id = create(c, short_mission(ticks, 0));
+  run_to_end(c, id);
+  auto stored = stored_ticks(c, id);
+  REQUIRE(static_cast<int>(stored.size()) == ticks);
+  CHECK(server.stop() == 0);
+  return {id, std::move(stored)};
+}
+
+/// How many tick messages a replay of `id` at 16x sends before it ends.
+int replayed_ticks(std::uint16_t port, const std::string& id) {
+  WsClient replay(port, kApi + id + "/replay?speed=16");
+  int n = 0;
+  while (auto msg = replay.read(10s)) {
+    const json j = json::parse(*msg);
+    if (j.at("type") == "tick") ++n;
+    if (j.at("type") == "replay" && j.value("state", "") == "ended") break;
+  }
+  return n;
 }
 
 /// The tick t of every "tick" message a viewer receives until the mission's state leaves
@@ -58,17 +84,7 @@ Watched watch(WsClient& ws) {
 TEST_CASE("a full disk fails the writing mission with a clear event, and stored missions, replays and the server carry on",
           "[faults]") {
   const auto db = fresh_db("disk_full.db");
-  std::string done_id;
-  std::vector<std::string> done_ticks;
-  {
-    ServerProcess server(db);
-    HttpClient c(server.port());
-    done_id = create(c, short_mission(10, 0));
-    run_to_end(c, done_id);
-    done_ticks = stored_ticks(c, done_id);
-    REQUIRE(done_ticks.size() == 10);
-    CHECK(server.stop() == 0);
-  }
+  const auto [done_id, done_ticks] = stored_mission(db, 10);
   // Room for about 1 MB more in any file (the WAL grows by ~60 kB per tick).
   const auto limit = static_cast<long long>(fs::file_size(db)) + (1 << 20);
   ServerProcess server(db, {}, ChildOptions{limit, -1});
@@ -76,8 +92,6 @@ TEST_CASE("a full disk fails the writing mission with a clear event, and stored 
   const std::string big = create(c, short_mission(500, 0));
   WsClient viewer(server.port(), kApi + big + "/stream");
   REQUIRE(viewer.read(5s));  // hello
-  // A replay of the stored mission runs while the disk fills.
-  WsClient replay(server.port(), kApi + done_id + "/replay?speed=16");
   REQUIRE(c.post(kApi + big + "/start", "").status == 200);
 
   const Watched w = watch(viewer);
@@ -95,14 +109,8 @@ TEST_CASE("a full disk fails the writing mission with a clear event, and stored 
   for (std::size_t i = 0; i < w.ticks.size(); ++i) CHECK(w.ticks[i] == static_cast<int>(i));
   CHECK(server.log().find("could not be stored") != std::string::npos);
 
-  // The replay of the stored mission sends its ten ticks.
-  int replayed = 0;
-  while (auto msg = replay.read(10s)) {
-    const json j = json::parse(*msg);
-    if (j.at("type") == "tick") ++replayed;
-    if (j.at("type") == "replay" && j.value("state", "") == "ended") break;
-  }
-  CHECK(replayed == 10);
+  // A replay of the stored mission sends its ten ticks on the full disk.
+  CHECK(replayed_ticks(server.port(), done_id) == 10);
   CHECK(stored_ticks(c, done_id) == done_ticks);
   CHECK(c.get("/healthz").status == 200);
   CHECK(c.get("/readyz").status == 200);
@@ -132,16 +140,7 @@ TEST_CASE("a read-only database file: the server serves what is stored and refus
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto db = dir / "ro.db";
-  std::string id;
-  std::vector<std::string> ticks;
-  {
-    ServerProcess server(db);
-    HttpClient c(server.port());
-    id = create(c, short_mission(5, 0));
-    run_to_end(c, id);
-    ticks = stored_ticks(c, id);
-    CHECK(server.stop() == 0);
-  }
+  const auto [id, ticks] = stored_mission(db, 5);
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().string().find("-wal") != std::string::npos || e.path().string().find("-shm") != std::string::npos)
       fs::remove(e.path());
@@ -163,14 +162,7 @@ TEST_CASE("a read-only database file: the server serves what is stored and refus
   CHECK(del.status == 503);
   CHECK(del.json().at("detail").get<std::string>().find("unchanged") != std::string::npos);
   CHECK(c.get(kApi + id).status == 200);  // still there
-  WsClient replay(server.port(), kApi + id + "/replay?speed=16");
-  int replayed = 0;
-  while (auto msg = replay.read(10s)) {
-    const json j = json::parse(*msg);
-    if (j.at("type") == "tick") ++replayed;
-    if (j.at("type") == "replay" && j.value("state", "") == "ended") break;
-  }
-  CHECK(replayed == 5);
+  CHECK(replayed_ticks(server.port(), id) == 5);
   CHECK(c.get("/healthz").status == 200);
   CHECK(server.stop() == 0);
   CHECK(fs::file_size(db) == bytes_before);
