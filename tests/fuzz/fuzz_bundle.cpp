@@ -15,6 +15,7 @@
 
 #include "api/mission_bundle.h"
 #include "api/mission_request.h"
+#include "param_error_check.h"
 
 namespace {
 
@@ -97,9 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (j.is_discarded()) return 0;
   auto r = api::parse_bundle(j);
   if (const auto* e = std::get_if<ParamError>(&r)) {
-    if (!e->field.empty() && e->field[0] != '/')
-      fail("the field is not a JSON pointer: " + e->field);
-    if (e->reason.empty()) fail("an error without a reason at " + e->field);
+    if (const std::string p = fuzz::param_error_problem(*e); !p.empty()) fail(p);
     return 0;
   }
   const auto& b = std::get<api::MissionBundle>(r);

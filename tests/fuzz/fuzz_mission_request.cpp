@@ -15,6 +15,7 @@
 
 #include "api/geodetic.h"
 #include "api/mission_request.h"
+#include "param_error_check.h"
 
 namespace {
 
@@ -28,10 +29,7 @@ using namespace unisat;
 }
 
 void check_error(const ParamError& e, const json& input, const char* what) {
-  if (!e.field.empty() && e.field[0] != '/')
-    fail(std::string(what) + ": the field is not a JSON pointer: " + e.field, input);
-  if (e.reason.empty())
-    fail(std::string(what) + ": an error without a reason at " + e.field, input);
+  if (const std::string p = fuzz::param_error_problem(e); !p.empty()) fail(std::string(what) + ": " + p, input);
 }
 
 void check_origin(const json& j, const json& input) {

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "api/mission_json.h"
+#include "param_error_check.h"
 
 namespace {
 
@@ -31,9 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (j.is_discarded()) return 0;
   auto r = api::scan_from_json(j);
   if (const auto* e = std::get_if<ParamError>(&r)) {
-    if (!e->field.empty() && e->field[0] != '/')
-      fail("the field is not a JSON pointer: " + e->field, j);
-    if (e->reason.empty()) fail("an error without a reason at " + e->field, j);
+    if (const std::string p = fuzz::param_error_problem(*e); !p.empty()) fail(p, j);
     return 0;
   }
   const json stored = api::scan_to_json(std::get<Scan>(r));

@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "api/replay_command.h"
+#include "param_error_check.h"
 
 namespace {
 
@@ -69,9 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   auto r = api::parse_replay_command(text);
   if (const auto* e = std::get_if<ParamError>(&r)) {
-    if (!e->field.empty() && e->field[0] != '/')
-      fail("the field is not a JSON pointer: " + e->field, text);
-    if (e->reason.empty()) fail("an error without a reason at " + e->field, text);
+    if (const std::string p = fuzz::param_error_problem(*e); !p.empty()) fail(p, text);
     return 0;
   }
   const auto& c = std::get<api::ReplayCommand>(r);
