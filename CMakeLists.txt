@@ -12,6 +12,10 @@ endif()
 option(UNISAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNISAT_WEB "Build the browser app from web/ (node and web/node_modules) and run its browser tests" ON)
 option(UNISAT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; `make fuzz`)" OFF)
+# Precompiled headers for the libraries and the tests: nlohmann/json, Eigen, Beast and Catch2 are
+# parsed once per target instead of once per file (most of `make test`'s time is compiling two
+# trees). OFF checks that every file still includes what it uses.
+option(UNISAT_PCH "Precompile the third-party headers each target uses most" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)

@@ -29,9 +29,11 @@ test: build
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, running every C++ test
 # (the browser tests run in the Release tree only). -g1: line tables for the sanitizers'
-# stack traces, without the full debug info that doubles compile time.
+# stack traces, without the full debug info that doubles compile time. -O1 (AddressSanitizer's
+# recommended level): the Beast files compile in half the time they take at -O2 under the
+# sanitizers (server/http_session.cpp: 145 s at -O2, 70 s at -O1).
 asan: setup
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
 	  -DUNISAT_SANITIZE=ON -DUNISAT_WEB=OFF $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

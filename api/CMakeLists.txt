@@ -101,3 +101,6 @@ add_library(unisat_api
 )
 target_include_directories(unisat_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(unisat_api PUBLIC unisat_engine nlohmann_json::nlohmann_json PRIVATE unisat_warnings)
+if(UNISAT_PCH)
+  target_precompile_headers(unisat_api PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <string> <vector> <variant>)
+endif()

@@ -22,6 +22,12 @@ target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # unisat_net (the Beast front) is defined below.
 target_link_libraries(unisat_cli PUBLIC unisat_api unisat_db unisat_net Boost::headers spdlog::spdlog
                                  PRIVATE unisat_warnings)
+if(UNISAT_PCH)
+  # <utility> first: Boost 1.74's asio/awaitable.hpp uses std::exchange without including it.
+  target_precompile_headers(unisat_cli PRIVATE <utility> <nlohmann/json.hpp> <Eigen/Dense> <spdlog/spdlog.h>
+                            <boost/asio/strand.hpp> <boost/asio/steady_timer.hpp> <boost/asio/ip/tcp.hpp>
+                            <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/beast/websocket.hpp>)
+endif()
 
 add_executable(unisat main.cpp)
 target_link_libraries(unisat PRIVATE unisat_cli unisat_warnings)
@@ -39,3 +45,9 @@ add_library(unisat_net
 target_include_directories(unisat_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(unisat_net PUBLIC unisat_api Boost::headers Threads::Threads spdlog::spdlog
                                  PRIVATE unisat_warnings)
+if(UNISAT_PCH)
+  # <utility> first: Boost 1.74's asio/awaitable.hpp uses std::exchange without including it.
+  target_precompile_headers(unisat_net PRIVATE <utility> <nlohmann/json.hpp> <Eigen/Dense> <spdlog/spdlog.h>
+                            <boost/asio/strand.hpp> <boost/asio/steady_timer.hpp> <boost/asio/ip/tcp.hpp>
+                            <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/beast/websocket.hpp>)
+endif()

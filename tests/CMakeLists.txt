@@ -10,6 +10,11 @@ find_package(Boost 1.74 REQUIRED)
 add_library(unisat_test_client STATIC http_client.cpp)
 target_link_libraries(unisat_test_client PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                                          PRIVATE unisat_warnings)
+if(UNISAT_SANITIZE)
+  # Test code, not the code under test, so -O0 like the test files below: at -O2 under the
+  # sanitizers it took 160 s to compile (two compiles at once, measured).
+  target_compile_options(unisat_test_client PRIVATE -O0)
+endif()
 
 # One test executable per component, named after it.
 function(unisat_test name)
@@ -29,7 +34,7 @@ function(unisat_test name)
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
   if(UNISAT_SANITIZE)
     target_compile_definitions(${name} PRIVATE UNISAT_SANITIZED=1)
-    # The test bodies are not the hot code (the libraries they call stay -O2): at -O0 a
+    # The test bodies are not the hot code (the libraries they call stay -O1): at -O0 a
     # Catch+Beast test file compiles 3x faster under the sanitizers (test_server.cpp: 240 s
     # at -O2 -g, 72 s at -O0 -g1, measured), which is most of the sanitizer build.
     target_compile_options(${name} PRIVATE -O0)
@@ -79,6 +84,14 @@ foreach(t
   unisat_test(${t})
 endforeach()
 # GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
+  # One precompiled header for every test (same flags): the first test builds it.
+  if(UNISAT_PCH AND _unisat_pch_owner)
+    target_precompile_headers(${t} REUSE_FROM ${_unisat_pch_owner})
+  elseif(UNISAT_PCH)
+    target_precompile_headers(${t} PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp> <Eigen/Dense> <string>
+                              <vector> <functional> <filesystem>)
+    set(_unisat_pch_owner ${t})
+  endif()
 # -Wmaybe-uninitialized in std::function under the sanitizers; it is libstdc++'s, not ours.
 set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The same false positive from Beast's response parser (boost::none in basic_parser) under the
