@@ -152,10 +152,13 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
                  extra);
   o.opt("name", m.name, json_reader::name);
   m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
-    Object w(v, p, {"width", "height"});
+    Object w(v, p, {"width", "height", "boundary"});
     Workspace ws;
     w.opt("width", ws.width_m, num);
     w.opt("height", ws.height_m, num);
+    w.opt("boundary", ws.boundary_m, [](const json& b, const std::string& bp) {
+      return list(b, bp, Workspace::kMaxBoundaryVertices, vec2);
+    });
     return ws;
   });
   m.prior.clusters = o.req("clusters", read_clusters);
@@ -277,6 +280,16 @@ json clusters_to_json(const std::vector<Cluster>& clusters) {
   return out;
 }
 
+json workspace_json(const Workspace& ws) {
+  json j{{"width", ws.width_m}, {"height", ws.height_m}};
+  if (ws.has_boundary()) {
+    json b = json::array();
+    for (const Vec2& p : ws.boundary_m) b.push_back(vec2_json(p));
+    j["boundary"] = std::move(b);
+  }
+  return j;
+}
+
 json mission_to_json(const Mission& m) {
   json clusters = clusters_to_json(m.prior.clusters);
   const auto& mo = m.motion;
@@ -284,7 +297,7 @@ json mission_to_json(const Mission& m) {
   const auto& f = m.filter;
   return {
       {"name", m.name},
-      {"workspace", {{"width", m.workspace.width_m}, {"height", m.workspace.height_m}}},
+      {"workspace", workspace_json(m.workspace)},
       {"clusters", std::move(clusters)},
       {"motion",
        {{"model", name_of(kMotionNames, mo.model)},

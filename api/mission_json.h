@@ -4,7 +4,8 @@
 //
 // Mission JSON (every field but `workspace` and `clusters` defaults to the engine struct's
 // default; a cluster needs `spatial` and `cardinality`, its `name` defaults to "cluster<i>"):
-//   {"name", "workspace": {"width", "height"},
+//   {"name", "workspace": {"width", "height", "boundary"?: [[x, y], ...] (a simple polygon
+//    inside the rectangle: the search area; without it, the whole rectangle)},
 //    "clusters": [{"name", "spatial": {...}, "cardinality": [p0, p1, ...]}],
 //    "motion": {"model": "random_walk" | "near_constant_velocity", "sigma", "dt",
 //    "velocity_sigma"}, "survival", "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},

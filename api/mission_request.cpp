@@ -1,9 +1,12 @@
 #include "api/mission_request.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "api/json_reader.h"
 #include "api/scenario_json.h"
+#include "api/tracks_geojson.h"
+#include "engine/workspace.h"
 
 namespace unisat::api {
 namespace {
@@ -15,6 +18,7 @@ using json_reader::Object;
 
 const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name",
                                           "rerun_of", "origin"};
+constexpr double kEdgeToleranceM = 1e-3;  // how far south or west of the origin a search area's vertex may be
 constexpr std::uint64_t kMaxSeed = 1ull << 53;  // exact in a JSON double
 
 std::uint64_t read_seed(const json& v, const std::string& at) {
@@ -95,6 +99,72 @@ MissionRequest read_builtin(const json& j) {
   return r;
 }
 
+std::string metres(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f m", x);
+  return buf;
+}
+
+/// "search_area" (a GeoJSON polygon) becomes workspace.boundary in `def`; the workspace's width
+/// and height default to the area's extent, the origin to the area's south-west
+/// corner, and the agent's start to the area's point nearest its bounding box's centre.
+void apply_search_area(json& def) {
+  const json area = def.at("search_area");
+  def.erase("search_area");
+  json& ws = def["workspace"];
+  if (ws.is_null()) ws = json::object();
+  if (!ws.is_object()) fail("/workspace", "must be an object");
+  if (ws.contains("boundary"))
+    fail("/search_area", "cannot be given with /workspace/boundary (both are the search area)");
+  std::vector<std::array<double, 2>> v;
+  if (auto it = def.find("origin"); it != def.end()) {
+    auto o = geo_origin_from_json(*it, "/origin");
+    if (auto* e = std::get_if<ParamError>(&o)) throw Bad{*e};
+    auto r = search_area_from_geojson(std::get<GeoOrigin>(o), area);
+    if (auto* e = std::get_if<ParamError>(&r)) throw Bad{e->prefixed("/search_area")};
+    v = std::get<0>(std::move(r));
+    for (auto& p : v) {
+      // An origin on the area's edge gives coordinates like -1e-10 m there: a millimetre is kept.
+      for (double& c : p)
+        if (c < 0.0 && c >= -kEdgeToleranceM) c = 0.0;
+      if (p[0] < 0.0 || p[1] < 0.0)
+        fail("/search_area", "lies partly south or west of /origin (a vertex at x = " + metres(p[0]) +
+                                 ", y = " + metres(p[1]) +
+                                 "): /origin is the workspace's corner (0, 0); omit it to put it at the area's south-west corner");
+    }
+  } else {
+    auto r = search_area_at_corner_from_geojson(area);
+    if (auto* e = std::get_if<ParamError>(&r)) throw Bad{e->prefixed("/search_area")};
+    SearchArea a = std::get<SearchArea>(std::move(r));
+    def["origin"] = geo_origin_to_json(a.origin);
+    v = std::move(a.vertices_m);
+  }
+  Workspace w;
+  for (const auto& p : v) w.boundary_m.emplace_back(p[0], p[1]);
+  const Workspace::Bounds b = w.bounds();
+  auto side = [&](const char* key, double extent, const char* axis) {
+    const auto it = ws.find(key);
+    if (it == ws.end()) return extent;
+    if (!it->is_number()) fail(std::string("/workspace/") + key, "must be a number");
+    const double given = it->get<double>();
+    if (given < extent)
+      fail("/search_area", std::string("reaches ") + axis + " = " + metres(extent) + ", beyond /workspace/" + key +
+                               " (" + metres(given) + ")");
+    return given;
+  };
+  w.width_m = side("width", b.x_max, "x");
+  w.height_m = side("height", b.y_max, "y");
+  ws["width"] = w.width_m;
+  ws["height"] = w.height_m;
+  ws["boundary"] = v;
+  json& agent = def["agent"];
+  if (agent.is_null()) agent = json::object();
+  if (agent.is_object() && !agent.contains("start")) {
+    const Vec2 c = w.clamp(Vec2((b.x_min + b.x_max) / 2.0, (b.y_min + b.y_max) / 2.0));
+    agent["start"] = {c.x(), c.y()};
+  }
+}
+
 MissionRequest read_definition(const json& j) {
   MissionRequest r;
   if (auto it = j.find("source"); it != j.end()) {
@@ -110,12 +180,13 @@ MissionRequest read_definition(const json& j) {
   }
   json def = j;
   if (!def.contains("random_start")) def["random_start"] = false;
+  if (def.contains("search_area")) apply_search_area(def);
   auto s = scenario_from_json(def, kServerKeys);
   if (auto* e = std::get_if<ParamError>(&s)) throw Bad{*e};
   r.scenario = std::get<Scenario>(std::move(s));
   if (auto it = j.find("scenario_name"); it != j.end()) r.scenario_name = json_reader::str(*it, "/scenario_name");
   if (auto it = j.find("rerun_of"); it != j.end()) r.rerun_of = json_reader::str(*it, "/rerun_of");
-  read_server_fields(j, r);
+  read_server_fields(def, r);  // def: with the origin a search area put at its corner
   return r;
 }
 

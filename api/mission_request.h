@@ -15,7 +15,13 @@
 // "grid_cell", "lane_spacing"} (PlannerParams' defaults), "seed" (default 1, an integer in
 // 0..2^53), "speed" (ticks per second of a simulated mission, 0 = as fast as possible,
 // default 10; at most 1000), "origin" (optional {"lat", "lon", "alt"?}: the WGS84 point of
-// local (0, 0, 0), for the GeoJSON and CoT exports; api/geodetic.h).
+// local (0, 0, 0), for the GeoJSON and CoT exports; api/geodetic.h), "search_area" (optional, a
+// GeoJSON Polygon, or a Feature or FeatureCollection with one, in WGS84: becomes
+// workspace.boundary in metres about "origin" (vertices up to 1 mm south or west of it are moved
+// onto its axes), or about the area's south-west corner, which
+// becomes the origin, when "origin" is not given; the workspace's width and height default to the
+// area's extent and agent.start to the area's point nearest its centre; not stored: the
+// definition keeps the boundary and the origin).
 // Errors name the field with a JSON pointer into the body ("/clusters/0/cardinality/2").
 #pragma once
 

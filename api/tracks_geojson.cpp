@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "api/json_reader.h"
+#include "engine/polygon.h"
 #include "engine/workspace.h"
 
 namespace unisat::api {
@@ -42,19 +44,9 @@ json positions(const EnuFrame& frame, const Ring& pts) {
   return out;
 }
 
-double signed_area(const Ring& v) {  // shoelace; positive counter-clockwise
-  double a = 0.0;
-  for (std::size_t i = 0, n = v.size(); i < n; ++i) {
-    const Vec2& p = v[i];
-    const Vec2& q = v[(i + 1) % n];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return a / 2.0;
-}
-
 /// An open ring made counter-clockwise and closed.
 Ring closed_ccw(Ring v) {
-  if (signed_area(v) < 0.0) std::reverse(v.begin(), v.end());
+  if (polygon_signed_area(v) < 0.0) std::reverse(v.begin(), v.end());
   if (!v.empty()) v.push_back(v.front());
   return v;
 }
@@ -122,23 +114,6 @@ json path_line(const EnuFrame& frame, Ring pts) {
 
 // ---- import ----
 
-double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-/// q on segment [a, b], given that the three are collinear.
-bool on_segment(const Vec2& a, const Vec2& b, const Vec2& q) {
-  return std::min(a.x(), b.x()) <= q.x() && q.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= q.y() && q.y() <= std::max(a.y(), b.y());
-}
-/// Closed segments [a, b] and [c, d] share a point (crossing, touching or overlapping).
-bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
-  return (d1 == 0 && on_segment(c, d, a)) || (d2 == 0 && on_segment(c, d, b)) ||
-         (d3 == 0 && on_segment(a, b, c)) || (d4 == 0 && on_segment(a, b, d));
-}
-
 /// [lon, lat] or [lon, lat, height] (the height is not used).
 std::array<double, 2> lon_lat(const json& p, const std::string& at) {
   json_reader::array(p, at);
@@ -193,7 +168,15 @@ const json& polygon_geometry(const json& j, std::string& at) {
   return *g;
 }
 
-Ring read_search_area(const EnuFrame& frame, const json& j) {
+struct LocalArea {
+  GeoOrigin origin;
+  Ring v;
+};
+
+/// The search area in metres about `origin`, or (nullopt) about the south-west corner of its
+/// bounding box there: the frame at its first vertex places the corner, and the frame at the
+/// corner gives the vertices, moved by the residual (micrometres) to make the corner exactly 0.
+LocalArea read_search_area(const std::optional<GeoOrigin>& origin, const json& j) {
   std::string at;
   const json& g = polygon_geometry(j, at);
   const std::string cat = at + "/coordinates";
@@ -216,35 +199,62 @@ Ring read_search_area(const EnuFrame& frame, const json& j) {
   for (std::size_t i = 0; i + 1 < ll.size(); ++i)
     if (index.empty() || ll[i] != ll[index.back()]) index.push_back(i);
   while (index.size() > 1 && ll[index.back()] == ll.front()) index.pop_back();
-  Ring v;
-  for (std::size_t i : index) {
-    const Vec2 p = frame.to_plane(ll[i][1], ll[i][0]);
-    if (!finite(p) || p.norm() > kMaxImportRangeM)
-      fail(json_reader::at_index(rat, i), "is more than 100 km from the mission's origin");
-    v.push_back(p);
+  auto local = [&](const EnuFrame& frame) {
+    Ring v;
+    for (std::size_t i : index) {
+      const Vec2 p = frame.to_plane(ll[i][1], ll[i][0]);
+      if (!finite(p) || p.norm() > kMaxImportRangeM)
+        fail(json_reader::at_index(rat, i), "is more than 100 km from the mission's origin");
+      v.push_back(p);
+    }
+    return v;
+  };
+  auto lower_left = [](const Ring& v) {
+    Vec2 m = v.front();
+    for (const Vec2& p : v) m = m.cwiseMin(p);
+    return m;
+  };
+  LocalArea area;
+  if (origin) {
+    area.origin = *origin;
+    area.v = local(EnuFrame(*origin));
+  } else {
+    const EnuFrame first(GeoOrigin{ll[0][1], ll[0][0], 0.0});
+    const GeoPoint corner = first.from_plane(lower_left(local(first)));
+    area.origin = GeoOrigin{corner.lat, corner.lon, 0.0};
+    area.v = local(EnuFrame(area.origin));
+    const Vec2 residual = lower_left(area.v);
+    for (Vec2& p : area.v) p -= residual;
   }
+  Ring& v = area.v;
   const std::size_t n = v.size();
   if (n < 3) fail(rat, "has fewer than 3 distinct vertices");
   auto edge = [&](std::size_t k) {
     return "the edge from position " + std::to_string(index[k]) + " to " +
            std::to_string(k + 1 < n ? index[k + 1] : ll.size() - 1);
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    // Adjacent edges share a vertex: they meet elsewhere only when folding back along a line.
-    const Vec2 &a = v[i], &b = v[(i + 1) % n], &c = v[(i + 2) % n];
-    if (cross(a, b, c) == 0 && (a - b).dot(c - b) > 0)
-      fail(json_reader::at_index(rat, index[(i + 1) % n]),
+  const SimplicityCheck simple = polygon_simplicity(v);
+  if (simple.kind == Simplicity::TooIntricate)
+    fail(rat, "is too intricate to check for self-intersection (more than " +
+                  std::to_string(kMaxEdgePairTests) + " pairs of edges overlap east-west); simplify it");
+  if (simple.kind == Simplicity::SelfIntersecting) {
+    const std::size_t a = simple.edge_a, b = simple.edge_b;
+    if (b == a + 1 || (a == 0 && b == n - 1))  // adjacent: a fold at their shared vertex
+      fail(json_reader::at_index(rat, index[b == a + 1 ? b : 0]),
            "is where the ring folds back on itself: the polygon must be simple");
-    for (std::size_t k = i + 2; k < n; ++k) {
-      if (i == 0 && k == n - 1) continue;  // adjacent through the closing vertex
-      if (segments_meet(a, b, v[k], v[(k + 1) % n]))
-        fail(json_reader::at_index(rat, index[i]),
-             "starts " + edge(i) + ", which meets " + edge(k) + ": the polygon must be simple");
-    }
+    fail(json_reader::at_index(rat, index[a]),
+         "starts " + edge(a) + ", which meets " + edge(b) + ": the polygon must be simple");
   }
-  if (!(std::abs(signed_area(v)) > 0.0)) fail(rat, "has zero area");
-  if (signed_area(v) < 0.0) std::reverse(v.begin(), v.end());
-  return v;
+  if (!(std::abs(polygon_signed_area(v)) > 0.0)) fail(rat, "has zero area");
+  if (polygon_signed_area(v) < 0.0) std::reverse(v.begin(), v.end());
+  return area;
+}
+
+std::vector<std::array<double, 2>> pairs(const Ring& v) {
+  std::vector<std::array<double, 2>> out;
+  out.reserve(v.size());
+  for (const Vec2& p : v) out.push_back({p.x(), p.y()});
+  return out;
 }
 
 }  // namespace
@@ -281,9 +291,12 @@ json tracks_geojson(const GeoOrigin& origin, const json& tick, const json& defin
   const Workspace defaults;
   const double w = ws.contains("width") ? number(ws.at("width")) : defaults.width_m;
   const double h = ws.contains("height") ? number(ws.at("height")) : defaults.height_m;
-  features.push_back(
-      feature(polygon(frame, closed_ccw({Vec2(0.0, 0.0), Vec2(w, 0.0), Vec2(w, h), Vec2(0.0, h)})),
-              {{"role", "search_area"}}));
+  Ring area{Vec2(0.0, 0.0), Vec2(w, 0.0), Vec2(w, h), Vec2(0.0, h)};
+  if (const auto b = ws.find("boundary"); b != ws.end()) {
+    area.clear();
+    for (const json& p : *b) area.push_back(vec2(p));
+  }
+  features.push_back(feature(polygon(frame, closed_ccw(std::move(area))), {{"role", "search_area"}}));
   if (const auto it = definition.find("clusters"); it != definition.end()) {
     for (std::size_t i = 0; i < it->size(); ++i)
       features.push_back(cluster_feature(frame, (*it)[i], i));
@@ -336,11 +349,16 @@ json plan_geojson(const GeoOrigin& origin, const json& tick) {
 std::variant<std::vector<std::array<double, 2>>, ParamError> search_area_from_geojson(
     const GeoOrigin& origin, const json& j) {
   try {
-    const Ring v = read_search_area(EnuFrame(origin), j);
-    std::vector<std::array<double, 2>> out;
-    out.reserve(v.size());
-    for (const Vec2& p : v) out.push_back({p.x(), p.y()});
-    return out;
+    return pairs(read_search_area(origin, j).v);
+  } catch (const Bad& b) {
+    return b.error;
+  }
+}
+
+std::variant<SearchArea, ParamError> search_area_at_corner_from_geojson(const json& j) {
+  try {
+    LocalArea a = read_search_area(std::nullopt, j);
+    return SearchArea{a.origin, pairs(a.v)};
   } catch (const Bad& b) {
     return b.error;
   }

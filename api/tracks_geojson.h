@@ -15,7 +15,7 @@
 // width of lon 180 give positions on both sides of it. Every feature has a "role" property.
 //
 // tracks_geojson(origin, tick, definition): a FeatureCollection of
-//   {role: "search_area"}          the workspace [0, width] x [0, height] (Polygon)
+//   {role: "search_area"}          the workspace's boundary, or the rectangle [0, width] x [0, height] (Polygon)
 //   {role: "cluster", name, type}  per cluster of definition.clusters: "gaussian" as its 2-sigma
 //                                  ellipse (also sigma: 2), "uniform_polygon" as its polygon
 //                                  (made counter-clockwise), "grid" as the grid's extent,
@@ -44,6 +44,10 @@
 // than 10000 vertices (10001 positions), fewer than 3 distinct vertices, a self-intersecting ring
 // or zero area. Result: the vertices in local metres, counter-clockwise, not closed
 // (uniform_polygon's form).
+//
+// search_area_at_corner_from_geojson(j): the same with the origin put at the south-west corner
+// of the area's bounding box in its local plane (alt 0), so every vertex has x, y >= 0 and the
+// lowest x and y are exactly 0: a workspace's boundary.
 #pragma once
 
 #include <array>
@@ -76,5 +80,11 @@ nlohmann::json plan_geojson(const GeoOrigin& origin, const nlohmann::json& tick)
 
 std::variant<std::vector<std::array<double, 2>>, ParamError> search_area_from_geojson(
     const GeoOrigin& origin, const nlohmann::json& j);
+
+struct SearchArea {
+  GeoOrigin origin;
+  std::vector<std::array<double, 2>> vertices_m;
+};
+std::variant<SearchArea, ParamError> search_area_at_corner_from_geojson(const nlohmann::json& j);
 
 }  // namespace unisat::api

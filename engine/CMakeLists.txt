@@ -26,6 +26,7 @@ add_library(unisat_engine
   ospa2.cpp
   particle_cloud.cpp
   planner.cpp
+  polygon.cpp
   population_prior.cpp
   rng.cpp
   sensor_model.cpp
@@ -36,6 +37,7 @@ add_library(unisat_engine
   spatial_density.cpp
   track.cpp
   unisat_planner.cpp
+  workspace.cpp
 )
 target_include_directories(unisat_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(unisat_engine PUBLIC Eigen3::Eigen Threads::Threads PRIVATE unisat_warnings)

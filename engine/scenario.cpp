@@ -8,7 +8,8 @@ namespace unisat {
 Validation RandomClusters::validate(const Workspace& ws) const {
   if (min_clusters < 1 || max_clusters < min_clusters || max_clusters > 100)
     return ParamError{"/max_clusters", "needs 1 <= min_clusters <= max_clusters <= 100"};
-  if (!is_finite(buffer_m) || buffer_m < 0 || 2 * buffer_m >= std::min(ws.width_m, ws.height_m))
+  const Workspace::Bounds b = ws.bounds();
+  if (!is_finite(buffer_m) || buffer_m < 0 || 2 * buffer_m >= std::min(b.x_max - b.x_min, b.y_max - b.y_min))
     return ParamError{"/buffer", "must be >= 0 and leave room inside the workspace"};
   if (!is_finite(min_sigma_m) || min_sigma_m <= 0 || !is_finite(max_sigma_m) || max_sigma_m < min_sigma_m)
     return ParamError{"/max_sigma", "needs 0 < min_sigma <= max_sigma"};
@@ -25,7 +26,7 @@ PopulationPrior RandomClusters::draw(const Workspace& ws, Rng& rng) const {
     Cluster cl;
     cl.name = "random-" + std::to_string(c);
     GaussianSpatial g;
-    g.mean_m = Vec2(rng.uniform(buffer_m, ws.width_m - buffer_m), rng.uniform(buffer_m, ws.height_m - buffer_m));
+    g.mean_m = ws.sample_uniform(rng, buffer_m);
     const double sx = rng.uniform(min_sigma_m, max_sigma_m), sy = rng.uniform(min_sigma_m, max_sigma_m);
     const double rho = rng.uniform(-max_correlation, max_correlation);
     g.cov_m2 << sx * sx, rho * sx * sy, rho * sx * sy, sy * sy;

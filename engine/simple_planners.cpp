@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/coverage_path.h"
+
 namespace unisat {
 
 LawnmowerPlanner::LawnmowerPlanner(const Mission& mission, const PlannerParams& params)
@@ -14,20 +16,8 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
   if (!started_) {
     // Lanes parallel to x, 2 r_in apart by default, from the lane nearest the start.
     const double spacing = params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor.r_in;
-    const int lanes = std::max(1, static_cast<int>(std::ceil(ws.height_m / spacing)));
-    int lane = std::clamp(static_cast<int>(std::floor(req.agent_m.y() / spacing)), 0, lanes - 1);
-    int dir = 1;
-    bool east = req.agent_m.x() < ws.width_m / 2.0;
-    Vec2 at = req.agent_m;
-    for (int k = 0; k < 8 * lanes; ++k) {
-      const double y = std::min(ws.height_m, spacing / 2.0 + lane * spacing);
-      waypoints_.emplace_back(at.x(), y);
-      waypoints_.emplace_back(east ? ws.width_m : 0.0, y);
-      at = waypoints_.back();
-      east = !east;
-      if (lane + dir < 0 || lane + dir >= lanes) dir = -dir;
-      lane += dir;
-    }
+    waypoints_ = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lawnmower_lanes(ws, spacing));
+    if (waypoints_.empty()) waypoints_.push_back(req.agent_m);
     started_ = true;
   }
   const double step = mission_.agent.speed_mps * mission_.motion.dt;

@@ -28,7 +28,7 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
   }
   if (s.scenario.random_start) {
     Rng r = root.split(4);
-    m.agent.start_m = Vec2(r.uniform(0.0, m.workspace.width_m), r.uniform(0.0, m.workspace.height_m));
+    m.agent.start_m = m.workspace.sample_uniform(r);
   }
   return m;
 }

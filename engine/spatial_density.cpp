@@ -14,23 +14,6 @@ constexpr int kMaxMixtureDepth = 8;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-bool segments_intersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
-  auto orient = [](const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); };
-  auto on_segment = [](const Vec2& a, const Vec2& b, const Vec2& c) {
-    return std::min(a.x(), b.x()) <= c.x() && c.x() <= std::max(a.x(), b.x()) &&
-           std::min(a.y(), b.y()) <= c.y() && c.y() <= std::max(a.y(), b.y());
-  };
-  const double d1 = orient(q1, q2, p1), d2 = orient(q1, q2, p2);
-  const double d3 = orient(p1, p2, q1), d4 = orient(p1, p2, q2);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
-  if (d1 == 0 && on_segment(q1, q2, p1)) return true;
-  if (d2 == 0 && on_segment(q1, q2, p2)) return true;
-  if (d3 == 0 && on_segment(p1, p2, q1)) return true;
-  if (d4 == 0 && on_segment(p1, p2, q2)) return true;
-  return false;
-}
-
 Validation validate_at(const SpatialDensity& d, int depth);
 
 Validation validate_gaussian(const GaussianSpatial& g) {
@@ -48,14 +31,7 @@ Validation validate_gaussian(const GaussianSpatial& g) {
 
 Validation validate_polygon(const UniformPolygonSpatial& p) {
   const auto& v = p.vertices_m;
-  if (v.size() < 3) return ParamError{"/vertices", "needs at least 3 vertices"};
-  if (v.size() > kMaxPolygonVertices)
-    return ParamError{"/vertices", "has more than " + std::to_string(kMaxPolygonVertices) + " vertices"};
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!is_finite(v[i].x()) || !is_finite(v[i].y()))
-      return ParamError{"/vertices/" + std::to_string(i), "must be two finite numbers"};
-  if (polygon_self_intersects(v)) return ParamError{"/vertices", "is self-intersecting"};
-  if (!(std::abs(polygon_signed_area(v)) > 0.0)) return ParamError{"/vertices", "has zero area"};
+  if (auto e = validate_simple_polygon(v, kMaxPolygonVertices)) return e->prefixed("/vertices");
   return std::nullopt;
 }
 
@@ -136,35 +112,6 @@ double grid_total(const GridSpatial& g) {
 }
 
 }  // namespace
-
-double polygon_signed_area(const std::vector<Vec2>& v) {
-  double a = 0.0;
-  for (std::size_t i = 0, n = v.size(); i < n; ++i) a += cross(v[i], v[(i + 1) % n]);
-  return 0.5 * a;
-}
-
-bool polygon_contains(const std::vector<Vec2>& v, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-    const Vec2 &a = v[i], &b = v[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
-bool polygon_self_intersects(const std::vector<Vec2>& v) {
-  const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      // Adjacent edges share a vertex by construction; skip them.
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;
-      if (segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n])) return true;
-    }
-  }
-  return false;
-}
 
 Validation validate(const SpatialDensity& d) { return validate_at(d, 0); }
 

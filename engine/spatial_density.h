@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/param_error.h"
+#include "engine/polygon.h"
 #include "engine/rng.h"
 #include "engine/state.h"
 
@@ -54,12 +55,5 @@ std::vector<Vec2> sample_n(const SpatialDensity& d, std::size_t n, Rng& rng);
 double pdf(const SpatialDensity& d, const Vec2& p);
 /// Mean position of the density.
 Vec2 mean(const SpatialDensity& d);
-
-/// Signed area of a polygon (positive for counter-clockwise vertices).
-double polygon_signed_area(const std::vector<Vec2>& v);
-/// Even-odd point-in-polygon test.
-bool polygon_contains(const std::vector<Vec2>& v, const Vec2& p);
-/// True when two non-adjacent edges of the polygon intersect.
-bool polygon_self_intersects(const std::vector<Vec2>& v);
 
 }  // namespace unisat

@@ -69,6 +69,7 @@ foreach(t
     test_murty
     test_openapi
     test_planner
+    test_polygon
     test_ospa2
     test_replay_command
     test_router
@@ -80,10 +81,9 @@ foreach(t
     test_static_files
     test_store
     test_tracks_csv
+    test_workspace
   )
   unisat_test(${t})
-endforeach()
-# GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
   # One precompiled header for every test (same flags): the first test builds it.
   if(UNISAT_PCH AND _unisat_pch_owner)
     target_precompile_headers(${t} REUSE_FROM ${_unisat_pch_owner})
@@ -92,6 +92,8 @@ endforeach()
                               <vector> <functional> <filesystem>)
     set(_unisat_pch_owner ${t})
   endif()
+endforeach()
+# GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
 # -Wmaybe-uninitialized in std::function under the sanitizers; it is libstdc++'s, not ours.
 set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The same false positive from Beast's response parser (boost::none in basic_parser) under the

@@ -123,3 +123,68 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
   CHECK(refused.status == 422);
   CHECK(refused.json().at("pointer") == "/origin/lat");
 }
+
+TEST_CASE("a mission's search area from a GeoJSON polygon: flown inside, exported back", "[geo]") {
+  ServerProcess server(fresh_db("geo-area.db"));
+  HttpClient c(server.port());
+  // A triangle of lon/lat near Zurich (about 1.5 km a side), as a FeatureCollection from a GIS.
+  const json ring = json::array({{8.5400, 47.3700}, {8.5600, 47.3700}, {8.5500, 47.3830}, {8.5400, 47.3700}});
+  json def = short_mission(40, 0);
+  def.erase("workspace");
+  def["agent"].erase("start");
+  def["clusters"] = json::array({def["clusters"][0]});
+  def["clusters"][0]["spatial"] = {{"type", "gaussian"}, {"mean", {750, 400}}, {"cov", {{1e4, 0}, {0, 1e4}}}};
+  def["search_area"] = {{"type", "FeatureCollection"},
+                        {"features", {{{"type", "Feature"}, {"properties", json::object()},
+                                       {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}}}}};
+  const std::string id = create(c, def);
+  const json stored = c.get("/api/v1/missions/" + id + "/definition").json();
+  INFO(stored.dump().substr(0, 600));
+  CHECK_FALSE(stored.contains("search_area"));
+  REQUIRE(stored.at("workspace").at("boundary").size() == 3);
+  // The south-west corner of the area in its tangent plane: the south edge, a parallel, bows
+  // about 0.2 m south of the plane's east axis over 1.5 km.
+  CHECK(stored.at("origin").at("lat").get<double>() == Approx(47.37).margin(1e-5));
+  CHECK(stored.at("origin").at("lon").get<double>() == Approx(8.54).margin(1e-9));
+  CHECK(stored.at("workspace").at("width").get<double>() == Approx(1508).margin(5));  // 0.02 deg of lon
+
+  REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
+  wait_for(c, id, [](const json& m) { return in_state(m, "finished"); });
+  // The agent never left the triangle (its edges, in local metres, from the stored boundary).
+  const json b = stored.at("workspace").at("boundary");
+  auto inside = [&](double x, double y) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double ax = b[i][0], ay = b[i][1], bx = b[(i + 1) % 3][0], by = b[(i + 1) % 3][1];
+      if ((bx - ax) * (y - ay) - (by - ay) * (x - ax) < -1e-6) return false;  // counter-clockwise
+    }
+    return true;
+  };
+  const json ticks = c.get("/api/v1/missions/" + id + "/ticks?from=0&to=39").json().at("ticks");
+  REQUIRE(ticks.size() == 40);
+  for (const json& t : ticks) {
+    INFO("tick " << t.at("t"));
+    CHECK(inside(t.at("agent").at("x"), t.at("agent").at("y")));
+  }
+
+  // The export gives the same polygon back in lon/lat, to a millimetre (1e-8 degrees).
+  const json fc = c.get("/api/v1/missions/" + id + "/tracks?format=geojson").json();
+  std::size_t areas = 0;
+  for (const auto& f : fc.at("features")) {
+    if (f.at("properties").value("role", "") != "search_area") continue;
+    ++areas;
+    const json& back = f.at("geometry").at("coordinates").at(0);
+    REQUIRE(back.size() == 4);
+    for (std::size_t i = 0; i < 4; ++i) {
+      CHECK(back[i][0].get<double>() == Approx(ring[i][0].get<double>()).margin(1e-8));
+      CHECK(back[i][1].get<double>() == Approx(ring[i][1].get<double>()).margin(1e-8));
+    }
+  }
+  CHECK(areas == 1);
+
+  // Refused: a hole, with the pointer into the request.
+  json holed = def;
+  holed["search_area"]["features"][0]["geometry"]["coordinates"].push_back(ring);
+  const auto r = c.post("/api/v1/missions", holed.dump());
+  CHECK(r.status == 422);
+  CHECK(r.json().at("pointer") == "/search_area/features/0/geometry/coordinates/1");
+}

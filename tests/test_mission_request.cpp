@@ -1,9 +1,14 @@
 // POST /missions bodies: the two forms, the server fields, and errors with pointers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <vector>
 
+#include "api/geodetic.h"
 #include "api/mission_request.h"
+#include "engine/workspace.h"
 
 using nlohmann::json;
 using namespace unisat;
@@ -102,4 +107,121 @@ TEST_CASE("the stored definition reads back as the same request", "[mission_requ
     CHECK(back.scenario.random_start == r.scenario.random_start);
     CHECK(static_cast<bool>(back.scenario.random_clusters) == static_cast<bool>(r.scenario.random_clusters));
   }
+}
+
+namespace {
+
+/// An L-shaped search area 1000 m x 1100 m with its south-west corner at `o`, as GeoJSON.
+const std::vector<Vec2> kL{{0, 0}, {1000, 0}, {1000, 400}, {400, 400}, {400, 1100}, {0, 1100}};
+json l_area(const GeoOrigin& o) {
+  const EnuFrame f(o);
+  json ring = json::array();
+  for (const Vec2& p : kL) {
+    const GeoPoint g = f.from_plane(p);
+    ring.push_back({g.lon, g.lat});
+  }
+  ring.push_back(ring.front());
+  return {{"type", "Feature"}, {"properties", {{"name", "L"}}},
+          {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}};
+}
+
+json without_workspace() {
+  json b = base();
+  b.erase("workspace");
+  b["agent"].erase("start");
+  b["clusters"] = json::array({b["clusters"][2]});  // (250, 300): inside the L
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("a GeoJSON search area becomes the workspace's boundary", "[mission_request]") {
+  const GeoOrigin o{47.3769, 8.5417, 0.0};
+  SECTION("about the origin given") {
+    json j = without_workspace();
+    j["origin"] = {{"lat", o.lat}, {"lon", o.lon}};
+    j["search_area"] = l_area(GeoOrigin{o.lat, o.lon, 0.0});
+    const auto r = ok(j);
+    const Workspace& ws = r.scenario.mission.workspace;
+    REQUIRE(ws.boundary_m.size() == kL.size());
+    for (std::size_t i = 0; i < kL.size(); ++i) CHECK((ws.boundary_m[i] - kL[i]).norm() < 1e-3);
+    CHECK(std::abs(ws.width_m - 1000.0) < 1e-3);  // the area's extent
+    CHECK(std::abs(ws.height_m - 1100.0) < 1e-3);
+    // The start: the bounding box's centre (500, 550) is in the L's notch; the nearest point of
+    // the area is (400, 550).
+    CHECK((r.scenario.mission.agent.start_m - Vec2(400, 550)).norm() < 1e-3);
+    REQUIRE(r.origin);
+    CHECK(r.origin->lat == o.lat);
+  }
+  SECTION("about its south-west corner when no origin is given") {
+    json j = without_workspace();
+    j["search_area"] = l_area(o);
+    const auto r = ok(j);
+    REQUIRE(r.origin);
+    CHECK(std::abs(r.origin->lat - o.lat) < 1e-9);  // 0.1 mm
+    CHECK(std::abs(r.origin->lon - o.lon) < 1e-9);
+    const Workspace& ws = r.scenario.mission.workspace;
+    double min_x = 1e9, min_y = 1e9;
+    for (std::size_t i = 0; i < kL.size(); ++i) {
+      CHECK((ws.boundary_m[i] - kL[i]).norm() < 1e-3);
+      min_x = std::min(min_x, ws.boundary_m[i].x());
+      min_y = std::min(min_y, ws.boundary_m[i].y());
+    }
+    CHECK(min_x == 0.0);
+    CHECK(min_y == 0.0);
+    // Stored as the boundary and the origin; reads back as the same request.
+    const json stored = mission_request_to_json(r);
+    CHECK_FALSE(stored.contains("search_area"));
+    CHECK(stored["workspace"]["boundary"].size() == kL.size());
+    CHECK(mission_request_to_json(ok(stored)) == stored);
+  }
+  SECTION("a given workspace size is kept when the area fits in it") {
+    json j = without_workspace();
+    j["workspace"] = {{"width", 1200}, {"height", 1300}};
+    j["search_area"] = l_area(o);
+    CHECK(ok(j).scenario.mission.workspace.width_m == 1200.0);
+  }
+}
+
+TEST_CASE("a search area that does not fit is refused with its pointer", "[mission_request]") {
+  const GeoOrigin o{47.3769, 8.5417, 0.0};
+  json j = without_workspace();
+  j["search_area"] = l_area(o);
+  {
+    json k = j;
+    k["workspace"] = {{"width", 900}};
+    const ParamError e = error_of(k);
+    CHECK(e.field == "/search_area");
+    CHECK_THAT(e.reason, Catch::Contains("beyond /workspace/width"));
+  }
+  {
+    json k = j;
+    k["origin"] = {{"lat", o.lat}, {"lon", o.lon + 0.001}};  // 76 m east of the area's west side
+    const ParamError e = error_of(k);
+    CHECK(e.field == "/search_area");
+    CHECK_THAT(e.reason, Catch::Contains("south or west of /origin"));
+  }
+  {
+    json k = j;
+    k["workspace"] = {{"boundary", {{0, 0}, {10, 0}, {0, 10}}}};
+    CHECK_THAT(error_of(k).reason, Catch::Contains("cannot be given with /workspace/boundary"));
+  }
+  {
+    json k = j;
+    k["search_area"]["geometry"]["coordinates"].push_back(k["search_area"]["geometry"]["coordinates"][0]);
+    CHECK(error_of(k).field == "/search_area/geometry/coordinates/1");
+  }
+  {
+    json k = j;
+    auto& ring = k["search_area"]["geometry"]["coordinates"][0];
+    std::swap(ring[1], ring[2]);  // a bow tie
+    CHECK(error_of(k).field == "/search_area/geometry/coordinates/0/0");
+  }
+  {
+    json k = j;
+    k["agent"]["start"] = {900, 900};  // in the notch
+    CHECK(error_of(k).field == "/agent/start");
+  }
+  // Not with a built-in scenario.
+  CHECK(error_of({{"scenario", "base"}, {"search_area", j["search_area"]}}).field == "/search_area");
 }
