@@ -236,7 +236,7 @@ LocalArea read_search_area(const std::optional<GeoOrigin>& origin, const json& j
   const SimplicityCheck simple = polygon_simplicity(v);
   if (simple.kind == Simplicity::TooIntricate)
     fail(rat, "is too intricate to check for self-intersection (more than " +
-                  std::to_string(kMaxEdgePairTests) + " pairs of edges overlap east-west); simplify it");
+                  std::to_string(kMaxEdgePairTests) + " pairs of edges overlap, east-west and north-south); simplify it");
   if (simple.kind == Simplicity::SelfIntersecting) {
     const std::size_t a = simple.edge_a, b = simple.edge_b;
     if (b == a + 1 || (a == 0 && b == n - 1))  // adjacent: a fold at their shared vertex

@@ -115,7 +115,7 @@ Validation validate_simple_polygon(const std::vector<Vec2>& v, std::size_t max_v
     case Simplicity::TooIntricate:
       return ParamError{"", "is too intricate to check for self-intersection (more than " +
                                 std::to_string(kMaxEdgePairTests) +
-                                " pairs of edges overlap in x); simplify it"};
+                                " pairs of edges overlap, in x and in y); simplify it"};
     case Simplicity::Simple: break;
   }
   if (!(std::abs(polygon_signed_area(v)) > 0.0)) return ParamError{"", "has zero area"};

@@ -49,6 +49,19 @@ std::string mission_with(const std::function<void(json&)>& edit) {
   return m.dump();
 }
 
+/// A simple polygon of 9993 vertices built so that each edge overlaps about a thousand others
+/// in x and in y: a zig-zag of 9990 teeth across 1000 m, closed down its west side, mapped by
+/// (x + y, y - x) (exact on integers). The simplicity check gives up on it instead of testing
+/// ten million pairs.
+json intricate_polygon() {
+  json v = json::array();
+  auto add = [&](double x, double y) { v.push_back({x + y + 20, y - x + 2000}); };
+  for (int k = 0; k <= 9990; ++k) add(k % 2 ? 1000.0 : 0.0, k);
+  add(-10, 9990);
+  add(-10, 0);
+  return v;
+}
+
 /// Writes `bytes`, half-closes, and reads until the server closes (at most 5 s). Returns the
 /// answer's status, 0 when the connection closed without one.
 int raw_status(std::uint16_t port, const std::string& bytes, std::string* reply = nullptr) {
@@ -96,6 +109,7 @@ TEST_CASE("hostile requests each get their 4xx naming the field, and the server 
       {"a negative covariance", "POST", "/api/v1/missions", mission_with([](json& m) { m["clusters"][0]["spatial"]["cov"] = {{-3600, 0}, {0, 3600}}; }), {422}, "/clusters/0/spatial/cov"},
       {"a covariance that is not positive definite", "POST", "/api/v1/missions", mission_with([](json& m) { m["clusters"][1]["spatial"]["cov"] = {{100, 200}, {200, 100}}; }), {422}, "/clusters/1/spatial/cov"},
       {"an asymmetric covariance", "POST", "/api/v1/missions", mission_with([](json& m) { m["clusters"][1]["spatial"]["cov"] = {{100, 1}, {0, 100}}; }), {422}, "/clusters/1/spatial/cov"},
+      {"a polygon too intricate to check", "POST", "/api/v1/missions", mission_with([](json& m) { m["workspace"] = {{"width", 30000}, {"height", 30000}}; m["clusters"][0]["spatial"] = {{"type", "uniform_polygon"}, {"vertices", intricate_polygon()}}; }), {422}, "/clusters/0/spatial/vertices"},
       {"a self-intersecting polygon", "POST", "/api/v1/missions", mission_with([](json& m) { m["clusters"][0]["spatial"] = {{"type", "uniform_polygon"}, {"vertices", {{100, 100}, {300, 300}, {300, 100}, {100, 300}}}}; }), {422}, "/clusters/0/spatial/vertices"},
       {"a polygon of two vertices", "POST", "/api/v1/missions", mission_with([](json& m) { m["clusters"][0]["spatial"] = {{"type", "uniform_polygon"}, {"vertices", {{100, 100}, {300, 300}}}}; }), {422}, "/clusters/0/spatial/vertices"},
       {"a zero-area workspace", "POST", "/api/v1/missions", mission_with([](json& m) { m["workspace"]["height"] = 0; }), {422}, "/workspace/height"},
