@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace unisat::server {
 
@@ -29,7 +30,7 @@ const std::string& current_request_id();
 
 /// Sets this thread's current request id for its lifetime; restores the previous one after.
 /// Only the thread that creates it sees the id: work handed to another thread (a mission
-/// strand, a later completion handler) does not carry it.
+/// strand, a later completion handler) carries it when wrapped by carrying_request_id.
 class ScopedRequestId {
  public:
   explicit ScopedRequestId(std::string id);
@@ -40,5 +41,15 @@ class ScopedRequestId {
  private:
   std::string previous_;
 };
+
+/// `f` made to run under the request id current where it is wrapped: for work posted to a
+/// strand or a timer on behalf of a request, so that the lines it logs carry the id.
+template <class F>
+auto carrying_request_id(F f) {
+  return [id = current_request_id(), f = std::move(f)](auto&&... args) mutable {
+    const ScopedRequestId scoped(id);
+    return f(std::forward<decltype(args)>(args)...);
+  };
+}
 
 }  // namespace unisat::server

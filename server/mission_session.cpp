@@ -1,5 +1,7 @@
 #include "server/mission_session.h"
 
+#include "server/log_format.h"
+
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/bind_executor.hpp>
@@ -192,9 +194,9 @@ void MissionSession::store_state() {
   state_unstored_ = true;
   if (shutting_down_) return;
   state_retry_.expires_after(kStateRetry);
-  state_retry_.async_wait(asio::bind_executor(strand_, [self = shared_from_this()](const boost::system::error_code& ec) {
+  state_retry_.async_wait(asio::bind_executor(strand_, carrying_request_id([self = shared_from_this()](const boost::system::error_code& ec) {
     if (!ec && !self->shutting_down_ && self->state_unstored_) self->store_state();
-  }));
+  })));
 }
 
 bool MissionSession::ensure_engine(std::string& error) {
@@ -291,7 +293,7 @@ bool MissionSession::rebuild_engine(std::string& error) {
 }
 
 void MissionSession::act(MissionAction a, std::optional<double> speed, api::JsonDone done) {
-  asio::post(strand_, [self = shared_from_this(), a, speed, done = std::move(done)] {
+  asio::post(strand_, carrying_request_id([self = shared_from_this(), a, speed, done = std::move(done)] {
     if (self->shutting_down_) return done(ApiError{503, "the server is shutting down", ""});
     const std::string st = self->state();
     const bool live = self->req_.source == MissionSource::Live;
@@ -380,13 +382,15 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         self->live_.reset();
         return done(self->resource());
     }
-  });
+  }));
 }
 
 void MissionSession::run_ticks() {
   next_due_ = std::chrono::steady_clock::now();
   const std::uint64_t epoch = ++pacing_epoch_;
-  asio::post(strand_, [self = shared_from_this(), epoch] { self->pace(epoch); });
+  // The ticks run under the id of the request that started or resumed them, and so does
+  // every line they log.
+  asio::post(strand_, carrying_request_id([self = shared_from_this(), epoch] { self->pace(epoch); }));
 }
 
 // One tick per wake-up, so that other missions on the pool and control actions on this
@@ -400,7 +404,7 @@ void MissionSession::pace(std::uint64_t epoch) {
     speed = row_.speed;
   }
   if (speed <= 0.0) {
-    asio::post(strand_, [self = shared_from_this(), epoch] { self->pace(epoch); });
+    asio::post(strand_, carrying_request_id([self = shared_from_this(), epoch] { self->pace(epoch); }));
     return;
   }
   const auto period =
@@ -409,9 +413,9 @@ void MissionSession::pace(std::uint64_t epoch) {
   next_due_ += period;
   if (next_due_ < now - period) next_due_ = now;  // fell behind: do not burst
   timer_.expires_at(next_due_);
-  timer_.async_wait(asio::bind_executor(strand_, [self = shared_from_this(), epoch](const boost::system::error_code& ec) {
+  timer_.async_wait(asio::bind_executor(strand_, carrying_request_id([self = shared_from_this(), epoch](const boost::system::error_code& ec) {
     if (!ec) self->pace(epoch);
-  }));
+  })));
 }
 
 bool MissionSession::tick_simulated() {
@@ -502,7 +506,7 @@ void MissionSession::broadcast_event(const std::string& text) {
 }
 
 void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
-  asio::post(strand_, [self = shared_from_this(), scan, done = std::move(done)] {
+  asio::post(strand_, carrying_request_id([self = shared_from_this(), scan, done = std::move(done)] {
     if (self->shutting_down_) return done(ApiError{503, "the server is shutting down", ""});
     if (self->req_.source != MissionSource::Live)
       return done(conflict("scans are posted to live missions; this mission is simulated"));
@@ -531,7 +535,7 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
     json answer{{"tick", tick}, {"plan", api::plan_view(tick)}};
     self->finish_if_done(scan.t);
     done(std::move(answer));
-  });
+  }));
 }
 
 api::WsUpgrade MissionSession::stream(std::size_t particles) {

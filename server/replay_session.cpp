@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "api/tick_json.h"
+#include "server/log_format.h"
 #include "server/mission_session.h"
 
 namespace unisat::server {
@@ -45,10 +46,10 @@ api::WsHandlers ReplaySession::handlers() {
   api::WsHandlers h;
   auto self = shared_from_this();
   h.on_open = [self](std::shared_ptr<api::WsConnection> c) {
-    asio::post(self->strand_, [self, c] { self->open(c); });
+    asio::post(self->strand_, carrying_request_id([self, c] { self->open(c); }));
   };
   h.on_text = [self](const std::string& text) {
-    asio::post(self->strand_, [self, text] { self->command(text); });
+    asio::post(self->strand_, carrying_request_id([self, text] { self->command(text); }));
   };
   h.on_close = [self] {
     asio::post(self->strand_, [self] {
@@ -129,9 +130,9 @@ void ReplaySession::schedule() {
   timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(wait_s)));
   timer_.async_wait(asio::bind_executor(
-      strand_, [self = shared_from_this(), epoch = epoch_](const boost::system::error_code& ec) {
+      strand_, carrying_request_id([self = shared_from_this(), epoch = epoch_](const boost::system::error_code& ec) {
         if (!ec) self->on_timer(epoch);
-      }));
+      })));
 }
 
 void ReplaySession::on_timer(std::uint64_t epoch) {

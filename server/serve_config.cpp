@@ -76,7 +76,7 @@ constexpr std::array kOptions = {
         "--log-format", "F", "text", true, true, true,
         "`text` (`[local time] [level] message`) or `json`: one object per line, "
         "`{\"time\", \"level\", \"msg\"}` with the time in UTC, plus `\"request_id\"` in the lines "
-        "written while a request is handled"},
+        "written while a request is handled or by the work it sets going (a mission's state changes and ticks, a replay)"},
     ServeOption{"--help", "", "off", false, false, false, "print this help"},
     ServeOption{"--help-markdown", "", "off", false, false, false, "print this table in Markdown"},
 };

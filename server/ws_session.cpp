@@ -7,6 +7,8 @@
 #include <exception>
 #include <utility>
 
+#include "server/log_format.h"
+
 namespace unisat::server {
 namespace {
 
@@ -122,6 +124,7 @@ void WsSession::on_accept(beast::error_code ec) {
   spdlog::debug("{}: websocket {} open", request_id_, std::string(request_.target()));
   do_read();
   if (!handlers_.on_open) return;
+  const ScopedRequestId scoped(request_id_);  // the handlers' lines, and the work they post, carry it
   try {
     handlers_.on_open(std::make_shared<WsHandle>(core_.gate, weak_from_this(), shared_));
   } catch (const std::exception& e) {
@@ -150,6 +153,7 @@ void WsSession::on_read(beast::error_code ec) {
     begin_close(websocket::close_code::unknown_data, "binary messages are not accepted",
                 kMinCloseGrace);
   } else if (!close_started_ && handlers_.on_text) {
+    const ScopedRequestId scoped(request_id_);
     try {
       handlers_.on_text(message);
     } catch (const std::exception& e) {
@@ -310,6 +314,7 @@ void WsSession::finish(beast::error_code ec) {
     --core_.websockets;
     spdlog::debug("{}: websocket closed ({})", request_id_, ec.message());
     if (handlers.on_close) {
+      const ScopedRequestId scoped(request_id_);
       try {
         handlers.on_close();
       } catch (const std::exception& e) {

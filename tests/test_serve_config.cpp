@@ -311,7 +311,7 @@ TEST_CASE(
   CHECK(any_msg(lines, "serve: stopped"));
 }
 
-TEST_CASE("log lines written while a request is handled carry its id", "[serve_config]") {
+TEST_CASE("log lines written while a request is handled, or by the work it hands on, carry its id", "[serve_config]") {
   const auto cfg =
       write_scratch("serve-json.json", R"({"log-format": "json", "log-level": "debug"})");
   ServerProcess server(fresh_db("json-log.db"), {"--config", cfg.string()});
@@ -322,6 +322,13 @@ TEST_CASE("log lines written while a request is handled carry its id", "[serve_c
   REQUIRE_FALSE(id.empty());
   const auto missing = c.get("/api/v1/missions/no-such-mission");
   CHECK(missing.status == 404);
+  // Work a request hands to a mission's strand carries its id: the start's state change, and
+  // the ticks it set going (their last one finishes the mission).
+  const std::string mission_id = create(c, short_mission(5, 0));
+  const auto started = c.post("/api/v1/missions/" + mission_id + "/start", "");
+  REQUIRE(started.status == 200);
+  const std::string start_id = started.header("x-request-id");
+  wait_for(c, mission_id, [](const json& m) { return in_state(m, "finished"); });
   REQUIRE(server.stop() == 0);
 
   const auto lines = json_lines(server.log());
@@ -338,6 +345,13 @@ TEST_CASE("log lines written while a request is handled carry its id", "[serve_c
   }
   CHECK(listed_line);
   CHECK(missing_line);
+  auto id_of = [&](const std::string& msg) -> std::string {
+    for (const auto& j : lines)
+      if (j.at("msg") == msg) return j.value("request_id", "(none)");
+    return "(no such line)";
+  };
+  CHECK(id_of("mission " + mission_id + ": draft -> running (start)") == start_id);
+  CHECK(id_of("mission " + mission_id + ": running -> finished (reached the mission's duration)") == start_id);
   CHECK(any_msg(lines, "serve: stopped"));
 }
 
