@@ -98,6 +98,24 @@ export function snap(v, k) {
   return Math.round(v / step) * step;
 }
 
+// Formats an area in square metres for labels ("850 m^2", "12.4 ha", "1.52 km^2").
+export function formatArea(m2) {
+  const a = Math.abs(m2);
+  if (a >= 1e6) return `${+(a / 1e6).toFixed(2)} km\u00b2`;
+  if (a >= 1e4) return `${+(a / 1e4).toFixed(2)} ha`;
+  return `${+a.toFixed(a >= 10 ? 0 : 1)} m\u00b2`;
+}
+
+// The search area in a few words: "6 vertices, 12.4 ha".
+export const describeArea = (vs) => `${vs.length} vertices, ${formatArea(polygonArea(vs))}`;
+
+// The box [xmin, ymin, xmax, ymax] of some points.
+export function boxOf(pts) {
+  let b = [Infinity, Infinity, -Infinity, -Infinity];
+  for (const [x, y] of pts) b = [Math.min(b[0], x), Math.min(b[1], y), Math.max(b[2], x), Math.max(b[3], y)];
+  return b;
+}
+
 // Formats a length in metres for labels ("250 m", "1.5 km").
 export function formatMetres(m) {
   if (Math.abs(m) >= 1000) return `${+(m / 1000).toFixed(2)} km`;

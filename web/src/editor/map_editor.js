@@ -1,7 +1,8 @@
 // The planar map of the mission editor: an SVG in metres (x east, y north) with a grid, a
-// scale bar, pan and zoom, and the drawing tools (workspace, Gaussian cluster, uniform
-// polygon cluster, agent start). It edits the model it is given in place and reports each
-// change through ctx.changed(kind, index); kinds: geometry, add, remove, agent, workspace.
+// scale bar, pan and zoom, and the drawing tools (workspace rectangle, search-area polygon,
+// Gaussian cluster, uniform polygon cluster, agent start). It edits the model it is given in
+// place and reports each change through ctx.changed(kind, index); kinds: geometry, add,
+// remove, agent, workspace (the rectangle or its search area, def.workspace.boundary).
 //
 // ctx: {model, layer() -> 'prior'|'truth', clusters() (the layer being edited),
 //       inactive() (the other layer's clusters to draw faintly, or []), selected() -> index|null,
@@ -9,15 +10,16 @@
 import { el } from '../dom.js';
 import { s } from './svg.js';
 import { createView, toLocal, toWorld, zoomAt, fitBox, resize } from './view.js';
-import { axesFromCov, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
-import { freshName, newGaussian, newPolygon, setAxes } from './model.js';
+import { axesFromCov, boxOf, describeArea, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
+import { DEFAULTS, freshName, newGaussian, newPolygon, setAxes } from './model.js';
 
 export const TOOLS = [
   { id: 'select', key: 'v', label: 'Select', title: 'Select / move (V): click a cluster to select it, drag it or its handles; drag empty ground to pan' },
-  { id: 'workspace', key: 'w', label: 'Workspace', title: 'Workspace (W): drag out the rectangle [0, width] x [0, height]; it is anchored at the origin (the API has no polygon workspace)' },
+  { id: 'workspace', key: 'w', label: 'Workspace', title: 'Workspace (W): drag out the rectangle [0, width] x [0, height]; it is anchored at the origin and never cuts the search area' },
+  { id: 'area', key: 'a', label: 'Search area', title: 'Search area (A): click the vertices of the polygon the agent searches and the objects stay in (x, y >= 0); double-click, Enter or a click on the first vertex closes it (it replaces any earlier search area; the workspace grows to contain it); Backspace removes the last vertex; Esc cancels; select its outline and press Delete to remove it' },
   { id: 'gaussian', key: 'g', label: 'Gaussian', title: 'Gaussian cluster (G): press at the mean and drag out the first axis of the 2-sigma ellipse; the second axis has its own handle' },
   { id: 'polygon', key: 'p', label: 'Polygon', title: 'Uniform polygon cluster (P): click the vertices; double-click, Enter or a click on the first vertex closes; Backspace removes the last; Esc cancels' },
-  { id: 'agent', key: 'a', label: 'Agent', title: 'Agent start (A): click where the agent starts' },
+  { id: 'agent', key: 's', label: 'Agent', title: 'Agent start (S): click where the agent starts (inside the search area, if there is one)' },
   { id: 'pan', key: 'h', label: 'Pan', title: 'Pan (H): drag to move the map (or the middle button, or Space + drag, with any tool); wheel zooms' },
 ];
 
@@ -26,11 +28,13 @@ const HINTS = {
   workspace: 'Drag from anywhere: the workspace is [0, x] x [0, y] of the pointer.',
   gaussian: 'Press at the mean, drag out the first 2-sigma axis.',
   polygon: 'Click vertices; double-click or Enter closes, Esc cancels.',
+  area: 'Click the search area\'s vertices; double-click or Enter closes, Esc cancels.',
   agent: 'Click where the agent starts.',
   pan: 'Drag to pan, wheel to zoom.',
 };
 
 const HANDLE_R = 6;
+const MAX_AREA_VERTICES = 10000; // the API's limit on workspace.boundary
 
 const isEditable = (t) => t && (t.isContentEditable || /^(INPUT|TEXTAREA|SELECT)$/.test(t.tagName));
 
@@ -39,6 +43,8 @@ export function createMapEditor(ctx) {
   let tool = 'select';
   let drag = null; // the gesture in progress
   let draft = null; // polygon vertices being clicked
+  let draftFor = null; // what the draft becomes: 'polygon' (a cluster) or 'area' (the search area)
+  let areaSelected = false; // the search area is selected (instead of a cluster)
   let hover = null; // world point under the pointer
   let spaceHeld = false;
   let pointerInside = false;
@@ -74,7 +80,7 @@ export function createMapEditor(ctx) {
   }
 
   function setTool(id) {
-    if (id !== 'polygon' && draft) draft = null;
+    if (draft && id !== draftFor) draft = null;
     tool = id;
     for (const b of toolButtons) b.setAttribute('aria-pressed', String(b.dataset.tool === id));
     hint.textContent = HINTS[id];
@@ -85,6 +91,7 @@ export function createMapEditor(ctx) {
 
   const ws = () => ctx.model.def.workspace ?? { width: 1216, height: 1230 };
   const agentStart = () => ctx.model.def.agent?.start ?? [600, 600];
+  const boundary = () => (ctx.model.def.workspace?.boundary?.length ? ctx.model.def.workspace.boundary : null);
 
   function localOf(e) {
     const r = svg.getBoundingClientRect();
@@ -92,6 +99,9 @@ export function createMapEditor(ctx) {
   }
   const worldOf = (e) => toWorld(view, localOf(e));
   const snapped = ([x, y]) => [snap(x, view.k), snap(y, view.k)];
+  // The workspace is anchored at the origin ([0, width] x [0, height]), so a search-area
+  // vertex west or south of it is moved onto the axis.
+  const nonNegative = ([x, y]) => [Math.max(x, 0), Math.max(y, 0)];
 
   // Bounds of everything there is to see: the workspace, the clusters, the agent.
   function bounds() {
@@ -106,6 +116,7 @@ export function createMapEditor(ctx) {
         add([sp.mean[0] + r, sp.mean[1] + r]);
       } else if (sp?.type === 'uniform_polygon') sp.vertices.forEach(add);
     }
+    boundary()?.forEach(add);
     add(agentStart());
     return b;
   }
@@ -158,7 +169,7 @@ export function createMapEditor(ctx) {
     const g = s('g', { class: 'workspace', 'data-testid': 'workspace' },
       s('rect', { x: Math.min(x0, x1), y: Math.min(y0, y1), width: Math.abs(x1 - x0), height: Math.abs(y1 - y0) }));
     g.append(s('text', { x: Math.min(x0, x1) + 6, y: Math.min(y0, y1) + 16, class: 'ws-label' },
-      `workspace ${+(+w.width).toFixed(1)} \u00d7 ${+(+w.height).toFixed(1)} m${ctx.clustersEditable() ? '' : ' \u00b7 clusters drawn at random per run'}`));
+      `workspace ${+(+w.width).toFixed(1)} \u00d7 ${+(+w.height).toFixed(1)} m${boundary() ? ` \u00b7 search area ${describeArea(boundary())}` : ''}${ctx.clustersEditable() ? '' : ' \u00b7 clusters drawn at random per run'}`));
     const [ox, oy] = toLocal(view, [0, 0]);
     g.append(s('circle', { cx: ox, cy: oy, r: 3, class: 'origin' }));
     g.append(s('text', { x: ox + 5, y: oy + 14, class: 'ws-label' }, '(0, 0)'));
@@ -166,6 +177,29 @@ export function createMapEditor(ctx) {
       g.append(s('rect', { x: x1 - HANDLE_R, y: y0 - HANDLE_R, width: 2 * HANDLE_R, height: 2 * HANDLE_R, class: 'handle ws-handle', dataset: { handle: 'ws' } },
         s('title', {}, 'Drag to resize the workspace')));
     }
+    return g;
+  }
+
+  // The search area: its outline, the rectangle outside it shaded (even-odd fill of the
+  // rectangle and the polygon), and a wider invisible stroke to pick it by.
+  function areaLayer() {
+    const b = boundary();
+    if (!b) return null;
+    const w = ws();
+    const ring = (pts) => `M${pts.map((p) => toLocal(view, p).join(' ')).join('L')}Z`;
+    const outline = ring(b);
+    return s('g', { class: `search-area${areaSelected ? ' selected' : ''}`, dataset: { role: 'search-area' } },
+      s('path', { d: ring([[0, 0], [w.width, 0], [w.width, w.height], [0, w.height]]) + outline, class: 'outside', 'fill-rule': 'evenodd' }),
+      s('path', { d: outline, class: 'outline', 'data-testid': 'search-area', dataset: { vertices: b.length } }),
+      s('path', { d: outline, class: 'hit' }, s('title', {}, `Search area: ${describeArea(b)}`)));
+  }
+
+  function areaHandles() {
+    const g = s('g', { class: 'handles area-handles' });
+    boundary().forEach((v, vi) => {
+      const [x, y] = toLocal(view, v);
+      g.append(s('circle', { cx: x, cy: y, r: HANDLE_R - 1, class: 'handle', dataset: { handle: 'area-vertex', vi } }, s('title', {}, `Search-area vertex ${vi}`)));
+    });
     return g;
   }
 
@@ -251,10 +285,11 @@ export function createMapEditor(ctx) {
   }
 
   function draftLayer() {
-    const g = s('g', { class: 'draft' });
+    const g = s('g', { class: `draft${draftFor === 'area' ? ' area' : ''}` });
     if (!draft) return g;
     const pts = draft.map((v) => toLocal(view, v));
-    const all = hover ? [...pts, toLocal(view, hover)] : pts;
+    const next = hover && (draftFor === 'area' ? nonNegative(hover) : hover);
+    const all = next ? [...pts, toLocal(view, next)] : pts;
     if (all.length > 1) g.append(s('path', { d: `M${all.map((p) => p.join(' ')).join('L')}` }));
     pts.forEach(([x, y], i) => g.append(s('circle', { cx: x, cy: y, r: i === 0 ? 6 : 4, class: i === 0 ? 'first' : null })));
     return g;
@@ -265,13 +300,16 @@ export function createMapEditor(ctx) {
     const list = ctx.clusters();
     const truthLayer = ctx.layer() === 'truth';
     const sel = ctx.selected();
-    const nodes = [s('rect', { x: 0, y: 0, width: view.w, height: view.h, class: 'ground' }), workspaceLayer(), gridLayer()];
+    // A cluster selected (here or in the panel) or no search area: the area is not selected.
+    if (sel !== null || !boundary()) areaSelected = false;
+    const nodes = [s('rect', { x: 0, y: 0, width: view.w, height: view.h, class: 'ground' }), workspaceLayer(), gridLayer(), areaLayer()];
     const ghosts = s('g', { class: 'ghosts' });
     ctx.inactive().forEach((c, i) => ghosts.append(clusterShape(c, i, { active: false, truth: !truthLayer, selected: false })));
     const active = s('g', { class: 'clusters' });
     list.forEach((c, i) => active.append(clusterShape(c, i, { active: true, truth: truthLayer, selected: i === sel })));
     nodes.push(agentLayer(), ghosts, active);
     if (sel !== null && list[sel] && !draft && tool !== 'pan') nodes.push(handlesOf(list[sel]));
+    if (areaSelected && !draft && tool !== 'pan') nodes.push(areaHandles());
     nodes.push(draftLayer(), scaleBar());
     svg.replaceChildren(...nodes);
     svg.dataset.world = JSON.stringify({ k: view.k, x0: view.x0, y0: view.y0 });
@@ -286,20 +324,87 @@ export function createMapEditor(ctx) {
     return lastPress.count;
   }
 
+  // Closes the polygon being clicked: a uniform-polygon cluster or the search area.
   function closeDraft() {
     if (!draft) return;
     const problem = polygonProblem(draft);
     if (problem) {
-      message(`Polygon refused: ${problem}. Keep clicking, Backspace removes the last vertex, Esc cancels.`);
+      message(`${draftFor === 'area' ? 'Search area' : 'Polygon'} refused: ${problem}. Keep clicking, Backspace removes the last vertex, Esc cancels.`);
       return;
     }
-    const list = ctx.clusters();
-    list.push(newPolygon(freshName(list), draft));
+    const vertices = draft;
+    const kind = draftFor;
     draft = null;
     toast.hidden = true;
-    ctx.select(list.length - 1);
-    ctx.changed('add', list.length - 1);
+    if (kind === 'area') {
+      setBoundary(vertices);
+    } else {
+      const list = ctx.clusters();
+      list.push(newPolygon(freshName(list), vertices));
+      ctx.select(list.length - 1);
+      ctx.changed('add', list.length - 1);
+    }
     render();
+  }
+
+  // Grows the rectangle (anchored at the origin) to contain the vertices: the API wants
+  // every search-area vertex in [0, width] x [0, height]. Returns whether it grew.
+  function growTo(vertices) {
+    const w = ctx.model.def.workspace ?? (ctx.model.def.workspace = {});
+    const [, , xmax, ymax] = boxOf(vertices);
+    const width = w.width ?? DEFAULTS.workspace.width;
+    const height = w.height ?? DEFAULTS.workspace.height;
+    if (width >= xmax && height >= ymax) return false;
+    w.width = Math.max(width, xmax);
+    w.height = Math.max(height, ymax);
+    return true;
+  }
+
+  function setBoundary(vertices) {
+    const w = ctx.model.def.workspace ?? (ctx.model.def.workspace = {});
+    w.boundary = vertices.map(([x, y]) => [x, y]);
+    if (growTo(w.boundary)) message(`The workspace grew to ${+w.width.toFixed(1)} \u00d7 ${+w.height.toFixed(1)} m to contain the search area.`);
+    areaSelected = ctx.selected() === null;
+    ctx.changed('workspace');
+  }
+
+  function clearArea() {
+    const w = ctx.model.def.workspace;
+    if (!w?.boundary) return;
+    delete w.boundary;
+    areaSelected = false;
+    ctx.changed('workspace');
+    render();
+  }
+
+  // The draft's vertex at world point p: snapped, and for the search area at x, y >= 0
+  // (the operator is told when a vertex was moved onto the axis).
+  function draftPoint(p) {
+    const q = snapped(p);
+    if (draftFor !== 'area' || (q[0] >= 0 && q[1] >= 0)) return q;
+    message('The search area stays at x, y \u2265 0 (the workspace is anchored at the origin): the vertex was moved onto the axis.');
+    return nonNegative(q);
+  }
+
+  // A click of the polygon or search-area tool: the first vertex, the next, or the click
+  // that closes (a double-click, or a click on the first vertex).
+  function clickVertex(kind, local, p, count) {
+    if (!draft) {
+      if (count > 1) return; // the rest of the double-click that closed the last polygon
+      draftFor = kind;
+      draft = [draftPoint(p)];
+      ctx.select(null);
+      areaSelected = false;
+      return;
+    }
+    const [fx, fy] = toLocal(view, draft[0]);
+    const last = draft[draft.length - 1];
+    const [lx, ly] = toLocal(view, last);
+    if (count > 1 || (draft.length >= 3 && Math.hypot(local[0] - fx, local[1] - fy) < 8)) return closeDraft();
+    if (Math.hypot(local[0] - lx, local[1] - ly) < 3) return;
+    if (draftFor === 'area' && draft.length >= MAX_AREA_VERTICES) return message(`A search area has at most ${MAX_AREA_VERTICES} vertices: close it (Enter).`);
+    const q = draftPoint(p);
+    if (q[0] !== last[0] || q[1] !== last[1]) draft.push(q); // two clicks west of the axis
   }
 
   function clusterIndexAt(target) {
@@ -330,6 +435,10 @@ export function createMapEditor(ctx) {
       else if (kind === 'center') drag = { kind: 'move', i: sel, start: p, orig: JSON.parse(JSON.stringify(list[sel].spatial)) };
       else if (kind === 'axis1' || kind === 'axis2') drag = { kind, i: sel };
       else if (kind === 'vertex') drag = { kind: 'vertex', i: sel, vi: Number(handle.dataset.vi), orig: list[sel].spatial.vertices.map((v) => [...v]) };
+      else if (kind === 'area-vertex') {
+        const w = ctx.model.def.workspace;
+        drag = { kind, vi: Number(handle.dataset.vi), orig: w.boundary.map((v) => [...v]), ws: [w.width, w.height] };
+      }
       svg.setPointerCapture(e.pointerId);
       return;
     }
@@ -342,8 +451,12 @@ export function createMapEditor(ctx) {
         if (sp.type === 'gaussian' || sp.type === 'uniform_polygon') drag = { kind: 'move', i, start: p, orig: JSON.parse(JSON.stringify(sp)) };
       } else if (e.target.closest?.('[data-role="agent"]')) {
         drag = { kind: 'agent', offset: [agentStart()[0] - p[0], agentStart()[1] - p[1]] };
+      } else if (e.target.closest?.('[data-role="search-area"]')) {
+        if (sel !== null) ctx.select(null);
+        areaSelected = true;
       } else {
         if (sel !== null) ctx.select(null);
+        areaSelected = false;
         drag = { kind: 'pan', start: local, x0: view.x0, y0: view.y0 };
         svg.classList.add('panning');
       }
@@ -360,19 +473,9 @@ export function createMapEditor(ctx) {
       ctx.changed('add', i);
       drag = { kind: 'create', i, start: local };
       render();
-    } else if (tool === 'polygon') {
-      if (!editable) return message('This mission draws its clusters per run: there are no clusters to edit.');
-      const q = snapped(p);
-      if (!draft) {
-        if (count > 1) return; // the rest of the double-click that closed the last polygon
-        draft = [q];
-        ctx.select(null);
-      } else {
-        const [fx, fy] = toLocal(view, draft[0]);
-        const [lx, ly] = toLocal(view, draft[draft.length - 1]);
-        if (count > 1 || (draft.length >= 3 && Math.hypot(local[0] - fx, local[1] - fy) < 8)) return closeDraft();
-        if (Math.hypot(local[0] - lx, local[1] - ly) >= 3) draft.push(q);
-      }
+    } else if (tool === 'polygon' || tool === 'area') {
+      if (tool === 'polygon' && !editable) return message('This mission draws its clusters per run: there are no clusters to edit.');
+      clickVertex(tool, local, p, count);
       render();
       return;
     } else if (tool === 'agent') {
@@ -391,9 +494,18 @@ export function createMapEditor(ctx) {
         view.y0 = drag.y0 + (local[1] - drag.start[1]) / view.k;
         break;
       case 'workspace': {
+        // never smaller than the search area: the API wants it inside the rectangle
         const w = ctx.model.def.workspace ?? (ctx.model.def.workspace = {});
-        w.width = Math.max(q[0], 1);
-        w.height = Math.max(q[1], 1);
+        const [, , bx, by] = w.boundary?.length ? boxOf(w.boundary) : [0, 0, 1, 1];
+        w.width = Math.max(q[0], 1, bx);
+        w.height = Math.max(q[1], 1, by);
+        ctx.changed('workspace');
+        break;
+      }
+      case 'area-vertex': {
+        const w = ctx.model.def.workspace;
+        w.boundary[drag.vi] = nonNegative(q);
+        growTo(w.boundary);
         ctx.changed('workspace');
         break;
       }
@@ -463,6 +575,16 @@ export function createMapEditor(ctx) {
         ctx.changed('geometry', d.i);
         render();
       }
+    } else if (d.kind === 'area-vertex') {
+      const w = ctx.model.def.workspace;
+      const problem = polygonProblem(w.boundary);
+      if (problem) {
+        w.boundary = d.orig;
+        [w.width, w.height] = d.ws;
+        message(`Search-area vertex move refused: ${problem}.`);
+        ctx.changed('workspace');
+        render();
+      }
     }
   }
 
@@ -476,7 +598,7 @@ export function createMapEditor(ctx) {
 
   function onDblClick(e) {
     e.preventDefault();
-    if (tool === 'polygon' && draft && draft.length >= 3) closeDraft();
+    if (tool === draftFor && draft && draft.length >= 3) closeDraft();
   }
 
   function removeSelected() {
@@ -525,10 +647,12 @@ export function createMapEditor(ctx) {
     }
     if (k === 'Delete' || k === 'Backspace') {
       if (ctx.selected() !== null) { e.preventDefault(); removeSelected(); }
+      else if (areaSelected) { e.preventDefault(); clearArea(); }
       return;
     }
     if (k === 'Escape') {
       if (ctx.selected() !== null) { ctx.select(null); render(); }
+      else if (areaSelected) { areaSelected = false; render(); }
       return;
     }
     if (k.startsWith('Arrow') && ctx.selected() !== null && e.target === svg) {

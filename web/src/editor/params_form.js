@@ -1,11 +1,14 @@
 // The parameters form of the mission editor: one input per definition field, each carrying
 // data-pointer (its JSON pointer in the definition), filled from and written to model.def.
-// An emptied number field is left out of the body (the server's default applies).
+// An emptied number field is left out of the body (the server's default applies). The
+// search area (workspace.boundary) is drawn on the map; its row shows it in a few words, with
+// buttons to draw (onDrawArea()) and clear it, and is where its field errors go.
 //
-// createParamsForm({model, onChange(pointer)}) -> {element, refresh(), update()}
+// createParamsForm({model, onChange(pointer), onDrawArea()}) -> {element, refresh(), update()}
 import { el } from '../dom.js';
 import { getAt, setAt } from './pointer.js';
 import { PLANNERS } from './model.js';
+import { describeArea } from './geometry.js';
 
 const simulated = (m) => m.def.source !== 'live';
 
@@ -21,6 +24,7 @@ const SECTIONS = [
   { title: 'Workspace (m)', fields: [
     { ptr: '/workspace/width', label: 'Width', type: 'number', min: 0, step: 1 },
     { ptr: '/workspace/height', label: 'Height', type: 'number', min: 0, step: 1 },
+    { ptr: '/workspace/boundary', label: 'Search area', type: 'area', title: 'The polygon the agent searches and the objects stay in; none = the whole rectangle' },
   ] },
   { title: 'Agent', fields: [
     { ptr: '/agent/start/0', label: 'Start x (m)', type: 'number', step: 1 },
@@ -55,7 +59,7 @@ const SECTIONS = [
 
 const idOf = (ptr) => `f${ptr.replace(/[^a-z0-9]+/gi, '-')}`;
 
-export function createParamsForm({ model, onChange }) {
+export function createParamsForm({ model, onChange, onDrawArea = () => {} }) {
   const rows = [];
 
   function readInput(f, input) {
@@ -67,7 +71,10 @@ export function createParamsForm({ model, onChange }) {
 
   function writeInput(f, input) {
     const v = getAt(model().def, f.ptr);
-    if (f.type === 'checkbox') input.checked = f.ptr === '/birth/enabled' ? v !== false : !!v;
+    if (f.type === 'area') {
+      input.querySelector('.area-summary').textContent = v?.length ? describeArea(v) : 'none (the whole rectangle)';
+      input.querySelector('[data-action=clear-area]').disabled = !v?.length;
+    } else if (f.type === 'checkbox') input.checked = f.ptr === '/birth/enabled' ? v !== false : !!v;
     else input.value = v === undefined || v === null ? '' : String(v);
   }
 
@@ -79,6 +86,7 @@ export function createParamsForm({ model, onChange }) {
       if (f.type === 'select') input = el('select', { id }, f.options.map((o) => el('option', { value: o }, o)));
       else if (f.type === 'checkbox') input = el('input', { id, type: 'checkbox' });
       else if (f.type === 'text') input = el('input', { id, type: 'text', autocomplete: 'off' });
+      else if (f.type === 'area') input = areaField(f, id);
       else input = el('input', { id, type: 'number', step: f.type === 'int' ? 1 : (f.step ?? 'any'), min: f.min, max: f.max });
       input.dataset.pointer = f.ptr;
       if (f.title) input.title = f.title;
@@ -87,7 +95,7 @@ export function createParamsForm({ model, onChange }) {
         update();
         onChange(f.ptr);
       };
-      input.addEventListener(f.type === 'select' || f.type === 'checkbox' ? 'change' : 'input', handler);
+      if (f.type !== 'area') input.addEventListener(f.type === 'select' || f.type === 'checkbox' ? 'change' : 'input', handler);
       const label = el('label', { for: id, title: f.title }, f.label);
       const row = el('div', { class: 'form-row' }, label, el('div', { class: 'form-input' }, input));
       rows.push({ f, input, row });
@@ -95,6 +103,20 @@ export function createParamsForm({ model, onChange }) {
     }
     return el('details', { class: 'form-section', open: true }, el('summary', {}, sec.title), body);
   });
+
+  // Not an input: a summary and two buttons, with data-pointer so that its errors go beside it.
+  function areaField(f, id) {
+    const clear = () => {
+      setAt(model().def, f.ptr, undefined);
+      refresh();
+      onChange(f.ptr);
+    };
+    return el('div', { id, class: 'area-field', 'data-testid': 'search-area-field' },
+      el('span', { class: 'area-summary', 'data-testid': 'search-area-summary' }),
+      el('span', { class: 'area-buttons' },
+        el('button', { type: 'button', class: 'small', title: 'Draw the search area on the map (A)', dataset: { action: 'draw-area' }, onclick: () => onDrawArea() }, 'Draw'),
+        el('button', { type: 'button', class: 'small', title: 'Clear the search area: the whole rectangle is searched', dataset: { action: 'clear-area' }, onclick: clear }, 'Clear search area')));
+  }
 
   const liveNote = el('p', { class: 'note', 'data-testid': 'live-note', hidden: true },
     'Live mission: no simulated truth. Scans (agent pose and detections) come through the API: POST /api/v1/missions/ID/scans; each scan makes a tick.');

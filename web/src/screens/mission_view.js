@@ -478,6 +478,9 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       return frame;
     },
     counts: () => ({ ...drawn }),
+    // the base layer's segments: {grid, workspace, searchArea (the boundary's edges)}
+    base: () => map.baseCounts(),
+    workspace: () => def.workspace,
     toScreen: (p) => map.toScreen(p),
   };
   window.__unisatView = hooks;

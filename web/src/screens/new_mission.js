@@ -1,12 +1,15 @@
-// The new-mission screen (#/new, #/new?scenario=NAME): the operator draws the workspace,
-// the prior clusters (and, for a simulated mission, optionally another truth), places the
-// agent, sets the parameters, and creates the mission (POST /missions), as a draft or
-// started at once (POST /missions/ID/start). A 422's JSON pointer puts the server's detail
-// beside the field it names.
+// The new-mission screen (#/new, #/new?scenario=NAME): the operator draws the workspace
+// (the rectangle and, optionally, the search-area polygon in it), the prior clusters (and,
+// for a simulated mission, optionally another truth), places the agent, sets the
+// parameters, and creates the mission (POST /missions), as a draft or started at once
+// (POST /missions/ID/start). A 422's JSON pointer puts the server's detail beside the
+// field it names.
 //
 // Test hook while mounted: window.__unisatEditor = {toScreen([x, y]) -> [clientX, clientY],
 // toWorld([clientX, clientY]) -> [x, y], clusters() and truthClusters() (as sent to the API),
-// definition() (the body of POST /missions), select(index, layer)}.
+// definition() (the body of POST /missions), select(index, layer), boundary() (the search
+// area's vertices or null), workspace() ({width, height}), setTool(id), load(definition)
+// (fills the editor as a scenario's Load does, e.g. with a stored mission's definition)}.
 import { el } from '../dom.js';
 import { ApiError, get, post } from '../api.js';
 import { createModel, definition, hasRandomClusters, isLive, loadDefinition, toApi, fromApi } from '../editor/model.js';
@@ -146,8 +149,10 @@ export function mountNewMission(root, { query = {} } = {}) {
 
   form = createParamsForm({
     model: () => model,
+    onDrawArea: () => map.setTool('area'),
     onChange(ptr) {
-      clearErrors(ptr);
+      // the rectangle and its search area are checked together (every vertex inside it)
+      clearErrors(ptr.startsWith('/workspace/') ? '/workspace' : ptr);
       if (ptr === '/source') {
         if (isLive(model)) layer = 'prior';
         selected = layer === 'prior' ? selected : null;
@@ -266,7 +271,7 @@ export function mountNewMission(root, { query = {} } = {}) {
     const d = sc.definition;
     if (d.random_clusters) return 'Draws its clusters at random for every run (no clusters to edit).';
     const n = d.clusters?.length ?? 0;
-    return `${n} cluster${n === 1 ? '' : 's'}${d.truth ? ', with its own truth' : ', truth = prior'}${d.random_start ? ', random agent start' : ''}.`;
+    return `${n} cluster${n === 1 ? '' : 's'}${d.truth ? ', with its own truth' : ', truth = prior'}${d.random_start ? ', random agent start' : ''}${d.workspace?.boundary ? `, a search area of ${d.workspace.boundary.length} vertices` : ''}.`;
   }
 
   function loadScenario(name) {
@@ -275,7 +280,14 @@ export function mountNewMission(root, { query = {} } = {}) {
       showBanner(`There is no built-in scenario "${name}".`);
       return;
     }
-    loadDefinition(model, sc.definition, sc.name);
+    load(sc.definition, sc.name);
+    screen.dataset.scenario = sc.name;
+    status.textContent = `Loaded scenario ${sc.name}.`;
+  }
+
+  // Fills the whole editor from a definition (its search area included).
+  function load(def, scenarioName) {
+    loadDefinition(model, def, scenarioName);
     layer = 'prior';
     selected = null;
     errors.clear();
@@ -284,8 +296,6 @@ export function mountNewMission(root, { query = {} } = {}) {
     panel.render();
     map.fit();
     placeErrors();
-    screen.dataset.scenario = sc.name;
-    status.textContent = `Loaded scenario ${sc.name}.`;
   }
 
   scenarioSelect.addEventListener('change', () => { scenarioNote.textContent = describeScenario(scenarioSelect.value); });
@@ -319,6 +329,10 @@ export function mountNewMission(root, { query = {} } = {}) {
       if (l !== layer) setLayer(l);
       select(i);
     },
+    boundary: () => (model.def.workspace?.boundary ? structuredClone(model.def.workspace.boundary) : null),
+    workspace: () => ({ width: model.def.workspace?.width, height: model.def.workspace?.height }),
+    setTool: (id) => map.setTool(id),
+    load: (def) => load(def),
   };
 
   return () => {

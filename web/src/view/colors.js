@@ -52,6 +52,9 @@ export const RAMP_CSS = `linear-gradient(to right, ${RAMP.map((c) => cssColor(c)
 // Fixed colours of the other map elements.
 export const COLORS = {
   workspace: [40, 48, 60, 255],
+  workspaceFaint: [40, 48, 60, 90], // the rectangle around a search area
+  searchArea: [11, 114, 133, 255],
+  outsideSearchArea: [23, 32, 44, 24],
   grid: [120, 130, 145, 50],
   prior: [90, 100, 120, 110],
   priorFill: [90, 100, 120, 14],

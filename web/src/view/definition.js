@@ -1,10 +1,18 @@
-// The mission's definition as the map needs it: workspace, prior clusters, sensor radii and
-// the step length dt. From GET /missions/ID/definition (the stored definition with defaults
-// filled in); a server without that route falls back to the built-in scenario the mission
-// came from, then to the documented defaults.
+// The mission's definition as the map needs it: workspace (the rectangle and its search-area
+// polygon, `boundary`, or null), prior clusters, sensor radii and the step length dt. From
+// GET /missions/ID/definition (the stored definition with defaults filled in); a server
+// without that route falls back to the built-in scenario the mission came from, then to the
+// documented defaults.
 import { ApiError, get } from '../api.js';
 
 const DEFAULTS = { workspace: { width: 1216, height: 1230 }, sensor: { r_in: 80, r_out: 120 }, dt: 1 };
+
+// The search area's vertices as numbers, or null when there is none (or it is not a polygon).
+function boundaryOf(b) {
+  if (!Array.isArray(b) || b.length < 3) return null;
+  const vs = b.map((p) => [Number(p?.[0]), Number(p?.[1])]);
+  return vs.every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) ? vs : null;
+}
 
 export function normalise(def) {
   const ws = def?.workspace ?? {};
@@ -12,7 +20,11 @@ export function normalise(def) {
   return {
     raw: def ?? null,
     name: def?.name ?? null,
-    workspace: { width: +ws.width || DEFAULTS.workspace.width, height: +ws.height || DEFAULTS.workspace.height },
+    workspace: {
+      width: +ws.width || DEFAULTS.workspace.width,
+      height: +ws.height || DEFAULTS.workspace.height,
+      boundary: boundaryOf(ws.boundary),
+    },
     clusters: def?.clusters ?? [],
     sensor: {
       r_in: Number.isFinite(sensor.r_in) ? sensor.r_in : DEFAULTS.sensor.r_in,

@@ -1,8 +1,11 @@
 // The map: a deck.gl Deck in an orthographic view over the mission's planar metric frame
 // (x east, y north, metres), with pan and zoom by mouse, a grid whose step follows the
 // zoom, a scale bar and a Fit button. The caller hands it layer lists (setLayers) only when
-// its data changes; between changes nothing runs (see idle_frames.js).
+// its data changes; between changes nothing runs (see idle_frames.js). The workspace (its
+// rectangle, and the search-area polygon when it has one) is the base layer, made again only
+// when the workspace or the grid step changes.
 import { Deck, OrthographicView } from '@deck.gl/core';
+import { SolidPolygonLayer } from '@deck.gl/layers';
 import { SegmentLayer, segmentData } from './segment_layer.js';
 import { el } from '../dom.js';
 import { COLORS } from './colors.js';
@@ -20,10 +23,11 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   const fitButton = el('button', { type: 'button', class: 'map-fit', title: 'Fit the workspace in view', 'data-action': 'fit' }, 'Fit');
   container.append(host, scale, fitButton);
 
-  let workspace = { width: 1000, height: 1000 };
+  let workspace = { width: 1000, height: 1000, boundary: null };
   let viewState = { target: [500, 500, 0], zoom: 0, minZoom: MIN_ZOOM, maxZoom: MAX_ZOOM };
   let gridStep = 0;
   let baseLayers = [];
+  let baseCounts = { grid: 0, workspace: 0, searchArea: 0 }; // segments of the base layer, for tests
   let dataLayers = [];
   let userFitted = false;
   let gridVisible = true;
@@ -96,16 +100,31 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     scale.querySelector('.text').textContent = formatMetres(metres);
   }
 
-  // The grid (when shown) and the workspace's border: one segment layer.
+  // The grid (when shown), the workspace's border and the search area's outline: one segment
+  // layer; with a search area the border is faint and the rectangle outside it shaded.
   function makeBase() {
-    const { width: w, height: h } = workspace;
+    const { width: w, height: h, boundary } = workspace;
     const paths = [];
     if (gridVisible && gridStep > 0 && w / gridStep < 2000 && h / gridStep < 2000) {
       for (let x = gridStep; x < w; x += gridStep) paths.push({ path: [[x, 0], [x, h]], color: COLORS.grid, width: 1 });
       for (let y = gridStep; y < h; y += gridStep) paths.push({ path: [[0, y], [w, y]], color: COLORS.grid, width: 1 });
     }
-    paths.push({ path: [[0, 0], [w, 0], [w, h], [0, h], [0, 0]], color: COLORS.workspace, width: 2 });
-    return [new SegmentLayer({ id: 'workspace', data: segmentData(paths) })];
+    const grid = paths.length;
+    const rect = [[0, 0], [w, 0], [w, h], [0, h]];
+    paths.push({ path: [...rect, rect[0]], color: boundary ? COLORS.workspaceFaint : COLORS.workspace, width: boundary ? 1 : 2 });
+    if (boundary) paths.push({ path: [...boundary, boundary[0]], color: COLORS.searchArea, width: 2.5 });
+    baseCounts = { grid, workspace: 4, searchArea: boundary ? boundary.length : 0 };
+    const layers = [new SegmentLayer({ id: 'workspace', data: segmentData(paths) })];
+    if (boundary) {
+      // the rectangle with the search area as its hole: where nothing is searched
+      layers.unshift(new SolidPolygonLayer({
+        id: 'outside-search-area',
+        data: [{ polygon: [rect, boundary] }],
+        getPolygon: (d) => d.polygon,
+        getFillColor: COLORS.outsideSearchArea,
+      }));
+    }
+    return layers;
   }
 
   function push() {
@@ -113,11 +132,22 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     frames.wake();
   }
 
-  // Fits the workspace (plus a margin) into the map.
+  // The box [xmin, ymin, xmax, ymax] that Fit shows: the search area, or the rectangle.
+  function fitBox() {
+    const b = workspace.boundary;
+    if (!b) return [0, 0, workspace.width, workspace.height];
+    const xs = b.map((p) => p[0]);
+    const ys = b.map((p) => p[1]);
+    return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+  }
+
+  // Fits the search area or the workspace (plus a margin) into the map.
   function fit(byUser = false) {
     if (byUser) userFitted = false;
     const { w, h } = size();
-    const { width, height } = workspace;
+    const [x0, y0, x1, y1] = fitBox();
+    const width = Math.max(x1 - x0, 1);
+    const height = Math.max(y1 - y0, 1);
     let { left = 0, right = 0, top = 0, bottom = 0 } = insets() ?? {};
     if (w - left - right < w * 0.55) left = right = 0; // a narrow map: overlap the overlay
     if (h - top - bottom < h * 0.55) top = bottom = 0;
@@ -125,9 +155,9 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     const ah = h - top - bottom;
     const zoom = Math.max(MIN_ZOOM, Math.min(MAX_ZOOM, Math.log2(Math.min(aw / (width * 1.06), ah / (height * 1.06)))));
     const s = 2 ** zoom;
-    // the workspace centred in the free area: shift the view's centre by half the insets
-    const cx = width / 2 - (left - right) / 2 / s;
-    const cy = height / 2 + (top - bottom) / 2 / s;
+    // the box centred in the free area: shift the view's centre by half the insets
+    const cx = x0 + width / 2 - (left - right) / 2 / s;
+    const cy = y0 + height / 2 + (top - bottom) / 2 / s;
     setViewState({ target: [cx, cy, 0], zoom });
   }
   fitButton.onclick = () => fit(true);
@@ -138,7 +168,8 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     deck,
     frames,
     setWorkspace(ws) {
-      workspace = { width: ws.width, height: ws.height };
+      workspace = { width: ws.width, height: ws.height, boundary: ws.boundary?.length >= 3 ? ws.boundary : null };
+      fitButton.title = workspace.boundary ? 'Fit the search area in view' : 'Fit the workspace in view';
       gridStep = gridStepFor(viewState.zoom);
       baseLayers = makeBase();
       if (!userFitted) fit();
@@ -155,6 +186,8 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
       push();
     },
     fit: () => fit(true),
+    // Segments drawn by the base layer: {grid, workspace, searchArea}.
+    baseCounts: () => ({ ...baseCounts }),
     get pxPerM() {
       return 2 ** viewState.zoom;
     },
