@@ -173,7 +173,7 @@ TEST_CASE("mission_from_json fills defaults") {
 TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   Mission m;
   m.name = "round trip";
-  m.workspace = {1000.0 / 3.0, 0.1 + 0.2 + 500.0, {{0.0, 0.0}, {1000.0 / 3.0, 1.0 / 7.0}, {5.0, 400.0 / 3.0}}};
+  m.workspace = {1000.0 / 3.0, 0.1 + 0.2 + 500.0, {{0.0, 0.0}, {1000.0 / 3.0, 1.0 / 7.0}, {5.0, 400.0 / 3.0}, {0.0, 400.0 / 3.0}}};
   auto inner = std::make_shared<MixtureSpatial>();
   inner->components = {{0.25, GaussianSpatial{Vec2(1.0 / 3.0, 2.0 / 7.0),
                                               (unisat::Mat2() << 7.1, 0.3, 0.3, 2.9).finished()}},
