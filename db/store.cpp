@@ -752,6 +752,16 @@ std::vector<EventRow> Store::events(const std::string& mission_id) const {
   });
 }
 
+std::vector<std::pair<std::string, std::string>> Store::mission_states() const {
+  using Rows = std::vector<std::pair<std::string, std::string>>;
+  return impl_->read<Rows>("reading mission states", [&] {
+    Stmt s = impl_->db.stmt("SELECT id, state FROM missions");
+    Rows rows;
+    while (s.step()) rows.emplace_back(s.text(0), s.text(1));
+    return rows;
+  });
+}
+
 std::vector<std::pair<std::string, std::int64_t>> Store::row_counts() const {
   using Rows = std::vector<std::pair<std::string, std::int64_t>>;
   return impl_->read<Rows>("counting rows", [&] {

@@ -181,6 +181,8 @@ class Store {
   std::vector<ParticleRow> particles(const std::string& mission_id, int t) const;
   std::vector<EventRow> events(const std::string& mission_id) const;
 
+  /// Every stored mission's id and state (for the metrics' count of missions by state).
+  std::vector<std::pair<std::string, std::string>> mission_states() const;
   /// Rows per table (missions, ticks, scans, particles, events), for tests and metrics.
   std::vector<std::pair<std::string, std::int64_t>> row_counts() const;
   /// page_count * page_size of the main database, for a size check (0 on error). That is the

@@ -2,6 +2,7 @@
 #include "server/log_format.h"
 
 #include <spdlog/details/log_msg.h>
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -53,11 +54,30 @@ class JsonLogFormatter final : public spdlog::formatter {
   }
 };
 
+// The text pattern's %*: "[ID] " while a request id is set on the logging thread.
+class RequestIdFlag final : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg&, const std::tm&, spdlog::memory_buf_t& dest) override {
+    if (t_request_id.empty()) return;
+    dest.push_back('[');
+    dest.append(t_request_id.data(), t_request_id.data() + t_request_id.size());
+    dest.push_back(']');
+    dest.push_back(' ');
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<RequestIdFlag>(); }
+};
+
 }  // namespace
+
+std::unique_ptr<spdlog::formatter> make_text_log_formatter() {
+  auto f = std::make_unique<spdlog::pattern_formatter>();
+  f->add_flag<RequestIdFlag>('*').set_pattern(kTextLogPattern);
+  return f;
+}
 
 bool set_log_format(std::string_view name) {
   if (name == "text") {
-    spdlog::set_pattern(kTextLogPattern);
+    spdlog::set_formatter(make_text_log_formatter());
     return true;
   }
   if (name == "json") {

@@ -1,6 +1,7 @@
 // The server's log line formats (spdlog): `text`, the human-readable pattern, or `json`, one
 // JSON object per line for log collectors. Also the request id of the request being handled
-// on this thread, which every json line written meanwhile carries.
+// on this thread, which every line written meanwhile carries (text: "[ID] " before the message;
+// json: "request_id").
 #pragma once
 
 #include <spdlog/formatter.h>
@@ -12,8 +13,9 @@
 
 namespace unisat::server {
 
-/// The text pattern: `[2026-12-13 19:33:04.540] [info] message` (local time).
-inline constexpr const char* kTextLogPattern = "[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %v";
+/// The text pattern: `[2026-12-13 19:33:04.540] [info] [r-7] message` (local time).
+/// `%*` is the request id in brackets and a space while one is set (nothing otherwise).
+inline constexpr const char* kTextLogPattern = "[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %*%v";
 
 /// Sets the format of every registered logger and of those made later: "text" or "json".
 /// Returns false (and changes nothing) for another name.
@@ -24,6 +26,8 @@ bool set_log_format(std::string_view name);
 /// level name, `msg` is JSON-escaped (invalid UTF-8 becomes U+FFFD), `request_id` is present
 /// only while a ScopedRequestId is alive on the logging thread.
 std::unique_ptr<spdlog::formatter> make_json_log_formatter();
+/// kTextLogPattern's formatter (with its %* flag).
+std::unique_ptr<spdlog::formatter> make_text_log_formatter();
 
 /// The request id set on this thread by the innermost live ScopedRequestId, or "".
 const std::string& current_request_id();

@@ -312,12 +312,17 @@ bool MissionManager::ready(std::string& why) const {
 std::string MissionManager::metrics() const {
   std::map<std::string, int> by_state;
   for (const char* k : api::kMissionStates) by_state[k] = 0;
+  // Every stored mission, in the state its session holds when it is loaded (which is ahead of
+  // the stored one while a state waits to be stored).
+  std::map<std::string, std::string> state_of;
+  for (auto& [id, state] : store_.mission_states()) state_of[id] = std::move(state);
   NetStats net;
   {
     std::lock_guard lock(m_);
-    for (const auto& [id, s] : sessions_) ++by_state[s->state()];
+    for (const auto& [id, s] : sessions_) state_of[id] = s->state();
     net = net_;
   }
+  for (const auto& [id, state] : state_of) ++by_state[state];
   std::string out;
   out += metric_line("unisat_ticks_total", "counter", "Ticks run and stored", static_cast<double>(metrics_.ticks.load()));
   out += metric_line("unisat_tick_failures_total", "counter", "Ticks that could not be stored",
@@ -327,7 +332,7 @@ std::string MissionManager::metrics() const {
   out += metrics_.filter_seconds.render("unisat_filter_seconds", "Filter update time per tick");
   out += metrics_.plan_seconds.render("unisat_plan_seconds", "Planning time per plan");
   out += metrics_.db_write_seconds.render("unisat_db_write_seconds", "Database write per tick");
-  out += "# HELP unisat_missions Missions loaded in this process, by state\n# TYPE unisat_missions gauge\n";
+  out += "# HELP unisat_missions Missions by state (every stored one)\n# TYPE unisat_missions gauge\n";
   for (const auto& [k, v] : by_state) out += "unisat_missions{state=\"" + k + "\"} " + std::to_string(v) + "\n";
   out += "# HELP unisat_http_responses_total HTTP responses by status class\n# TYPE unisat_http_responses_total counter\n";
   for (int c = 1; c <= 5; ++c)

@@ -74,7 +74,7 @@ constexpr std::array kOptions = {
                 "`trace`, `debug` (one line per request), `info`, `warn`, `error`, `off`"},
     ServeOption{
         "--log-format", "F", "text", true, true, true,
-        "`text` (`[local time] [level] message`) or `json`: one object per line, "
+        "`text` (`[local time] [level] [request id] message`, the id while there is one) or `json`: one object per line, "
         "`{\"time\", \"level\", \"msg\"}` with the time in UTC, plus `\"request_id\"` in the lines "
         "written while a request is handled or by the work it sets going (a mission's state changes and ticks, a replay)"},
     ServeOption{"--help", "", "off", false, false, false, "print this help"},

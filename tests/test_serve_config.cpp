@@ -279,6 +279,21 @@ TEST_CASE("json log lines: UTC time, level, escaped message, the request id whil
   CHECK_FALSE(lines[4].contains("request_id"));
 }
 
+TEST_CASE("text log lines: the request id in brackets while one is set", "[serve_config]") {
+  std::ostringstream os;
+  spdlog::logger log("text-test", std::make_shared<spdlog::sinks::ostream_sink_mt>(os));
+  log.set_formatter(unisat::server::make_text_log_formatter());
+  log.info("plain");
+  {
+    unisat::server::ScopedRequestId id("r-7");
+    log.warn("during");
+  }
+  const std::string out = os.str();
+  INFO(out);
+  CHECK(std::regex_search(out, std::regex(R"(^\[\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3}\] \[info\] plain\n)")));
+  CHECK(std::regex_search(out, std::regex(R"(\n\[[^\]]+\] \[warning\] \[r-7\] during\n$)")));
+}
+
 TEST_CASE(
     "a real server takes its database from the file and its port and log format from the "
     "environment",

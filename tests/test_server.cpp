@@ -450,7 +450,8 @@ TEST_CASE("a mission's stored definition is served with every default, and creat
 }
 
 TEST_CASE("/metrics counts requests by method, route and status, and times filter and plan", "[server]") {
-  ServerProcess server(fresh_db("metrics.db"));
+  const auto db = fresh_db("metrics.db");
+  ServerProcess server(db);
   HttpClient c(server.port());
   const std::string id = create(c, short_mission(12, 0));
   REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
@@ -469,4 +470,15 @@ TEST_CASE("/metrics counts requests by method, route and status, and times filte
   CHECK(m.find("unisat_filter_seconds_count 12\n") != std::string::npos);
   CHECK(m.find("unisat_plan_seconds_count 2\n") != std::string::npos);  // t = 0 and 10 (replan every 10)
   CHECK(m.find("unisat_missions{state=\"finished\"} 1\n") != std::string::npos);
+  create(c, short_mission(12, 0));  // a draft
+  REQUIRE(server.stop() == 0);
+
+  // Restarted: missions by state count the stored ones, loaded or not.
+  ServerProcess again(db);
+  HttpClient c2(again.port());
+  const std::string m2 = c2.get("/metrics").body;
+  INFO(m2);
+  CHECK(m2.find("unisat_missions{state=\"finished\"} 1\n") != std::string::npos);
+  CHECK(m2.find("unisat_missions{state=\"draft\"} 1\n") != std::string::npos);
+  CHECK(m2.find("unisat_missions{state=\"running\"} 0\n") != std::string::npos);
 }
