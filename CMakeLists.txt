@@ -17,6 +17,15 @@ option(UNISAT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; `make
 # trees). OFF checks that every file still includes what it uses.
 option(UNISAT_PCH "Precompile the third-party headers each target uses most" ON)
 
+# LLVM's linker when it is there (scripts/setup.sh installs Debian's lld): it links a test
+# executable in 0.6 s where GNU ld takes 1.5 s (measured on the sanitizer tree's test_server),
+# and `make test` links about a hundred executables.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=lld" UNISAT_HAVE_LLD)
+if(UNISAT_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)

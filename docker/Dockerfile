@@ -13,7 +13,7 @@ FROM debian:12 AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev libboost-dev \
-      libsqlite3-dev nodejs npm ca-certificates \
+      libsqlite3-dev lld nodejs npm ca-certificates \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # The npm packages first, as locked: this layer is rebuilt only when the lock file changes.

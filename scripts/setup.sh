@@ -6,7 +6,7 @@
 set -euo pipefail
 
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libboost-dev
-          libsqlite3-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin clang libclang-rt-14-dev)
+          libsqlite3-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin clang libclang-rt-14-dev lld)
 
 missing=()
 for p in "${packages[@]}"; do

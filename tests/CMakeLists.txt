@@ -1,8 +1,15 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Test code is not the code under test: the test files and Catch's main build at -O0 in both
+# trees (-O3 cost 28 s for catch_main.cpp alone; at -O1 GCC 12 gives false -Warray-bounds on
+# std::string in test bodies); the libraries they test keep their tree's level, and the
+# benchmarks -O3.
+set(UNISAT_TEST_OPT -O0)
+
 add_library(unisat_catch_main OBJECT catch_main.cpp)
 target_link_libraries(unisat_catch_main PUBLIC Catch2::Catch2)
+target_compile_options(unisat_catch_main PRIVATE ${UNISAT_TEST_OPT})
 
 # The tests' HTTP and WebSocket clients (http_client.h), compiled once: Beast's templates cost
 # ~45 s of compile time in each test file that instantiated them under the sanitizers.
@@ -11,8 +18,8 @@ add_library(unisat_test_client STATIC http_client.cpp)
 target_link_libraries(unisat_test_client PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                                          PRIVATE unisat_warnings)
 if(UNISAT_SANITIZE)
-  # Test code, not the code under test, so -O0 like the test files below: at -O2 under the
-  # sanitizers it took 160 s to compile (two compiles at once, measured).
+  # -O0 like the test files: at -O2 under the sanitizers it took 160 s to compile (two compiles
+  # at once, measured). The Release tree keeps -O3: the benchmarks' WebSocket viewers use it.
   target_compile_options(unisat_test_client PRIVATE -O0)
 endif()
 
@@ -34,11 +41,10 @@ function(unisat_test name)
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
   if(UNISAT_SANITIZE)
     target_compile_definitions(${name} PRIVATE UNISAT_SANITIZED=1)
-    # The test bodies are not the hot code (the libraries they call stay -O1): at -O0 a
-    # Catch+Beast test file compiles 3x faster under the sanitizers (test_server.cpp: 240 s
-    # at -O2 -g, 72 s at -O0 -g1, measured), which is most of the sanitizer build.
-    target_compile_options(${name} PRIVATE -O0)
   endif()
+  # The test bodies are not the hot code: at -O0 a Catch+Beast test file compiled 3x faster
+  # under the sanitizers (test_server.cpp: 240 s at -O2 -g, 72 s at -O0 -g1, measured).
+  target_compile_options(${name} PRIVATE ${UNISAT_TEST_OPT})
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
