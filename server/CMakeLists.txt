@@ -52,11 +52,3 @@ if(UNISAT_PCH)
                             <boost/asio/strand.hpp> <boost/asio/steady_timer.hpp> <boost/asio/ip/tcp.hpp>
                             <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/beast/websocket.hpp>)
 endif()
-
-# Under the sanitizers the server's Beast-heavy files build at -O0: ws_session.cpp takes 79 s at
-# -O1 and 47 s at -O0 (http_session.cpp 61 s and 34 s; two compiles at once, measured), and this
-# code waits on sockets; the engine and the api keep -O1.
-if(UNISAT_SANITIZE)
-  target_compile_options(unisat_net PRIVATE -O0)
-  target_compile_options(unisat_cli PRIVATE -O0)
-endif()
