@@ -18,7 +18,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 build="${FUZZ_BUILD:-build-fuzz}"
 seconds="${FUZZ_SECONDS:-600}"
-targets="${FUZZ_TARGETS:-mission_request scan bundle ws_command http_path}"
+targets="${FUZZ_TARGETS:-mission_request scan bundle ws_command http_path http_front}"
 jobs="${JOBS:-$(nproc)}"
 merge="${FUZZ_MERGE:-0}"
 

@@ -9,6 +9,7 @@ add_library(unisat_cli
   cli_serve.cpp
   cli_simulate.cpp
   cot_push.cpp
+  front.cpp
   metrics.cpp
   mission_manager.cpp
   mission_session.cpp

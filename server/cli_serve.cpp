@@ -16,6 +16,7 @@
 #include "server/auth.h"
 #include "server/cot_push.h"
 #include "server/cli_args.h"
+#include "server/front.h"
 #include "server/http_server.h"
 #include "server/log_format.h"
 #include "server/metrics.h"
@@ -207,46 +208,10 @@ int run_serve(const std::vector<std::string>& argv) {
   api::Router router;
   api::add_mission_routes(router, missions);
 
-  auto on_http = [&](api::HttpRequest req, api::Responder respond) {
-    const server::ScopedRequestId scoped_id(req.request_id);  // this thread's part only
-    std::string who;
-    req.role = tokens.role_of(req, &who);
-    spdlog::debug("{} {} {} ({})", req.request_id, req.method, req.target, who);
-    if (auto why = origins.refusal(req, false); !why.empty()) {
-      api::HttpResponse r = api::problem(403, why);
-      metrics.count_response(r.status);
-      metrics.count_route(req.method, "origin", r.status);
-      spdlog::warn("{} {} {}: refused: {}", req.request_id, req.method, req.target, why);
-      return respond(std::move(r));
-    }
-    if (web && server::StaticFiles::handles(req)) {
-      api::HttpResponse r = web->serve(req);
-      metrics.count_response(r.status);
-      metrics.count_route(req.method, "static", r.status);
-      return respond(std::move(r));
-    }
-    std::string route = router.route_of(req);
-    if (route.empty()) route = "unmatched";
-    router.dispatch(req, [&metrics, respond = std::move(respond), id = req.request_id, method = req.method,
-                          route = std::move(route)](api::HttpResponse r) {
-      metrics.count_response(r.status);
-      metrics.count_route(method, route, r.status);
-      if (r.status >= 500) spdlog::warn("{} answered {}", id, r.status);
-      respond(std::move(r));
-    });
-  };
-  auto on_upgrade = [&](const api::HttpRequest& r) {
-    api::HttpRequest req = r;
-    const server::ScopedRequestId scoped_id(req.request_id);
-    if (auto why = origins.refusal(req, true); !why.empty()) {
-      spdlog::warn("{} WebSocket {}: refused: {}", req.request_id, req.target, why);
-      return api::WsUpgrade(api::problem(403, why));
-    }
-    req.role = tokens.role_of(req);
-    spdlog::debug("{} WebSocket {}", req.request_id, req.target);
-    return router.upgrade(req);
-  };
-  server::HttpServer http(http_opts, on_http, on_upgrade);
+  const server::Front front{tokens, origins, web ? &*web : nullptr, router, metrics};
+  server::HttpServer http(
+      http_opts, [&front](api::HttpRequest req, api::Responder respond) { front.http(std::move(req), std::move(respond)); },
+      [&front](const api::HttpRequest& req) { return front.upgrade(req); });
   if (auto e = http.start(); !e.empty()) {
     spdlog::error("serve: cannot listen on {}:{}: {}", http_opts.host, port, e);
     missions.shutdown();

@@ -31,6 +31,8 @@ struct ChildOptions {
   /// Run as this user and group id (-1: unchanged), e.g. 65534 (nobody) so that file modes
   /// bind even when the tests run as root.
   int uid = -1;
+  /// Where the child's stderr (its log) goes; "" = DB.log, beside the database.
+  std::string log_path;
 };
 
 class ServerProcess {
@@ -40,7 +42,7 @@ class ServerProcess {
   explicit ServerProcess(const std::filesystem::path& db, std::vector<std::string> args = {},
                          ChildOptions child = {})
       : db_(db) {
-    log_ = db.string() + ".log";
+    log_ = child.log_path.empty() ? db.string() + ".log" : child.log_path;
     int out[2];
     if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
     std::vector<std::string> argv{UNISAT_BINARY, "serve", "--port", "0", "--db", db.string()};
@@ -174,5 +176,29 @@ class ServerProcess {
   int exit_code_ = -1;
   std::uint16_t port_ = 0;
 };
+
+/// Starts `unisat serve --port 0 --db DB` with its output discarded and SIGKILLs it `after`
+/// its fork (nothing when it has ended by then): a kill at a moment of its start-up.
+inline void kill_serve_after(const std::filesystem::path& db, std::chrono::microseconds after) {
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    const int null = open("/dev/null", O_RDWR);
+    if (null >= 0) {
+      dup2(null, 0);
+      dup2(null, 1);
+      dup2(null, 2);
+    }
+    execl(UNISAT_BINARY, UNISAT_BINARY, "serve", "--port", "0", "--db", db.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(after);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
 
 }  // namespace unisat::test

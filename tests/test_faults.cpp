@@ -1,14 +1,22 @@
 // Faults around a real `unisat serve`: a full disk (RLIMIT_FSIZE: writes fail with EFBIG as
-// they would with ENOSPC), a read-only database file, and WebSocket clients that disconnect
-// mid-frame, flood commands or never read. In each, the mission that cannot go on fails with
-// a clear event, everything else keeps working, nothing stored is lost, the server stays up.
+// they would with ENOSPC; and a real ENOSPC on a small tmpfs in a mount namespace of the
+// test's own), a read-only database file, and WebSocket clients that disconnect mid-frame,
+// flood commands or never read. In each, the mission that cannot go on fails with a clear
+// event, everything else keeps working, nothing stored is lost, the server stays up.
 // (SIGKILL at random moments is test_history's.)
 #include <catch2/catch.hpp>
 
+#include <sched.h>
+#include <sys/mount.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -79,15 +87,15 @@ Watched watch(WsClient& ws) {
   return w;
 }
 
-}  // namespace
-
-TEST_CASE("a full disk fails the writing mission with a clear event, and stored missions, replays and the server carry on",
-          "[faults]") {
-  const auto db = fresh_db("disk_full.db");
+/// The full-disk case on `db`: a 10-tick mission is stored while there is room; `fill()` then
+/// leaves about 1 MB and gives the server's child options; a 500-tick mission started on that
+/// server fails with a clear event, keeping every tick it stored; a replay of the stored
+/// mission, /healthz and /readyz still work; `make_room(server)` gives room again, and a new
+/// mission runs to its end; after a restart everything is consistent.
+void full_disk_case(const fs::path& db, const std::function<ChildOptions()>& fill,
+                    const std::function<bool(ServerProcess&)>& make_room) {
   const auto [done_id, done_ticks] = stored_mission(db, 10);
-  // Room for about 1 MB more in any file (the WAL grows by ~60 kB per tick).
-  const auto limit = static_cast<long long>(fs::file_size(db)) + (1 << 20);
-  ServerProcess server(db, {}, ChildOptions{limit, -1});
+  ServerProcess server(db, {}, fill());
   HttpClient c(server.port());
   const std::string big = create(c, short_mission(500, 0));
   WsClient viewer(server.port(), kApi + big + "/stream");
@@ -116,7 +124,7 @@ TEST_CASE("a full disk fails the writing mission with a clear event, and stored 
   CHECK(c.get("/readyz").status == 200);
 
   // Room again: new missions run to their end on the same server.
-  REQUIRE(server.lift_file_size_limit());
+  REQUIRE(make_room(server));
   const std::string after = create(c, short_mission(10, 0));
   run_to_end(c, after);
   CHECK(stored_ticks(c, after).size() == 10);
@@ -131,7 +139,86 @@ TEST_CASE("a full disk fails the writing mission with a clear event, and stored 
   HttpClient c2(again.port());
   CHECK(stored_ticks(c2, done_id) == done_ticks);
   CHECK(mission(c2, big).at("state") == "failed");
+  CHECK(stored_ticks(c2, after).size() == 10);
   CHECK(again.stop() == 0);
+}
+
+void write_file(const char* path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+}
+
+/// Mounts a tmpfs of `bytes` on `dir` in a mount namespace of this process's own, which the
+/// servers it starts inherit: the rest of the machine never sees it, and it is gone when the
+/// test process ends. As root directly; otherwise inside a user namespace that maps this user
+/// to root (where the kernel allows unprivileged ones). "" or why it could not.
+std::string mount_private_tmpfs(const fs::path& dir, std::size_t bytes) {
+  const auto failed = [](const std::string& what) { return what + ": " + std::strerror(errno); };
+  if (::unshare(CLONE_NEWNS) != 0) {
+    const auto uid = ::geteuid();
+    const auto gid = ::getegid();
+    if (::unshare(CLONE_NEWUSER | CLONE_NEWNS) != 0) return failed("unshare");
+    write_file("/proc/self/setgroups", "deny");
+    write_file("/proc/self/uid_map", "0 " + std::to_string(uid) + " 1");
+    write_file("/proc/self/gid_map", "0 " + std::to_string(gid) + " 1");
+  }
+  // Mounts made here must not propagate back to the machine's namespace.
+  if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) return failed("making / private");
+  fs::create_directories(dir);
+  const std::string size = "size=" + std::to_string(bytes);
+  if (::mount("unisat-test", dir.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, size.c_str()) != 0)
+    return failed("mount tmpfs");
+  return "";
+}
+
+/// Changes the size of the tmpfs on `dir` (never below what its files use).
+bool resize_tmpfs(const fs::path& dir, std::uintmax_t bytes) {
+  const std::string size = "size=" + std::to_string(bytes);
+  return ::mount("unisat-test", dir.c_str(), "tmpfs", MS_REMOUNT | MS_NOSUID | MS_NODEV, size.c_str()) == 0;
+}
+
+/// Bytes in use on the file system of `dir`.
+std::uintmax_t used_bytes(const fs::path& dir) {
+  struct statvfs v {};
+  if (::statvfs(dir.c_str(), &v) != 0) return 0;
+  return static_cast<std::uintmax_t>(v.f_blocks - v.f_bfree) * v.f_frsize;
+}
+
+}  // namespace
+
+TEST_CASE("a full disk fails the writing mission with a clear event, and stored missions, replays and the server carry on",
+          "[faults]") {
+  // Writes past the limit fail with EFBIG, which SQLite reports as it would ENOSPC.
+  const auto db = fresh_db("disk_full.db");
+  full_disk_case(
+      db,
+      [&db] {
+        // Room for about 1 MB more in any file (the WAL grows by ~60 kB per tick).
+        return ChildOptions{static_cast<long long>(fs::file_size(db)) + (1 << 20), -1, ""};
+      },
+      [](ServerProcess& server) { return server.lift_file_size_limit(); });
+}
+
+TEST_CASE("a really full file system (ENOSPC on a small tmpfs of the test's own) is handled as the full disk above",
+          "[faults]") {
+  const fs::path dir = scratch_dir() / "enospc";
+  fs::remove_all(dir);
+  const std::string why = mount_private_tmpfs(dir, 256u << 20);
+  if (!why.empty()) {
+    WARN("no private tmpfs on this machine (" << why << "): only the RLIMIT_FSIZE case ran");
+    return;
+  }
+  const fs::path log = scratch_dir() / "enospc-server.log";  // off the file system that fills
+  fs::remove(log);
+  full_disk_case(
+      dir / "full.db",
+      [&] {
+        REQUIRE(resize_tmpfs(dir, used_bytes(dir) + (1 << 20)));  // about 1 MB left
+        return ChildOptions{-1, -1, log.string()};
+      },
+      [&](ServerProcess&) { return resize_tmpfs(dir, 256u << 20); });
+  INFO(log.string());
+  CHECK(std::ifstream(log).good());
 }
 
 TEST_CASE("a read-only database file: the server serves what is stored and refuses writes with 503, changing nothing",
@@ -149,7 +236,7 @@ TEST_CASE("a read-only database file: the server serves what is stored and refus
   fs::permissions(dir, fs::perms::all);
   const auto bytes_before = fs::file_size(db);
   // Root writes through mode 0444: run the server as nobody then.
-  ServerProcess server(db, {}, ChildOptions{-1, ::geteuid() == 0 ? 65534 : -1});
+  ServerProcess server(db, {}, ChildOptions{-1, ::geteuid() == 0 ? 65534 : -1, ""});
   HttpClient c(server.port());
   CHECK(server.log().find("read-only") != std::string::npos);
   CHECK(stored_ticks(c, id) == ticks);

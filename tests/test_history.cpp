@@ -333,6 +333,34 @@ TEST_CASE("SIGKILL at random moments leaves every stored mission consistent, rep
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("SIGKILL while unisat serve makes and migrates a new database file: the next start finishes it",
+          "[history]") {
+  // How long a start on a new file takes to print its URL: the kills are spread over it.
+  const auto first = fresh_db("history-newfile.db");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::chrono::microseconds up{};
+  {
+    ServerProcess server(first);
+    up = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+    CHECK(server.stop() == 0);
+  }
+  std::mt19937 rng(20261217);  // seeded: the same kill points on every run
+  std::uniform_int_distribution<long long> at_us(0, up.count());
+  for (int run = 0; run < 12; ++run) {
+    const auto db = fresh_db("history-newfile-" + std::to_string(run) + ".db");
+    const std::chrono::microseconds at(at_us(rng));
+    INFO("run " << run << ": killed " << at.count() << " us after the fork (a start takes " << up.count() << " us)");
+    kill_serve_after(db, at);
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    const std::string id = create(c, short_mission(3, 0));
+    run_to_end(c, id);
+    CHECK(stored_ticks(c, id).size() == 3);
+    CHECK(server.stop() == 0);
+    CHECK(stored_problems(db).empty());
+  }
+}
+
 TEST_CASE("export and import: the imported mission replays identically, and a bad bundle is refused and writes nothing",
           "[history]") {
   std::string bundle_text, id;

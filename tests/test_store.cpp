@@ -1,4 +1,5 @@
 // The SQLite mission store (db/store.h) on real database files in the scratch folder.
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -16,6 +17,7 @@
 #include <iterator>
 #include <limits>
 #include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -775,6 +777,107 @@ TEST_CASE("each migration runs in its own transaction", "[db]") {
   CHECK(db::apply_migrations(raw.db, fixed).empty());  // nothing left to do
   CHECK(db::apply_migrations(raw.db, {fixed[0]}) ==
         "schema version 2 is newer than this binary's 1");
+}
+
+namespace {
+
+/// This binary's migrations and a slow one after them: 200 000 rows and an index on them, in
+/// the one transaction apply_migrations gives each migration.
+std::vector<const char*> with_slow_migration() {
+  std::vector<const char*> scripts = db::migration_scripts();
+  scripts.push_back(
+      "CREATE TABLE big AS WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 200000) "
+      "SELECT i, hex(randomblob(16)) AS h FROM n; CREATE INDEX big_by_h ON big (h);");
+  return scripts;
+}
+
+/// Runs apply_migrations(scripts) on `path` (in WAL mode, as the store opens files) in a child
+/// process, and SIGKILLs it `kill_after` after it begins (never, without). True when it ended
+/// by itself with the migrations done; `took` is from their beginning to the child's end.
+bool migrate_in_child(const std::string& path, const std::vector<const char*>& scripts,
+                      std::optional<std::chrono::microseconds> kill_after, std::chrono::microseconds& took) {
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    close(ready[0]);
+    sqlite3* h = nullptr;
+    if (sqlite3_open(path.c_str(), &h) != SQLITE_OK) _exit(2);
+    if (sqlite3_exec(h, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr) != SQLITE_OK) _exit(2);
+    const char go = 'g';
+    if (write(ready[1], &go, 1) != 1) _exit(2);
+    _exit(db::apply_migrations(h, scripts).empty() ? 0 : 3);
+  }
+  close(ready[1]);
+  char go = 0;
+  const bool began = read(ready[0], &go, 1) == 1;
+  close(ready[0]);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (began && kill_after) {
+    std::this_thread::sleep_for(*kill_after);
+    kill(pid, SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  took = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+  REQUIRE(began);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("SIGKILL during a migration leaves the file at the version before it or after it, and the next open finishes it",
+          "[db]") {
+  TempDb base("migrate-kill-base.db");
+  {
+    auto s = open_ok(base.path);  // version 1, with a mission and a tick in it
+    REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+    REQUIRE(s->write_tick(tick_write("m-1", 0)).empty());
+  }
+  REQUIRE(!fs::exists(base.path + "-wal"));  // the last close checkpointed it into the file
+  const auto scripts = with_slow_migration();
+  TempDb run("migrate-kill.db");
+  auto fresh_copy = [&] {
+    run.remove();
+    fs::copy_file(base.path, run.path);
+  };
+  // How long the slow migration takes here, unkilled: the kills fall inside that time.
+  fresh_copy();
+  std::chrono::microseconds whole{};
+  REQUIRE(migrate_in_child(run.path, scripts, std::nullopt, whole));
+  std::mt19937 rng(20261217);  // seeded: the same kill points on every run
+  std::uniform_real_distribution<double> fraction(0.02, 1.4);  // some kills come after the end
+  int interrupted = 0;
+  for (int k = 0; k < 12; ++k) {
+    fresh_copy();
+    const std::chrono::microseconds at(static_cast<long long>(fraction(rng) * static_cast<double>(whole.count())));
+    std::chrono::microseconds took{};
+    const bool finished = migrate_in_child(run.path, scripts, at, took);
+    INFO("kill " << k << " at " << at.count() << " us of " << whole.count() << " us; finished: " << finished);
+    Raw raw(run.path);
+    CHECK(raw.text("PRAGMA quick_check") == "ok");
+    const auto version = raw.integer("PRAGMA user_version");
+    const auto big = raw.integer("SELECT count(*) FROM sqlite_master WHERE name IN ('big', 'big_by_h')");
+    if (version == 1) {
+      ++interrupted;
+      CHECK(!finished);
+      CHECK(big == 0);  // nothing of the interrupted migration is left
+    } else {
+      CHECK(version == 2);
+      CHECK(big == 2);
+      CHECK(raw.integer("SELECT count(*) FROM big") == 200000);
+    }
+    // What was stored before is untouched either way.
+    CHECK(raw.integer("SELECT count(*) FROM missions WHERE id = 'm-1'") == 1);
+    CHECK(raw.integer("SELECT count(*) FROM ticks WHERE mission_id = 'm-1'") == 1);
+    // The next open migrates what is left.
+    CHECK(db::apply_migrations(raw.db, scripts).empty());
+    CHECK(raw.integer("PRAGMA user_version") == 2);
+    CHECK(raw.integer("SELECT count(*) FROM big") == 200000);
+  }
+  INFO("migration unkilled: " << whole.count() << " us");
+  CHECK(interrupted > 0);  // most kills fall inside the migration
 }
 
 namespace {

@@ -8,7 +8,7 @@
 #    libFuzzer executables fuzz_NAME (-fsanitize=fuzzer,address,undefined; the libraries get
 #    -fsanitize=fuzzer-no-link,address,undefined from unisat_warnings, top-level CMakeLists.txt)
 #    and registers the same ctests with the fuzzer itself running the corpus once (-runs=0).
-set(UNISAT_FUZZ_TARGETS mission_request scan bundle ws_command http_path)
+set(UNISAT_FUZZ_TARGETS mission_request scan bundle ws_command http_path http_front)
 set(_corpus_root "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 
 foreach(_name IN LISTS UNISAT_FUZZ_TARGETS)
@@ -32,9 +32,12 @@ foreach(_name IN LISTS UNISAT_FUZZ_TARGETS)
   add_test(NAME "fuzz replay: ${_name}" COMMAND ${_command})
   set_tests_properties("fuzz replay: ${_name}" PROPERTIES TIMEOUT 300)
 endforeach()
-# The HTTP path runs the real service: the mission manager, its sessions and the SQLite store.
-if(UNISAT_FUZZ)
-  target_link_libraries(fuzz_http_path PRIVATE unisat_cli)
-else()
-  target_link_libraries(fuzz_replay_http_path PRIVATE unisat_cli)
-endif()
+# The HTTP path runs the real service: the mission manager, its sessions and the SQLite store;
+# the front runs the real network front (server/http_server.h) and server/front.h.
+foreach(_name http_path http_front)
+  if(UNISAT_FUZZ)
+    target_link_libraries(fuzz_${_name} PRIVATE unisat_cli)
+  else()
+    target_link_libraries(fuzz_replay_${_name} PRIVATE unisat_cli)
+  endif()
+endforeach()
