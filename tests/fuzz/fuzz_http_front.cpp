@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
 #include <chrono>
 #include <cstddef>
@@ -203,7 +204,10 @@ std::string exchange(std::uint16_t port, std::string_view input) {
     pollfd p{fd, static_cast<short>(POLLIN | (shut ? 0 : POLLOUT)), 0};
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) fail("the server did not close the connection within 10 s");
-    if (::poll(&p, 1, static_cast<int>(left.count())) < 0) fail("poll");
+    if (::poll(&p, 1, static_cast<int>(left.count())) < 0) {
+      if (errno == EINTR) continue;  // libFuzzer's timer
+      fail(std::string("poll: ") + std::strerror(errno));
+    }
     if (p.revents & POLLIN) {
       const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
       if (n == 0) break;
