@@ -395,6 +395,9 @@ std::string opened_error(const std::string& path, const Failure& f) {
   return path + ": " + f.what;
 }
 
+constexpr const char* kMovedError =
+    "the database file was moved or deleted while open: writes are refused until it is back in place";
+
 }  // namespace
 
 struct Store::Impl {
@@ -404,10 +407,21 @@ struct Store::Impl {
   mutable std::mutex mutex;
   mutable Db db;
 
+  /// True when the file was renamed or deleted since it was opened (SQLite's
+  /// SQLITE_FCNTL_HAS_MOVED: the inode at `path` is not the open one; never in memory).
+  bool moved() const {
+    int has_moved = 0;
+    return sqlite3_file_control(db.handle, "main", SQLITE_FCNTL_HAS_MOVED, &has_moved) == SQLITE_OK &&
+           has_moved != 0;
+  }
+
   /// Runs f in one write transaction: "" when committed, else the error (nothing written).
+  /// Nothing is written to a file that was moved or deleted while open: in WAL mode SQLite
+  /// would go on writing to it, and what a deleted file gets is lost when it is closed.
   template <class F>
   std::string write(F&& f) {
     std::lock_guard lock(mutex);
+    if (moved()) return path + ": " + kMovedError;
     try {
       Txn txn(db, true);
       f();
@@ -501,6 +515,11 @@ std::variant<std::unique_ptr<Store>, std::string> Store::open(const std::string&
 int Store::schema_version() const { return impl_->version; }
 const std::string& Store::path() const { return impl_->path; }
 bool Store::read_only() const { return impl_->read_only; }
+
+bool Store::moved() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->moved();
+}
 
 std::string Store::insert_mission(const MissionRow& m) {
   return impl_->write([&] { insert_mission_row(impl_->db, m); });

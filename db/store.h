@@ -130,6 +130,9 @@ class Store {
   /// True when the file could only be opened for reading (e.g. mode 0444): every write then
   /// returns an error ("attempt to write a readonly database").
   bool read_only() const;
+  /// True when the file was renamed or deleted since it was opened (and is not back at its
+  /// path): every write then returns an error naming that, and nothing is written.
+  bool moved() const;
 
   // Every write returns "" or the SQLite error text (disk full, read-only, ...); a failed
   // write changes nothing.

@@ -306,6 +306,10 @@ bool MissionManager::ready(std::string& why) const {
     why = "the database is not migrated";
     return false;
   }
+  if (store_.moved()) {
+    why = "the database file " + store_.path() + " was moved or deleted while open: writes are refused";
+    return false;
+  }
   return true;
 }
 

@@ -87,6 +87,18 @@ Watched watch(WsClient& ws) {
   return w;
 }
 
+/// Watches mission `id` on `viewer` until it leaves running; REQUIREs that it failed, with an
+/// error saying a tick could not be stored. The mission then, and what the viewer saw.
+std::pair<json, Watched> watch_failure(WsClient& viewer, HttpClient& c, const std::string& id) {
+  Watched w = watch(viewer);
+  CHECK(w.final_state == "failed");
+  const json failed = wait_for(c, id, [](const json& j) { return !in_state(j, "running"); });
+  REQUIRE(failed.at("state") == "failed");
+  INFO(failed.dump());
+  CHECK(failed.at("error").get<std::string>().find("could not be stored") != std::string::npos);
+  return {failed, std::move(w)};
+}
+
 /// The full-disk case on `db`: a 10-tick mission is stored while there is room; `fill()` then
 /// leaves about 1 MB and gives the server's child options; a 500-tick mission started on that
 /// server fails with a clear event, keeping every tick it stored; a replay of the stored
@@ -102,13 +114,9 @@ void full_disk_case(const fs::path& db, const std::function<ChildOptions()>& fil
   REQUIRE(viewer.read(5s));  // hello
   REQUIRE(c.post(kApi + big + "/start", "").status == 200);
 
-  const Watched w = watch(viewer);
-  CHECK(w.final_state == "failed");
-  const json failed = wait_for(c, big, [](const json& j) { return !in_state(j, "running"); });
-  REQUIRE(failed.at("state") == "failed");
+  const auto [failed, w] = watch_failure(viewer, c, big);
   const std::string error = failed.at("error");
   INFO(error);
-  CHECK(error.find("could not be stored") != std::string::npos);
   CHECK(failed.at("ticks").get<int>() > 0);
   CHECK(failed.at("ticks").get<int>() < 500);
   // Every tick the viewer saw before the failure is stored, in order.
@@ -254,6 +262,65 @@ TEST_CASE("a read-only database file: the server serves what is stored and refus
   CHECK(server.stop() == 0);
   CHECK(fs::file_size(db) == bytes_before);
   fs::permissions(db, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST_CASE("the database file moved away under a running server: the running mission fails with a clear event, reads go on, writes resume once it is back",
+          "[faults]") {
+  // A file cannot turn read-only under a process that holds it open for writing (chmod and a
+  // read-only bind mount leave the open descriptor writable; remounting read-only fails while
+  // it is open), but it can be moved or deleted. SQLite in WAL mode would go on writing to it
+  // (into nothing, when deleted); the store refuses writes instead until it is back.
+  const auto db = fresh_db("moved.db");
+  const fs::path moved = db.string() + ".moved";
+  fs::remove(moved);
+  const auto [done_id, done_ticks] = stored_mission(db, 10);
+  ServerProcess server(db);
+  HttpClient c(server.port());
+  const std::string big = create(c, short_mission(500, 20));
+  WsClient viewer(server.port(), kApi + big + "/stream");
+  REQUIRE(viewer.read(5s));  // hello
+  REQUIRE(c.post(kApi + big + "/start", "").status == 200);
+  while (auto msg = viewer.read(10s)) {  // a few ticks stored, then the file goes
+    const json j = json::parse(*msg);
+    if (j.at("type") == "tick" && j.at("t").get<int>() >= 3) break;
+  }
+  fs::rename(db, moved);
+
+  const auto [failed, w] = watch_failure(viewer, c, big);
+  const std::string error = failed.at("error");
+  INFO(error);
+  CHECK(error.find("moved or deleted") != std::string::npos);
+  const int stored = failed.at("ticks").get<int>();
+  CHECK(stored >= 4);
+  CHECK(stored < 500);
+  CHECK(static_cast<int>(stored_ticks(c, big).size()) == stored);
+  // Reads and replays go on; a new mission cannot be stored and says so; not ready.
+  CHECK(replayed_ticks(server.port(), done_id) == 10);
+  CHECK(stored_ticks(c, done_id) == done_ticks);
+  const auto made = c.post("/api/v1/missions", short_mission(5, 0).dump());
+  CHECK(made.status == 503);
+  CHECK(made.json().at("detail").get<std::string>().find("could not be stored") != std::string::npos);
+  CHECK(c.get("/healthz").status == 200);
+  const auto ready = c.get("/readyz");
+  CHECK(ready.status == 503);
+  CHECK(ready.body.find("moved or deleted") != std::string::npos);
+
+  // Back in its place: writes resume on the same server.
+  fs::rename(moved, db);
+  CHECK(c.get("/readyz").status == 200);
+  const std::string after = create(c, short_mission(10, 0));
+  run_to_end(c, after);
+  CHECK(server.stop() == 0);
+  CHECK(server.log().find("moved or deleted") != std::string::npos);
+
+  CHECK(stored_problems(db).empty());
+  ServerProcess again(db);
+  HttpClient c2(again.port());
+  CHECK(stored_ticks(c2, done_id) == done_ticks);
+  CHECK(static_cast<int>(stored_ticks(c2, big).size()) == stored);
+  CHECK(mission(c2, big).at("state") == "failed");  // stored once the file was back
+  CHECK(stored_ticks(c2, after).size() == 10);
+  CHECK(again.stop() == 0);
 }
 
 TEST_CASE("WebSocket clients that disconnect mid-frame, flood commands or never read leave other viewers and the mission alone",

@@ -718,6 +718,29 @@ TEST_CASE("writes to a read-only file return an error and change nothing", "[db]
   fs::permissions(f.path, fs::perms::owner_read | fs::perms::owner_write);
 }
 
+TEST_CASE("writes to a file moved or deleted while open are refused and change nothing, and resume once it is back",
+          "[db]") {
+  TempDb f("moved-store.db");
+  const std::string away = f.path + ".away";
+  fs::remove(away);
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
+  CHECK(!s->moved());
+  fs::rename(f.path, away);
+  CHECK(s->moved());
+  const std::string e = s->insert_mission(mission_row("m-2", 2));
+  CHECK(e == f.path + ": the database file was moved or deleted while open: writes are refused until it is back in place");
+  CHECK(s->write_tick(tick_write("m-1", 0)).find("moved or deleted") != std::string::npos);
+  CHECK(s->missions(db::MissionFilter{}).size() == 1);  // reads go on
+  fs::rename(away, f.path);
+  CHECK(!s->moved());
+  CHECK(s->insert_mission(mission_row("m-2", 2)).empty());
+  // Deleted: nothing more goes into the unlinked file, whose contents would be lost at close.
+  fs::remove(f.path);
+  CHECK(s->moved());
+  CHECK(s->insert_mission(mission_row("m-3", 3)).find("moved or deleted") != std::string::npos);
+}
+
 TEST_CASE("two threads write ticks to different missions concurrently", "[db]") {
   TempDb f("threads.db");
   auto s = open_ok(f.path);
