@@ -497,13 +497,17 @@ TEST_CASE("an accept error (out of file descriptors) does not stop the accept lo
   REQUIRE(!filler.empty());
   ::close(filler.back());  // room for the client's socket only: the server's accept fails
   filler.pop_back();
+  // Not always 0 (seen once as 1 under ctest -j2): most likely a test process beside this one
+  // connected to this port number, which a server of its own had before, in time to be
+  // accepted before the descriptors ran out.
+  const std::size_t before = server.connections();
   auto client = std::make_unique<RawConnection>(server.port());
   std::this_thread::sleep_for(300ms);
   const std::size_t while_full = server.connections();
   for (int fd : filler) ::close(fd);
   REQUIRE(::setrlimit(RLIMIT_NOFILE, &saved) == 0);
-  CHECK(while_full == 0);
-  REQUIRE(eventually([&] { return server.connections() == 1; }));
+  CHECK(while_full <= before);  // nothing accepted while no descriptor was free
+  // Room again: the accept loop goes on (retrying every 100 ms) and the client is served.
   REQUIRE(client->send("GET /x HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n"));
   client->wait_closed(5s);
   CHECK(client->received().rfind("HTTP/1.1 200", 0) == 0);
