@@ -297,11 +297,15 @@ api::WsUpgrade MissionManager::stream(const std::string& id, std::size_t particl
 }
 
 bool MissionManager::ready(std::string& why) const {
-  std::lock_guard lock(m_);
-  if (shut_down_) {
-    why = "the server is shutting down";
-    return false;
+  {
+    std::lock_guard lock(m_);
+    if (shut_down_) {
+      why = "the server is shutting down";
+      return false;
+    }
   }
+  // The store is asked outside m_ (as metrics() does): its lock may be held by a long write
+  // (an import), and the sessions must not wait for that behind a readiness probe.
   if (store_.schema_version() != db::current_schema_version()) {
     why = "the database is not migrated";
     return false;

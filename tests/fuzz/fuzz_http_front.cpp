@@ -258,16 +258,22 @@ std::string percent_decoded(std::string_view s) {
   return out;
 }
 
-/// True when `token` is in the input as sent or percent-decoded.
-bool has(std::string_view input, const char* token) {
-  return input.find(token) != std::string_view::npos || percent_decoded(input).find(token) != std::string::npos;
-}
+/// What the client sent, as sent and percent-decoded (decoded once per input).
+struct Sent {
+  explicit Sent(std::string_view bytes) : raw(bytes), decoded(percent_decoded(bytes)) {}
+  /// True when `text` is in the input either way.
+  bool has(const char* text) const {
+    return raw.find(text) != std::string_view::npos || decoded.find(text) != std::string::npos;
+  }
+  std::string_view raw;
+  std::string decoded;
+};
 
 /// UNISAT_FUZZ_VERBOSE=1: each answer's status line and body length on stderr.
 const bool kVerbose = std::getenv("UNISAT_FUZZ_VERBOSE") != nullptr;
 
 /// The checks of one answer; `input` is what the client sent.
-void check_answer(const Fixture& f, std::string_view input, int status, const std::string& head, const std::string& body) {
+void check_answer(const Fixture& f, const Sent& input, int status, const std::string& head, const std::string& body) {
   if (kVerbose) std::fprintf(stderr, "  %s (%zu body bytes)\n", head.substr(0, head.find('\r')).c_str(), body.size());
   if (status < 100 || status > 499) fail("status " + std::to_string(status) + ":\n" + head);
   const std::string type = header(head, "content-type");
@@ -275,16 +281,16 @@ void check_answer(const Fixture& f, std::string_view input, int status, const st
     fail("a 200 that is not a file of the root:\n" + head + body);
   if (status == 200 && type.find("json") != std::string::npos && body.find("\"role\"") != std::string::npos) {
     const std::string role = json::parse(body).at("role");
-    const bool admin = has(input, kAdminToken), op = has(input, kOperatorToken), viewer = has(input, kViewerToken);
+    const bool admin = input.has(kAdminToken), op = input.has(kOperatorToken), viewer = input.has(kViewerToken);
     const bool allowed = role == "admin" ? admin : role == "operator" ? admin || op : role == "viewer" ? admin || op || viewer : false;
     if (!allowed) fail("the role " + role + " without its token in the input:\n" + head + body);
   }
 }
 
 /// Walks the responses the server sent and checks each.
-void check_all(const Fixture& f, std::string_view input, const std::string& got) {
+void check_all(const Fixture& f, const Sent& input, const std::string& got) {
   // (An answer may echo the input: the marker counts only when the input does not carry it.)
-  if (got.find(kMarker) != std::string::npos && !has(input, kMarker)) fail("a file outside the web root was served:\n" + got);
+  if (got.find(kMarker) != std::string::npos && !input.has(kMarker)) fail("a file outside the web root was served:\n" + got);
   std::size_t p = 0;
   while (p < got.size()) {
     if (got.compare(p, 9, "HTTP/1.1 ") != 0 && got.compare(p, 9, "HTTP/1.0 ") != 0)
@@ -325,6 +331,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > kMaxInput) return -1;
   Fixture& f = fixture();
   const std::string_view input(reinterpret_cast<const char*>(data), size);
-  check_all(f, input, exchange(f.port(), input));
+  check_all(f, Sent(input), exchange(f.port(), input));
   return 0;
 }
