@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "engine/estimator.h"
-#include "engine/glmb.h"
-#include "engine/lmb.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/glmb.h"
+#include "engine/belief/lmb.h"
 
 namespace unisat::api {
 

@@ -34,8 +34,8 @@
 #include <string>
 #include <variant>
 
-#include "engine/param_error.h"
-#include "engine/state.h"
+#include "engine/core/param_error.h"
+#include "engine/core/state.h"
 
 namespace unisat::api {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/param_error.h"
+#include "engine/core/param_error.h"
 
 namespace unisat::api::json_reader {
 

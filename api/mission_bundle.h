@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "api/mission_request.h"
-#include "engine/param_error.h"
+#include "engine/core/param_error.h"
 
 namespace unisat::api {
 

@@ -27,8 +27,8 @@
 #include <variant>
 #include <vector>
 
-#include "engine/mission.h"
-#include "engine/param_error.h"
+#include "engine/models/mission.h"
+#include "engine/core/param_error.h"
 
 namespace unisat::api {
 

@@ -6,7 +6,7 @@
 #include "api/json_reader.h"
 #include "api/scenario_json.h"
 #include "api/tracks_geojson.h"
-#include "engine/workspace.h"
+#include "engine/models/workspace.h"
 
 namespace unisat::api {
 namespace {

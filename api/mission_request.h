@@ -32,9 +32,9 @@
 #include <variant>
 
 #include "api/geodetic.h"
-#include "engine/param_error.h"
-#include "engine/planner.h"
-#include "engine/scenario.h"
+#include "engine/core/param_error.h"
+#include "engine/planning/planner.h"
+#include "engine/simulation/scenario.h"
 
 namespace unisat::api {
 

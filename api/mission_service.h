@@ -12,7 +12,7 @@
 
 #include "api/mission_request.h"
 #include "api/ws_connection.h"
-#include "engine/mission.h"
+#include "engine/models/mission.h"
 
 namespace unisat::api {
 

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <variant>
 
-#include "engine/param_error.h"
+#include "engine/core/param_error.h"
 
 namespace unisat::api {
 

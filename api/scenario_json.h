@@ -25,8 +25,8 @@
 #include <variant>
 #include <vector>
 
-#include "engine/param_error.h"
-#include "engine/scenario.h"
+#include "engine/core/param_error.h"
+#include "engine/simulation/scenario.h"
 
 namespace unisat::api {
 

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <variant>
 
-#include "engine/monte_carlo.h"
-#include "engine/simulation.h"
+#include "engine/simulation/monte_carlo.h"
+#include "engine/simulation/simulation.h"
 
 namespace unisat::api {
 

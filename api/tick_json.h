@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/agent_model.h"
-#include "engine/ground_truth.h"
-#include "engine/mission_engine.h"
+#include "engine/models/agent_model.h"
+#include "engine/simulation/ground_truth.h"
+#include "engine/loop/mission_engine.h"
 
 namespace unisat::api {
 

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "api/json_reader.h"
-#include "engine/polygon.h"
-#include "engine/workspace.h"
+#include "engine/models/polygon.h"
+#include "engine/models/workspace.h"
 
 namespace unisat::api {
 namespace {

@@ -57,8 +57,8 @@
 #include <vector>
 
 #include "api/geodetic.h"
-#include "engine/param_error.h"
-#include "engine/state.h"
+#include "engine/core/param_error.h"
+#include "engine/core/state.h"
 
 namespace unisat::api {
 

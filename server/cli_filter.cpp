@@ -9,11 +9,11 @@
 
 #include "api/belief_json.h"
 #include "api/mission_json.h"
-#include "engine/entropy.h"
-#include "engine/estimator.h"
-#include "engine/glmb_filter.h"
-#include "engine/lmb.h"
-#include "engine/mission_engine.h"
+#include "engine/belief/entropy.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/glmb_filter.h"
+#include "engine/belief/lmb.h"
+#include "engine/loop/mission_engine.h"
 #include "server/cli_args.h"
 
 namespace unisat::cli {

@@ -14,7 +14,7 @@
 #include <variant>
 
 #include "api/json_reader.h"
-#include "engine/ospa2.h"
+#include "engine/simulation/ospa2.h"
 #include "server/cli_args.h"
 
 namespace unisat::cli {

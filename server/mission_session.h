@@ -27,8 +27,8 @@
 #include "api/mission_service.h"
 #include "api/tick_json.h"
 #include "db/store.h"
-#include "engine/mission_engine.h"
-#include "engine/simulation.h"
+#include "engine/loop/mission_engine.h"
+#include "engine/simulation/simulation.h"
 #include "server/metrics.h"
 
 namespace unisat::server {

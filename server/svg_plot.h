@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/monte_carlo.h"
+#include "engine/simulation/monte_carlo.h"
 
 namespace unisat::cli {
 

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/assignment.h"
+#include "engine/core/assignment.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <functional>
 #include <set>
 
-#include "engine/association.h"
-#include "engine/log_math.h"
+#include "engine/belief/association.h"
+#include "engine/core/log_math.h"
 
 using namespace unisat;
 

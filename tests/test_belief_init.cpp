@@ -6,8 +6,8 @@
 #include <cmath>
 #include <functional>
 
-#include "engine/belief_init.h"
-#include "engine/population_prior.h"
+#include "engine/belief/belief_init.h"
+#include "engine/models/population_prior.h"
 #include "test_support.h"
 
 using namespace unisat;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/entropy.h"
+#include "engine/belief/entropy.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;

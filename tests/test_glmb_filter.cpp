@@ -4,11 +4,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/entropy.h"
-#include "engine/estimator.h"
-#include "engine/glmb_filter.h"
-#include "engine/lmb.h"
-#include "engine/sensor_simulator.h"
+#include "engine/belief/entropy.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/glmb_filter.h"
+#include "engine/belief/lmb.h"
+#include "engine/simulation/sensor_simulator.h"
 #include "test_support.h"
 
 using namespace unisat;

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "engine/estimator.h"
-#include "engine/lmb.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/lmb.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;

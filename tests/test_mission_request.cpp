@@ -8,7 +8,7 @@
 
 #include "api/geodetic.h"
 #include "api/mission_request.h"
-#include "engine/workspace.h"
+#include "engine/models/workspace.h"
 
 using nlohmann::json;
 using namespace unisat;

@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "engine/agent_model.h"
-#include "engine/motion_model.h"
-#include "engine/rng.h"
-#include "engine/sensor_model.h"
-#include "engine/sensor_simulator.h"
+#include "engine/models/agent_model.h"
+#include "engine/models/motion_model.h"
+#include "engine/core/rng.h"
+#include "engine/models/sensor_model.h"
+#include "engine/simulation/sensor_simulator.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;

@@ -6,8 +6,8 @@
 #include <set>
 #include <vector>
 
-#include "engine/assignment.h"
-#include "engine/murty.h"
+#include "engine/core/assignment.h"
+#include "engine/belief/murty.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/ospa2.h"
+#include "engine/simulation/ospa2.h"
 
 using namespace unisat;
 

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "engine/glmb_filter.h"
-#include "engine/multiobjective_planner.h"
-#include "engine/occupancy_grid.h"
-#include "engine/planner.h"
+#include "engine/belief/glmb_filter.h"
+#include "engine/planning/multiobjective_planner.h"
+#include "engine/planning/occupancy_grid.h"
+#include "engine/planning/planner.h"
 #include "test_support.h"
 
 using namespace unisat;

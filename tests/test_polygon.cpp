@@ -7,8 +7,8 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/polygon.h"
-#include "engine/rng.h"
+#include "engine/models/polygon.h"
+#include "engine/core/rng.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;

@@ -2,7 +2,7 @@
 // to every planner; the metric and bookkeeping hold together.
 #include <catch2/catch.hpp>
 
-#include "engine/simulation.h"
+#include "engine/simulation/simulation.h"
 #include "test_support.h"
 
 using namespace unisat;

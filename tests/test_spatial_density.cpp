@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "engine/population_prior.h"
-#include "engine/spatial_density.h"
+#include "engine/models/population_prior.h"
+#include "engine/models/spatial_density.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;

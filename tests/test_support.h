@@ -1,7 +1,7 @@
 // Shared fixtures of the engine tests.
 #pragma once
 
-#include "engine/mission.h"
+#include "engine/models/mission.h"
 
 namespace unisat::test {
 

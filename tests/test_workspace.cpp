@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/coverage_path.h"
-#include "engine/simulation.h"
-#include "engine/workspace.h"
+#include "engine/planning/coverage_path.h"
+#include "engine/simulation/simulation.h"
+#include "engine/models/workspace.h"
 #include "test_support.h"
 
 using namespace unisat;

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "api/mission_json.h"
-#include "engine/glmb_filter.h"
+#include "engine/belief/glmb_filter.h"
 #include "scene.h"
 
 using namespace unisat;

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "api/mission_json.h"
-#include "engine/simulation.h"
+#include "engine/simulation/simulation.h"
 #include "scene.h"
 
 using namespace unisat;

@@ -10,10 +10,10 @@
 
 #include "api/mission_json.h"
 
-#include "engine/coverage_path.h"
-#include "engine/ground_truth.h"
-#include "engine/mission.h"
-#include "engine/sensor_simulator.h"
+#include "engine/planning/coverage_path.h"
+#include "engine/simulation/ground_truth.h"
+#include "engine/models/mission.h"
+#include "engine/simulation/sensor_simulator.h"
 
 namespace unisat::bench {
 

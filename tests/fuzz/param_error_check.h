@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "engine/param_error.h"
+#include "engine/core/param_error.h"
 
 namespace unisat::fuzz {
 

@@ -1,0 +1,86 @@
+// The UniSaT belief filter: one GLMB over SMC tracks (objects expected, not yet found) and
+// GM tracks (objects found), updated by the joint GLMB prediction-update of Vo, Vo and
+// Hoang (2017) with negative observations (science brief section 3).
+//
+// For a parent hypothesis I with weight w and a map gamma over I and the birth candidates
+// B, the child weight is (eq. 4-6, with the death option of the joint filter)
+//
+//   w' = w prod_{l in I u B} eta_l(gamma(l)),
+//   eta_l(-1) = 1 - P_S            (or 1 - r_B for a birth)
+//   eta_l(0)  = P_S <1 - P_D, p_l>                        negative observation
+//   eta_l(j)  = P_S <P_D g(z_j | .), p_l> / kappa(z_j)     detection
+//
+// and a missed SMC track's particles are reweighted by 1 - P_D(x): where the sensor looked
+// and saw nothing, the cloud loses mass. Densities live in a track table keyed by
+// (label, association history); an update does the particle work once per distinct
+// (track, gamma) pair that a surviving hypothesis uses.
+//
+// References: Vo and Vo (2013) "Labeled random finite sets and multi-object conjugate
+// priors"; Vo, Vo and Hoang (2017) "An efficient implementation of the generalized
+// labeled multi-Bernoulli filter"; Reuter et al. (2014) "The labeled multi-Bernoulli filter".
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/belief/belief_init.h"
+#include "engine/belief/glmb.h"
+#include "engine/models/mission.h"
+#include "engine/models/motion_model.h"
+#include "engine/core/rng.h"
+#include "engine/models/sensor_model.h"
+
+namespace unisat {
+
+/// A birth candidate for the next step, made from a measurement no track explained well.
+struct BirthCandidate {
+  Label label;
+  Gaussian density;
+  double log_r = 0.0;
+};
+
+/// What one step did (for logs, the CLI and benchmarks).
+struct StepSummary {
+  int t = 0;
+  int children = 0;           ///< distinct child hypotheses before pruning
+  int hypotheses = 0;         ///< after pruning and capping
+  double pruned_mass = 0.0;   ///< normalised weight removed by pruning and capping
+  int births_used = 0;        ///< birth candidates of this step kept in some hypothesis
+  int births_next = 0;        ///< birth candidates created for the next step
+  int tracks = 0;             ///< distinct tracks in the table
+};
+
+class GlmbFilter {
+ public:
+  /// Initialises the belief from the mission's population prior. The mission must be valid.
+  GlmbFilter(const Mission& mission, std::uint64_t seed);
+  /// Starts from a given belief instead of the prior (tests, restored missions). Its
+  /// weights must be normalised and its hypotheses must index its track table.
+  GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed);
+
+  /// Joint prediction (from belief().t to scan.t) and update with the scan. The scan time
+  /// must be >= the belief time, and strictly greater after the first update; otherwise
+  /// nothing changes and the error says why.
+  Validation step(const Scan& scan, StepSummary* summary = nullptr);
+
+  const Glmb& belief() const { return glmb_; }
+  const BeliefInit& init_info() const { return init_; }
+  const std::vector<BirthCandidate>& pending_births() const { return births_; }
+  const Mission& mission() const { return mission_; }
+  const SensorModel& sensor() const { return sensor_; }
+  const MotionModel& motion() const { return motion_; }
+  /// Number of updates done so far.
+  int updates() const { return updates_; }
+
+ private:
+  Mission mission_;
+  MotionModel motion_;
+  SensorModel sensor_;
+  Rng rng_;
+  BeliefInit init_;
+  Glmb glmb_;
+  std::vector<BirthCandidate> births_;
+  int updates_ = 0;
+};
+
+}  // namespace unisat

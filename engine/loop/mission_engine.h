@@ -1,0 +1,76 @@
+// One mission's estimation and planning loop, whatever the scans come from: for each scan
+// the filter's joint prediction-update, the planner's observation, the estimate, and a new
+// plan every replan interval. Simulation feeds it simulated scans; the server's live
+// missions feed it scans posted through the API. The engine does not know which.
+//
+// Random streams come from the mission seed as in Simulation: the filter draws from
+// Rng(seed).split(2), the planner from Rng(seed).split(3).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/belief/glmb_filter.h"
+#include "engine/belief/lmb.h"
+#include "engine/planning/planner.h"
+
+namespace unisat {
+
+/// The filter's seed for a mission seed (`unisat filter --seed N` uses the same, so that a
+/// live mission with seed N and the CLI agree on the same scans).
+std::uint64_t filter_seed(std::uint64_t mission_seed);
+
+/// What one scan did to the belief and the plan.
+struct EngineStep {
+  int t = 0;
+  Vec2 agent_m = Vec2::Zero();
+  Action action = 0;     ///< the action to fly from this step to the next
+  bool replanned = false;
+  PlanResult plan;       ///< the plan in force (fresh when replanned)
+  int planned_at = 0;    ///< time step the plan in force was made
+  Vec2 planned_from = Vec2::Zero();  ///< agent position then (candidate paths start after it)
+  Lmb lmb;               ///< LMB of the updated belief
+  std::vector<Estimate> estimates;
+  std::vector<double> cardinality;
+  double entropy = 0.0;
+  int hypotheses = 0;
+  /// Wall time of this step's filter update (with the estimate, cardinality and entropy) and
+  /// of its plan (0 when it did not plan), in seconds: for metrics, never in the tick.
+  double filter_seconds = 0.0;
+  double plan_seconds = 0.0;
+};
+
+class MissionEngine {
+ public:
+  /// `mission` must be valid and `planner` one of planner_names(). The multi-objective
+  /// baseline's tracker starts empty and grows by birth (it knows nothing of the prior).
+  MissionEngine(const Mission& mission, const std::string& planner, const PlannerParams& params,
+                std::uint64_t seed);
+
+  /// Runs the filter on `scan` (its t must be after the belief's), then plans when
+  /// scan.t is a multiple of the replan interval. An invalid scan changes nothing and its
+  /// error is returned (field pointer into the scan JSON). `cancel` stops a plan early (the
+  /// step then keeps the previous action and reports PlanStatus::Cancelled).
+  Validation step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel = nullptr);
+
+  const GlmbFilter& filter() const { return *filter_; }
+  const Planner& planner() const { return *planner_; }
+  const Mission& mission() const { return mission_; }
+  /// Time step of the last scan, -1 before the first.
+  int last_t() const { return last_t_; }
+
+ private:
+  Mission mission_;
+  std::unique_ptr<GlmbFilter> filter_;
+  std::unique_ptr<Planner> planner_;
+  Action action_ = 0;
+  PlanResult plan_;
+  int planned_at_ = 0;
+  Vec2 planned_from_ = Vec2::Zero();
+  int last_t_ = -1;
+};
+
+}  // namespace unisat

@@ -1,0 +1,55 @@
+#include "engine/models/agent_model.h"
+
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace unisat {
+
+Validation AgentParams::validate(const Workspace& ws) const {
+  if (!is_finite(start_m.x()) || !is_finite(start_m.y()))
+    return ParamError{"/start", "must be two finite numbers"};
+  if (!ws.contains(start_m)) return ParamError{"/start", "must lie inside the workspace"};
+  if (!is_finite(speed_mps) || speed_mps < 0.0)
+    return ParamError{"/speed", "must be a finite number >= 0"};
+  if (headings < 1 || headings > 360) return ParamError{"/headings", "must be an integer in 1..360"};
+  return std::nullopt;
+}
+
+AgentModel::AgentModel(const AgentParams& p, const Workspace& ws, double dt_s)
+    : p_(p), ws_(ws), dt_s_(dt_s) {}
+
+double AgentModel::heading_rad(Action a) const {
+  assert(a >= 0 && a < num_actions());
+  if (a == 0) return 0.0;
+  return 2.0 * std::numbers::pi * (a - 1) / p_.headings;
+}
+
+std::string AgentModel::action_name(Action a) const {
+  if (a == 0) return "stay";
+  const double deg = 360.0 * (a - 1) / p_.headings;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "heading %g", deg);
+  return buf;
+}
+
+Vec2 AgentModel::step(const Vec2& pos, Action a) const {
+  if (a == 0) return pos;
+  const double h = heading_rad(a);
+  const double d = p_.speed_mps * dt_s_;
+  return ws_.clamp(pos + d * Vec2(std::cos(h), std::sin(h)));
+}
+
+std::vector<Vec2> AgentModel::trajectory(const Vec2& pos, Action a, int steps) const {
+  std::vector<Vec2> out;
+  out.reserve(static_cast<std::size_t>(std::max(steps, 0)));
+  Vec2 p = pos;
+  for (int i = 0; i < steps; ++i) {
+    p = step(p, a);
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace unisat

@@ -1,0 +1,26 @@
+#include "engine/models/filter_params.h"
+
+namespace unisat {
+
+Validation FilterParams::validate() const {
+  if (particles < 1 || particles > 100000) return ParamError{"/particles", "must be an integer in 1..100000"};
+  if (max_hypotheses < 1 || max_hypotheses > 100000)
+    return ParamError{"/max_hypotheses", "must be an integer in 1..100000"};
+  if (!is_finite(prune_threshold) || prune_threshold < 0.0 || prune_threshold >= 1.0)
+    return ParamError{"/prune_threshold", "must be in [0, 1)"};
+  if (!is_finite(gm_threshold_m) || gm_threshold_m < 0.0)
+    return ParamError{"/gm_threshold", "must be a finite number >= 0"};
+  if (!is_finite(resample_ess_ratio) || resample_ess_ratio < 0.0 || resample_ess_ratio > 1.0)
+    return ParamError{"/resample_ess_ratio", "must be in [0, 1]"};
+  if (!is_finite(entropy_cell_m) || entropy_cell_m <= 0.0)
+    return ParamError{"/entropy_cell", "must be a finite number > 0"};
+  return std::nullopt;
+}
+
+Validation BirthParams::validate() const {
+  if (!is_finite(r_b) || r_b < 0.0 || r_b >= 1.0) return ParamError{"/r_b", "must be in [0, 1)"};
+  if (!is_finite(sigma_m) || sigma_m < 0.0) return ParamError{"/sigma", "must be a finite number >= 0"};
+  return std::nullopt;
+}
+
+}  // namespace unisat

@@ -1,0 +1,41 @@
+// Parameters of the GLMB filter and of adaptive birth, with their documented defaults.
+#pragma once
+
+#include "engine/core/param_error.h"
+
+namespace unisat {
+
+enum class AssociationMethod {
+  Gibbs,  ///< Gibbs sampling of association maps (Vo, Vo and Hoang 2017), the default
+  Murty,  ///< ranked assignment, k best maps per hypothesis (Murty 1968)
+};
+
+struct FilterParams {
+  int particles = 1000;          ///< particles per SMC track
+  int max_hypotheses = 1000;     ///< H_max: hypotheses kept after each step and at start
+  AssociationMethod association = AssociationMethod::Gibbs;
+  double prune_threshold = 1e-9;  ///< hypotheses with a normalised weight below are dropped
+  /// An SMC track whose position spread sqrt(trace Sigma_pos) falls below this (metres)
+  /// becomes a GM track by moment matching.
+  double gm_threshold_m = 10.0;
+  /// Resample an SMC track when its effective sample size falls below this fraction of N.
+  double resample_ess_ratio = 0.5;
+  /// Cell side (metres) of the histogram estimator of SMC track entropy (see entropy.h).
+  double entropy_cell_m = 10.0;
+
+  Validation validate() const;
+};
+
+struct BirthParams {
+  bool enabled = true;
+  /// Largest existence of a birth; a measurement z gives r_B = r_b (1 - r_U(z)), with
+  /// r_U(z) the probability that z was associated to an existing track.
+  double r_b = 0.05;
+  /// Standard deviation (metres) of the birth position around the measurement; 0 means
+  /// the sensor's sigma.
+  double sigma_m = 0.0;
+
+  Validation validate() const;
+};
+
+}  // namespace unisat

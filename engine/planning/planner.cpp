@@ -1,0 +1,108 @@
+#include "engine/planning/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <set>
+#include <thread>
+
+#include "engine/planning/multiobjective_planner.h"
+#include "engine/planning/simple_planners.h"
+#include "engine/planning/unisat_planner.h"
+
+namespace unisat {
+
+Validation PlannerParams::validate() const {
+  if (horizon < 1 || horizon > 10000) return ParamError{"/horizon", "must be an integer in 1..10000"};
+  if (sample_interval < 1 || sample_interval > horizon)
+    return ParamError{"/sample_interval", "must be an integer in 1..horizon"};
+  if (replan_interval < 1 || replan_interval > 10000)
+    return ParamError{"/replan_interval", "must be an integer in 1..10000"};
+  if (threads < 0 || threads > 256) return ParamError{"/threads", "must be an integer in 0..256"};
+  if (!is_finite(grid_cell_m) || grid_cell_m < 1.0) return ParamError{"/grid_cell", "must be a number >= 1"};
+  if (!is_finite(lane_spacing_m) || lane_spacing_m < 0.0)
+    return ParamError{"/lane_spacing", "must be a number >= 0"};
+  return std::nullopt;
+}
+
+Validation PlannerParams::validate_for(const std::string& planner, const Mission& m) const {
+  if (planner == "multiobjective") {
+    const double cells = std::ceil(m.workspace.width_m / grid_cell_m) * std::ceil(m.workspace.height_m / grid_cell_m);
+    if (!(cells <= kMaxGridCells))
+      return ParamError{"/grid_cell", "gives " + std::to_string(static_cast<long long>(std::min(cells, 9e18))) +
+                                          " occupancy cells over the workspace; at most 4000000 (a larger cell)"};
+  }
+  if (planner != "lawnmower") return std::nullopt;
+  const double spacing = lane_spacing_m > 0 ? lane_spacing_m : 2.0 * m.sensor.r_in;
+  if (!(spacing > 0))
+    return ParamError{"/lane_spacing", "must be > 0 when the sensor's r_in is 0 (the default is 2 r_in)"};
+  if (!(std::ceil(m.workspace.height_m / spacing) <= kMaxLanes))
+    return ParamError{"/lane_spacing", "gives more than 100000 lawnmower lanes over the workspace's height"};
+  return std::nullopt;
+}
+
+std::unique_ptr<Planner> make_planner(const std::string& name, const Mission& mission,
+                                      const PlannerParams& params, std::uint64_t seed) {
+  if (name == "unisat") return std::make_unique<UnisatPlanner>(mission, params);
+  if (name == "multiobjective") return std::make_unique<MultiObjectivePlanner>(mission, params);
+  if (name == "lawnmower") return std::make_unique<LawnmowerPlanner>(mission, params);
+  if (name == "random") return std::make_unique<RandomPlanner>(mission, params, seed);
+  return nullptr;
+}
+
+void parallel_for(int n, int threads, const std::function<void(int)>& evaluate) {
+  int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::min(workers, n);
+  if (workers <= 1) {
+    for (int k = 0; k < n; ++k) evaluate(k);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (int k = next++; k < n; k = next++) evaluate(k);
+    });
+}
+
+PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
+                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator) {
+  PlanResult res;
+  res.candidates.resize(static_cast<std::size_t>(agent.num_actions()));
+  std::atomic<bool> stopped{false};
+  parallel_for(agent.num_actions(), params.threads, [&](int a) {
+    PlanCandidate& c = res.candidates[static_cast<std::size_t>(a)];
+    c.action = a;
+    c.path = agent.trajectory(start_m, a, params.horizon);
+    PointEvaluator eval = make_evaluator();
+    int last = 0;
+    for (int j = params.sample_interval; j <= params.horizon; j += params.sample_interval) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        stopped = true;
+        return;
+      }
+      eval(c, c.path[static_cast<std::size_t>(j - 1)], j - last);
+      last = j;
+    }
+  });
+  res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
+  return res;
+}
+
+BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,
+                           const SensorModel& sensor) {
+  std::set<Label> estimated;
+  for (const auto& e : *req.estimates) estimated.insert(e.label);
+  return BeliefRollout(*req.lmb, estimated, motion, sensor, mission.survival, mission.prior_survival,
+                       mission.filter.entropy_cell_m);
+}
+
+int argmax(const std::vector<PlanCandidate>& c) {
+  int best = 0;
+  for (std::size_t k = 1; k < c.size(); ++k)
+    if (c[k].value > c[static_cast<std::size_t>(best)].value) best = static_cast<int>(k);
+  return best;
+}
+
+}  // namespace unisat

@@ -1,0 +1,111 @@
+// Planners choose the agent's next action from the current belief (science brief
+// sections 5-6). Every planner works on the same discrete action set (AgentModel), reports
+// the value and the path of every candidate it considered, and can be cancelled from
+// another thread (the evaluation stops at the next candidate or sample point and the
+// result says so).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/models/agent_model.h"
+#include "engine/planning/belief_rollout.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/lmb.h"
+#include "engine/models/mission.h"
+#include "engine/core/param_error.h"
+#include "engine/core/rng.h"
+
+namespace unisat {
+
+struct PlannerParams {
+  int horizon = 40;           ///< H: look-ahead steps
+  int sample_interval = 10;   ///< belief sampled (and PIMS applied) every this many steps
+  int replan_interval = 10;   ///< steps flown before replanning
+  int threads = 0;            ///< candidate evaluation threads; 0 = hardware concurrency
+  double grid_cell_m = 20.0;  ///< occupancy grid cell of the multi-objective baseline
+  double lane_spacing_m = 0;  ///< lawnmower lane spacing; 0 = 2 r_in
+
+  Validation validate() const;
+  /// What `planner` would build over `m`'s workspace stays bounded: the multi-objective grid
+  /// at most kMaxGridCells cells, the lawnmower at most kMaxLanes lanes (whose default
+  /// spacing 2 r_in must then be > 0). Fields are named relative to the planner parameters.
+  Validation validate_for(const std::string& planner, const Mission& m) const;
+
+  static constexpr double kMaxGridCells = 4e6;
+  static constexpr double kMaxLanes = 1e5;
+};
+
+struct PlanCandidate {
+  Action action = 0;
+  double value = 0.0;          ///< higher is better
+  std::vector<double> objectives;  ///< planner-specific parts of the value (baseline: search, track)
+  std::vector<Vec2> path;      ///< agent positions over the horizon
+};
+
+enum class PlanStatus { Ok, Cancelled };
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::Ok;
+  Action best = 0;
+  std::vector<PlanCandidate> candidates;  ///< in action order
+};
+
+/// What a planner sees at planning time.
+struct PlanRequest {
+  int t = 0;
+  Vec2 agent_m = Vec2::Zero();
+  const Lmb* lmb = nullptr;                       ///< LMB of the filter's belief
+  const std::vector<Estimate>* estimates = nullptr;  ///< the filter's estimate
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  /// Steps flown between two plans.
+  virtual int replan_interval() const = 0;
+  /// Called after every filter update with the scan it used (planners that keep their own
+  /// state, such as the baseline's occupancy grid, update it here).
+  virtual void observe(const Scan& /*scan*/) {}
+  virtual PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) = 0;
+};
+
+/// Names accepted by make_planner.
+inline const std::vector<std::string>& planner_names() {
+  static const std::vector<std::string> names{"unisat", "multiobjective", "lawnmower", "random"};
+  return names;
+}
+
+/// A planner by name; nullptr for an unknown name. `seed` feeds the random planner.
+std::unique_ptr<Planner> make_planner(const std::string& name, const Mission& mission,
+                                      const PlannerParams& params, std::uint64_t seed);
+
+/// Runs `evaluate(k)` for k = 0..n-1 on up to `threads` threads (0 = hardware concurrency).
+/// Each k is evaluated exactly once; results must not depend on scheduling.
+void parallel_for(int n, int threads, const std::function<void(int)>& evaluate);
+
+/// Index of the largest value (the smallest index on ties).
+int argmax(const std::vector<PlanCandidate>& c);
+
+/// Per-candidate evaluation along a trajectory: called at every sample point in order, with
+/// the agent position there and the steps since the previous point. Holds its own state.
+using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m, int steps)>;
+
+/// Evaluates every action of `agent` along its straight trajectory from `start_m` over the
+/// horizon: each candidate gets its path and a fresh evaluator from `make_evaluator`, which
+/// sees the sample points every `sample_interval` steps. Candidates run on up to
+/// params.threads threads; `cancel` stops the evaluation at the next sample point. The
+/// caller sets the values' meaning and picks `best`.
+PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
+                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator);
+
+/// The LMB rollout a planner starts from: the request's LMB, with the labels of its estimate
+/// as the ones the PIMS detects, and the mission's models.
+BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,
+                           const SensorModel& sensor);
+
+}  // namespace unisat

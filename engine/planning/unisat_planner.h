@@ -1,0 +1,32 @@
+// The UniSaT planner (Santos, Moon, Scherer and Nguyen, "UniSaT: Unified-Objective Belief
+// Model and Planner to Search for and Track Multiple Objects"): for every action a, roll the
+// agent along its straight trajectory for the horizon H and, every sample interval, predict
+// the LMB belief and apply the PIMS (belief_rollout.h). The value is the mutual
+// information gained, summed over the sample points,
+//
+//   V(a) = sum_j [ h(X_j | Z_{1:j-1}) - h(X_j | Z_{1:j}) ],
+//
+// which balances search (SMC labels that could be found, or ruled out by negative
+// observations) and track (GM covariances shrunk by a new measurement) with no weight.
+#pragma once
+
+#include "engine/planning/planner.h"
+
+namespace unisat {
+
+class UnisatPlanner : public Planner {
+ public:
+  UnisatPlanner(const Mission& mission, const PlannerParams& params);
+  std::string name() const override { return "unisat"; }
+  int replan_interval() const override { return params_.replan_interval; }
+  PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) override;
+
+ private:
+  Mission mission_;
+  PlannerParams params_;
+  AgentModel agent_;
+  MotionModel motion_;
+  SensorModel sensor_;
+};
+
+}  // namespace unisat

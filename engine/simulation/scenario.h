@@ -1,0 +1,43 @@
+// A simulation scenario: the prior the planner is given (a mission) and the true clusters
+// the ground truth is drawn from, which may differ (science brief sections 7-8). The
+// "random" scenario draws its clusters per run instead (the paper's Random case).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "engine/models/mission.h"
+#include "engine/core/rng.h"
+
+namespace unisat {
+
+/// The paper's random environment: 1..6 Gaussian clusters placed uniformly with a buffer
+/// from the edge, per-axis standard deviations uniform in [min_sigma, max_sigma], a
+/// correlation coefficient uniform in [-max_correlation, max_correlation], and a random
+/// cardinality pmf on 0..max_cardinality (entries uniform in [0, 1], normalised). The prior
+/// equals the truth. The paper samples sigma in [0, 64] and correlation in [-1, 1]; we keep
+/// sigma >= 1 m and |correlation| <= 0.95 so that every covariance is positive definite.
+struct RandomClusters {
+  int min_clusters = 1;
+  int max_clusters = 6;
+  double buffer_m = 100.0;
+  double min_sigma_m = 1.0;
+  double max_sigma_m = 64.0;
+  double max_correlation = 0.95;
+  int max_cardinality = 3;
+
+  Validation validate(const Workspace& ws) const;
+  PopulationPrior draw(const Workspace& ws, Rng& rng) const;
+};
+
+struct Scenario {
+  std::string name;
+  Mission mission;          ///< the prior given to the filter and the planner
+  PopulationPrior truth;    ///< the true clusters (equal to mission.prior unless stated)
+  bool random_start = true; ///< the agent starts at a uniform random point of the workspace
+  std::optional<RandomClusters> random_clusters;
+
+  Validation validate() const;
+};
+
+}  // namespace unisat

@@ -1,0 +1,105 @@
+// A simulated mission (science brief section 7): ground truth drawn from the scenario's
+// true clusters, the agent flying the planner's actions, the simulated sensor, the belief
+// filter, and OSPA(2) between the true tracks and the estimates, step by step.
+//
+// Every random stream is derived from the one seed and kept apart, so that the same seed
+// gives the same world (truth, agent start, random clusters) whichever planner flies it:
+// streams 0 truth, 1 sensor, 2 filter, 3 planner, 4 agent start, 5 random clusters.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/belief/entropy.h"
+#include "engine/belief/glmb_filter.h"
+#include "engine/loop/mission_engine.h"
+#include "engine/simulation/ground_truth.h"
+#include "engine/simulation/ospa2.h"
+#include "engine/planning/planner.h"
+#include "engine/simulation/scenario.h"
+#include "engine/simulation/sensor_simulator.h"
+
+namespace unisat {
+
+/// Which estimates OSPA(2) compares with the truth: every track of the estimate (the
+/// default, as the science brief defines the estimate), SMC tracks of objects still
+/// expected (placed at their cloud's mean) included, or only the found objects (GM tracks,
+/// the track list an operator sees).
+enum class OspaTracks { Found, All };
+
+struct SimulationSetup {
+  Scenario scenario;
+  std::string planner = "unisat";
+  PlannerParams planner_params;
+  Ospa2Params ospa;
+  OspaTracks ospa_tracks = OspaTracks::All;
+  std::uint64_t seed = 1;
+
+  Validation validate() const;
+};
+
+/// What one step did.
+struct StepRecord {
+  int t = 0;
+  Vec2 agent_m = Vec2::Zero();
+  Action action = 0;              ///< the action flown from this step to the next
+  bool replanned = false;
+  PlanResult plan;                ///< the plan in force (fresh when replanned)
+  Scan scan;
+  std::vector<Estimate> estimates;
+  std::vector<TruthObject> truth;
+  std::vector<double> cardinality;
+  double entropy = 0.0;
+  double ospa2 = 0.0;
+  int hypotheses = 0;
+};
+
+struct SimulationSummary {
+  double ospa2_final = 0.0;
+  double ospa2_mean = 0.0;
+  int found = 0;   ///< GM estimates at the end
+  int truth = 0;   ///< true objects
+  int steps = 0;
+  std::vector<double> ospa2_curve;
+};
+
+class Simulation {
+ public:
+  /// The setup must be valid (validate() returns nothing).
+  explicit Simulation(const SimulationSetup& setup);
+
+  bool done() const { return t_ >= duration_; }
+  int t() const { return t_; }
+  /// Runs time step t() and returns what happened.
+  const StepRecord& step();
+  SimulationSummary summary() const;
+
+  const Mission& mission() const { return mission_; }
+  const AgentModel& agent_model() const { return agent_; }
+  const GlmbFilter& filter() const { return engine_->filter(); }
+  /// The last step's LMB and the rest of what the engine computed for it.
+  const EngineStep& engine_step() const { return engine_step_; }
+  const PopulationPrior& truth_prior() const { return truth_prior_; }
+
+ private:
+  SimulationSetup setup_;
+  PopulationPrior truth_prior_;  // before mission_: the constructor fills both together
+  Mission mission_;
+  MotionModel motion_;
+  SensorModel sensor_;
+  AgentModel agent_;
+  Rng truth_rng_, sensor_rng_;
+  std::unique_ptr<MissionEngine> engine_;
+  EngineStep engine_step_;
+  std::vector<TruthObject> objects_;
+  Vec2 agent_pos_;
+  Action action_ = 0;
+  int t_ = 0;
+  int duration_ = 0;
+  Ospa2Accumulator ospa_;
+  StepRecord last_;
+  std::vector<double> curve_;
+};
+
+}  // namespace unisat
