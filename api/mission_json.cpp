@@ -50,6 +50,7 @@ using Names = std::initializer_list<std::pair<const char*, E>>;
 const Names<MotionKind> kMotionNames = {
     {"random_walk", MotionKind::RandomWalk},
     {"near_constant_velocity", MotionKind::NearConstantVelocity}};
+const Names<SmcEntropy> kSmcEntropyNames = {{"weights", SmcEntropy::Weights}, {"histogram", SmcEntropy::Histogram}};
 const Names<AssociationMethod> kAssociationNames = {{"gibbs", AssociationMethod::Gibbs},
                                                     {"murty", AssociationMethod::Murty}};
 
@@ -202,7 +203,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   o.opt("filter", m.filter, [](const json& v, const std::string& p) {
     Object s(v, p,
              {"particles", "max_hypotheses", "association", "prune_threshold", "gm_threshold",
-              "resample_ess_ratio", "entropy_cell"});
+              "resample_ess_ratio", "smc_entropy", "entropy_cell", "gate"});
     FilterParams r;
     s.opt("particles", r.particles, integer);
     s.opt("max_hypotheses", r.max_hypotheses, integer);
@@ -210,7 +211,9 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     s.opt("prune_threshold", r.prune_threshold, num);
     s.opt("gm_threshold", r.gm_threshold_m, num);
     s.opt("resample_ess_ratio", r.resample_ess_ratio, num);
+    s.opt("smc_entropy", r.smc_entropy, choice(kSmcEntropyNames));
     s.opt("entropy_cell", r.entropy_cell_m, num);
+    s.opt("gate", r.gate, num);
     return r;
   });
   o.opt("duration", m.duration_steps, integer);
@@ -324,7 +327,9 @@ json mission_to_json(const Mission& m) {
         {"prune_threshold", f.prune_threshold},
         {"gm_threshold", f.gm_threshold_m},
         {"resample_ess_ratio", f.resample_ess_ratio},
-        {"entropy_cell", f.entropy_cell_m}}},
+        {"smc_entropy", name_of(kSmcEntropyNames, f.smc_entropy)},
+        {"entropy_cell", f.entropy_cell_m},
+        {"gate", f.gate}}},
       {"duration", m.duration_steps}};
 }
 

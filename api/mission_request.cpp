@@ -45,7 +45,7 @@ std::string read_planner(const json& v, const std::string& at) {
   std::string p = json_reader::str(v, at);
   const auto& names = planner_names();
   if (std::find(names.begin(), names.end(), p) == names.end())
-    fail(at, "must be one of unisat, multiobjective, lawnmower, random");
+    fail(at, "must be one of " + planner_names_text());
   return p;
 }
 

@@ -90,8 +90,9 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan,
 std::vector<ParticleSample> sample_particles(const Lmb& lmb, std::size_t max) {
   std::vector<ParticleSample> out;
   for (const auto& c : lmb.components) {
-    const auto* cloud = std::get_if<ParticleCloud>(&c.density);
-    if (!cloud || cloud->size() == 0) continue;
+    // The SMC part of the label's mixture (the whole label when it has only that part).
+    if (!(c.smc_weight > 0.0) || c.cloud.size() == 0) continue;
+    const ParticleCloud* cloud = &c.cloud;
     ParticleSample s;
     s.label = c.label.str();
     s.r = c.r;

@@ -4,6 +4,7 @@ add_library(unisat_engine
   belief/belief_init.cpp
   belief/entropy.cpp
   belief/estimator.cpp
+  belief/factored_glmb.cpp
   belief/glmb.cpp
   belief/glmb_filter.cpp
   belief/label.cpp

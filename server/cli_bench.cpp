@@ -215,7 +215,7 @@ int run_bench(const std::vector<std::string>& argv) {
   if (cfg.runs == 0) return fail("--runs is required");
   for (const auto& p : cfg.planners)
     if (std::find(planner_names().begin(), planner_names().end(), p) == planner_names().end())
-      return fail("--planners: unknown planner '" + p + "' (unisat, multiobjective, lawnmower, random)");
+      return fail("--planners: unknown planner '" + p + "' (" + planner_names_text() + ")");
 
   std::vector<Scenario> scenarios;
   std::vector<std::string> scenario_names;

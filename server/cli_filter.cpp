@@ -27,7 +27,7 @@ constexpr const char* kUsage =
 
 int fail(const std::string& msg) { return usage_error("filter", kUsage, msg); }
 
-std::string summary_line(const Glmb& g, const std::vector<Estimate>& est, double h, const StepSummary& s) {
+std::string summary_line(const FactoredGlmb& g, const std::vector<Estimate>& est, double h, const StepSummary& s) {
   const auto pmf = g.cardinality();
   double mean = 0.0;
   for (std::size_t n = 0; n < pmf.size(); ++n) mean += static_cast<double>(n) * pmf[n];
@@ -35,8 +35,8 @@ std::string summary_line(const Glmb& g, const std::vector<Estimate>& est, double
   for (const auto& e : est) gm += e.kind == TrackKind::Gm ? 1 : 0;
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "t=%4d  hypotheses=%4zu  tracks=%3d  E[n]=%6.3f  MAP n=%2d  found(gm)=%2d  entropy=%9.3f",
-                g.t, g.hyps.size(), s.tracks, mean, map_cardinality(pmf), gm, h);
+                "t=%4d  hypotheses=%4d  factors=%2zu  tracks=%3d  E[n]=%6.3f  MAP n=%2d  found(gm)=%2d  entropy=%9.3f",
+                g.t, g.hypotheses(), g.factors.size(), s.tracks, mean, map_cardinality(pmf), gm, h);
   return buf;
 }
 
@@ -76,9 +76,10 @@ int run_filter(const std::vector<std::string>& argv) {
   if (!sf) return fail("cannot open scans file '" + *scans_path + "'");
 
   GlmbFilter filter(mission, filter_seed(seed));
-  spdlog::info("filter: mission '{}', {} clusters, {} initial hypotheses (cap dropped {:.3g} of the prior mass), seed {}",
-               mission.name, mission.prior.clusters.size(), filter.belief().hyps.size(),
-               filter.init_info().dropped_mass, seed);
+  spdlog::info("filter: mission '{}', {} clusters, {} initial hypotheses in {} factors (the joint GLMB would hold {:.4g}; "
+               "the cap dropped {:.3g} of the prior mass), seed {}",
+               mission.name, mission.prior.clusters.size(), filter.belief().hypotheses(), filter.belief().factors.size(),
+               filter.init_info().full_hypotheses, filter.init_info().dropped_mass, seed);
   std::string line;
   int line_no = 0;
   int scans = 0;
@@ -92,10 +93,10 @@ int run_filter(const std::vector<std::string>& argv) {
     if (auto* e = std::get_if<ParamError>(&scan)) return fail(where + ": " + e->field + ": " + e->reason);
     StepSummary summary;
     if (auto e = filter.step(std::get<Scan>(scan), &summary)) return fail(where + ": " + e->field + ": " + e->reason);
-    const Glmb& g = filter.belief();
+    const FactoredGlmb& g = filter.belief();
     const Lmb lmb = to_lmb(g);
     const auto est = estimate(g, lmb);
-    const double h = lmb_entropy(lmb, mission.filter.entropy_cell_m);
+    const double h = lmb_entropy(lmb, EntropyParams::of(mission.filter));
     const std::string out = format == "json" ? api::belief_line_json(g, lmb, est, h).dump()
                                              : summary_line(g, est, h, summary);
     std::fwrite(out.data(), 1, out.size(), stdout);

@@ -12,7 +12,7 @@ namespace unisat::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: unisat simulate --scenario FILE|NAME --planner unisat|multiobjective|lawnmower|random --seed N\n"
+    "usage: unisat simulate --scenario FILE|NAME --planner unisat|multiobjective|multiobjective-informed|lawnmower|random --seed N\n"
     "                       [--steps T] [--ospa-tracks found|all]\n"
     "  Simulates one mission: one JSON line per step (agent, action, candidates with values,\n"
     "  estimates, OSPA(2)), then {\"summary\": {...}}. NAME is one of the built-in scenarios:\n"

@@ -1,8 +1,12 @@
 // Closed-form checks and invariants of the joint GLMB prediction-update.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <numbers>
+#include <string>
 
 #include "engine/belief/entropy.h"
 #include "engine/belief/estimator.h"
@@ -16,6 +20,19 @@ using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 namespace {
+
+/// The belief's only factor (tests whose belief is one cluster).
+const Glmb& only_factor(const FactoredGlmb& b) {
+  REQUIRE(b.factors.size() == 1);
+  return b.factors.front();
+}
+
+/// The product of the factors' total weights (1 when every factor is normalised).
+double total_weight(const FactoredGlmb& b) {
+  double w = 1.0;
+  for (const auto& f : b.factors) w *= f.total_weight();
+  return w;
+}
 
 double sum(const std::vector<double>& v) {
   double s = 0.0;
@@ -54,12 +71,12 @@ TEST_CASE("an empty scan reweights the particles under the sensor by 1 - P_D", "
   m.survival = 1.0;
   m.birth.enabled = false;
   GlmbFilter f(m, 3);
-  const ParticleCloud before = *f.belief().tracks[0].cloud();
+  const ParticleCloud before = *only_factor(f.belief()).tracks[0].cloud();
   const Vec2 agent(650, 600);
   REQUIRE(f.step(scan_at(0, agent)) == std::nullopt);
   // The single-label hypothesis is the only one (P_S = 1, no birth): its track is the miss.
-  REQUIRE(f.belief().hyps.size() == 1);
-  const ParticleCloud* after = f.belief().tracks[0].cloud();
+  REQUIRE(only_factor(f.belief()).hyps.size() == 1);
+  const ParticleCloud* after = only_factor(f.belief()).tracks[0].cloud();
   REQUIRE(after != nullptr);
   REQUIRE(after->size() == before.size());
   SensorModel s(m.sensor);
@@ -96,7 +113,7 @@ TEST_CASE("a single GM track and a detection give exactly the Kalman posterior",
   const Vec4 mean = prior.mean + K * (z - prior.pos_mean());
   const Mat4 cov = prior.cov - K * prior.cov.topRows<2>();
 
-  const Glmb& post = f.belief();
+  const Glmb& post = only_factor(f.belief());
   REQUIRE(post.hyps.size() == 2);  // detected by z, or missed (P_S = 1: it cannot die)
   const Gaussian* detected = nullptr;
   const Gaussian* missed = nullptr;
@@ -128,10 +145,10 @@ TEST_CASE("a single GM track and a detection give exactly the Kalman posterior",
 TEST_CASE("a zero-step prediction changes nothing", "[filter]") {
   Mission m = test::small_mission({0.3, 0.4, 0.3}, 50.0);
   GlmbFilter f(m, 5);
-  const Glmb before = f.belief();
+  const Glmb before = only_factor(f.belief());
   // An agent far from the cloud: no particle in view, and no time passes.
   REQUIRE(f.step(scan_at(0, Vec2(0, 0))) == std::nullopt);
-  const Glmb& after = f.belief();
+  const Glmb& after = only_factor(f.belief());
   REQUIRE(after.hyps.size() == before.hyps.size());
   for (std::size_t i = 0; i < after.hyps.size(); ++i) CHECK_THAT(after.hyps[i].log_w, WithinAbs(before.hyps[i].log_w, 1e-12));
   REQUIRE(after.tracks.size() == before.tracks.size());
@@ -185,9 +202,9 @@ SceneRun run_scene(GlmbFilter& f, int scans, std::uint64_t truth_seed) {
     const SimulatedScan s = simulate_scan(t, agent, out.truth, sensor, rng);
     REQUIRE(f.step(s.scan) == std::nullopt);
     out.pmfs.push_back(f.belief().cardinality());
-    out.hyp_weight_sums.push_back(f.belief().total_weight());
+    out.hyp_weight_sums.push_back(total_weight(f.belief()));
     const Lmb lmb = to_lmb(f.belief());
-    out.entropies.push_back(lmb_entropy(lmb, f.mission().filter.entropy_cell_m));
+    out.entropies.push_back(lmb_entropy(lmb, EntropyParams::of(f.mission().filter)));
   }
   return out;
 }
@@ -197,7 +214,7 @@ SceneRun run_scene(GlmbFilter& f, int scans, std::uint64_t truth_seed) {
 TEST_CASE("a 50-scan run with clutter finds and keeps the objects of a scripted scene", "[filter][scene]") {
   GlmbFilter f(scene_mission(), 11);
   const SceneRun run = run_scene(f, 50, 99);
-  const Glmb& g = f.belief();
+  const FactoredGlmb& g = f.belief();
   const Lmb lmb = to_lmb(g);
   const auto est = estimate(g, lmb);
   CHECK(map_cardinality(g.cardinality()) == 3);
@@ -225,14 +242,16 @@ TEST_CASE("weights and cardinality pmfs sum to one after every step", "[filter][
     CHECK_THAT(run.hyp_weight_sums[k], WithinAbs(1.0, 1e-9));
     CHECK(std::isfinite(run.entropies[k]));
   }
-  for (const auto& tr : f.belief().tracks) {
-    if (const auto* c = tr.cloud()) {
-      double s = 0.0;
-      for (double lw : c->log_w) s += std::exp(lw);
-      CHECK_THAT(s, WithinAbs(1.0, 1e-9));
+  for (const auto& fac : f.belief().factors) {
+    for (const auto& tr : fac.tracks) {
+      if (const auto* c = tr.cloud()) {
+        double s = 0.0;
+        for (double lw : c->log_w) s += std::exp(lw);
+        CHECK_THAT(s, WithinAbs(1.0, 1e-9));
+      }
     }
+    CHECK(static_cast<int>(fac.hyps.size()) <= f.mission().filter.max_hypotheses);
   }
-  CHECK(static_cast<int>(f.belief().hyps.size()) <= f.mission().filter.max_hypotheses);
 }
 
 TEST_CASE("the same seed gives the same output bit for bit", "[filter][scene]") {
@@ -240,10 +259,14 @@ TEST_CASE("the same seed gives the same output bit for bit", "[filter][scene]") 
   const SceneRun ra = run_scene(a, 25, 8), rb = run_scene(b, 25, 8), rc = run_scene(c, 25, 8);
   CHECK(ra.pmfs == rb.pmfs);
   CHECK(ra.entropies == rb.entropies);
-  CHECK(a.belief().hyps.size() == b.belief().hyps.size());
-  for (std::size_t i = 0; i < a.belief().hyps.size(); ++i) {
-    CHECK(a.belief().hyps[i].log_w == b.belief().hyps[i].log_w);
-    CHECK(a.belief().hyps[i].tracks == b.belief().hyps[i].tracks);
+  REQUIRE(a.belief().factors.size() == b.belief().factors.size());
+  for (std::size_t k = 0; k < a.belief().factors.size(); ++k) {
+    const Glmb &fa = a.belief().factors[k], &fb = b.belief().factors[k];
+    REQUIRE(fa.hyps.size() == fb.hyps.size());
+    for (std::size_t i = 0; i < fa.hyps.size(); ++i) {
+      CHECK(fa.hyps[i].log_w == fb.hyps[i].log_w);
+      CHECK(fa.hyps[i].tracks == fb.hyps[i].tracks);
+    }
   }
   CHECK(ra.entropies != rc.entropies);  // another seed, other particles
 }
@@ -269,7 +292,7 @@ TEST_CASE("expected objects keep their existence over time, found ones decay by 
   m.prior_survival = 1.0;
   m.birth.enabled = false;
   GlmbFilter init(m, 2);
-  Glmb g = init.belief();
+  Glmb g = only_factor(init.belief());
   Gaussian found;
   found.mean << 900, 900, 0, 0;
   found.cov = Vec4(25, 25, 0, 0).asDiagonal();
@@ -314,13 +337,328 @@ TEST_CASE("every prior kind and the near-constant-velocity model run through the
   for (int t = 0; t < 20; ++t) {
     const Vec2 agent(560 + 5.0 * t, 560);
     REQUIRE(f.step(simulate_scan(t, agent, truth, sensor, rng).scan) == std::nullopt);
-    CHECK_THAT(f.belief().total_weight(), WithinAbs(1.0, 1e-9));
+    CHECK_THAT(total_weight(f.belief()), WithinAbs(1.0, 1e-9));
   }
   const Lmb lmb = to_lmb(f.belief());
-  CHECK(std::isfinite(lmb_entropy(lmb, m.filter.entropy_cell_m)));
+  CHECK(std::isfinite(lmb_entropy(lmb, EntropyParams::of(m.filter))));
   // The object under the sensor has been found.
   bool found = false;
   for (const auto& c : lmb.components)
     found = found || (c.kind() == TrackKind::Gm && c.r > 0.5 && (c.moments().pos_mean() - truth[0]).norm() < 15.0);
   CHECK(found);
+}
+
+// --- The factored belief against a brute-force joint GLMB update ---------------------------
+//
+// The reference enumerates every hypothesis of the product of the factors and every
+// association map of each (died, missed, or detected by one measurement, each measurement
+// used at most once), with no pruning and no gate, and merges children with the same labels
+// and histories (eq. 4-6). It knows nothing of factors, groups or Gibbs sampling.
+namespace brute {
+
+struct Obj {
+  Label label;
+  Gaussian g;          // GM tracks
+  const ParticleCloud* cloud = nullptr;  // SMC tracks (one step at t = 0 only), kept alive by:
+  std::shared_ptr<TrackDensity> density;
+  std::string hist;    // association history
+};
+struct Hyp {
+  std::vector<Obj> objs;  // sorted by label
+  double w;
+};
+
+std::vector<Hyp> product(const FactoredGlmb& b) {
+  std::vector<Hyp> out{Hyp{{}, 1.0}};
+  for (const auto& f : b.factors) {
+    std::vector<Hyp> next;
+    for (const auto& h : out)
+      for (const auto& fh : f.hyps) {
+        Hyp c = h;
+        c.w *= std::exp(fh.log_w);
+        for (int t : fh.tracks) {
+          const Track& tr = f.tracks[static_cast<std::size_t>(t)];
+          Obj o;
+          o.label = tr.label;
+          if (tr.gaussian()) o.g = *tr.gaussian();
+          o.cloud = tr.cloud();
+          o.density = tr.density;
+          c.objs.push_back(o);
+        }
+        std::sort(c.objs.begin(), c.objs.end(), [](const Obj& a, const Obj& b) { return a.label < b.label; });
+        next.push_back(std::move(c));
+      }
+    out = std::move(next);
+  }
+  return out;
+}
+
+std::vector<Hyp> step(const std::vector<Hyp>& in, const Scan& scan, int steps, const Mission& m) {
+  const MotionModel motion(m.motion);
+  const SensorModel s(m.sensor);
+  const double kappa = m.sensor.clutter_rate / (std::numbers::pi * m.sensor.r_out * m.sensor.r_out);
+  const Mat2 R = Mat2::Identity() * m.sensor.sigma * m.sensor.sigma;
+  const std::size_t nz = scan.detections_m.size();
+  std::map<std::string, Hyp> children;
+  for (const Hyp& h : in) {
+    std::vector<Obj> pred = h.objs;
+    for (auto& o : pred)
+      for (int k = 0; k < steps; ++k) o.g = motion.predict(o.g);
+    // Recursive enumeration of the maps.
+    std::vector<int> used(nz, 0);
+    std::vector<Obj> kept;
+    std::function<void(std::size_t, double)> rec = [&](std::size_t k, double w) {
+      if (w == 0.0) return;
+      if (k == pred.size()) {
+        std::string key;
+        for (const auto& o : kept) key += o.label.str() + o.hist + ";";
+        auto [it, fresh] = children.try_emplace(key, Hyp{kept, 0.0});
+        it->second.w += w;
+        return;
+      }
+      const Obj& o = pred[k];
+      const bool is_smc = o.cloud != nullptr;
+      const double ps = std::pow(is_smc ? m.prior_survival : m.survival, steps);
+      rec(k + 1, w * (1.0 - ps));  // died
+      // Missed: <1 - P_D, p>.
+      double miss = 0.0;
+      if (is_smc) {
+        for (std::size_t i = 0; i < o.cloud->size(); ++i)
+          miss += std::exp(o.cloud->log_w[i]) * (1.0 - s.p_d(scan.agent_m, o.cloud->px[i], o.cloud->py[i]));
+      } else {
+        miss = 1.0 - s.p_d(scan.agent_m, o.g.mean(0), o.g.mean(1));
+      }
+      Obj om = o;
+      om.hist += "|0";
+      kept.push_back(om);
+      rec(k + 1, w * ps * miss);
+      kept.pop_back();
+      for (std::size_t j = 0; j < nz; ++j) {
+        if (used[j]) continue;
+        const Vec2& z = scan.detections_m[j];
+        double lik = 0.0;
+        Obj od = o;
+        if (is_smc) {
+          for (std::size_t i = 0; i < o.cloud->size(); ++i) {
+            const Vec2 e = z - Vec2(o.cloud->px[i], o.cloud->py[i]);
+            lik += std::exp(o.cloud->log_w[i]) * s.p_d(scan.agent_m, o.cloud->px[i], o.cloud->py[i]) *
+                   std::exp(-0.5 * e.squaredNorm() / R(0, 0)) / (2 * std::numbers::pi * R(0, 0));
+          }
+        } else {
+          const Mat2 S = o.g.pos_cov() + R;
+          const Vec2 e = z - o.g.pos_mean();
+          lik = s.p_d(scan.agent_m, o.g.mean(0), o.g.mean(1)) * std::exp(-0.5 * e.dot(S.inverse() * e)) /
+                (2 * std::numbers::pi * std::sqrt(S.determinant()));
+          const Eigen::Matrix<double, 4, 2> K = o.g.cov.leftCols<2>() * S.inverse();
+          od.g.mean = o.g.mean + K * e;
+          od.g.cov = o.g.cov - K * o.g.cov.topRows<2>();
+        }
+        od.hist += "|" + std::to_string(j + 1);
+        used[j] = 1;
+        kept.push_back(od);
+        rec(k + 1, w * ps * lik / kappa);
+        kept.pop_back();
+        used[j] = 0;
+      }
+    };
+    rec(0, h.w);
+  }
+  std::vector<Hyp> out;
+  double total = 0.0;
+  for (auto& [key, c] : children) total += c.w;
+  for (auto& [key, c] : children) {
+    c.w /= total;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<double> cardinality(const std::vector<Hyp>& hs) {
+  std::vector<double> p;
+  for (const auto& h : hs) {
+    if (p.size() <= h.objs.size()) p.resize(h.objs.size() + 1, 0.0);
+    p[h.objs.size()] += h.w;
+  }
+  return p;
+}
+
+std::map<Label, double> existence(const std::vector<Hyp>& hs) {
+  std::map<Label, double> r;
+  for (const auto& h : hs)
+    for (const auto& o : h.objs) r[o.label] += h.w;
+  return r;
+}
+
+/// The mean position of each label's density, weighted over the hypotheses holding it.
+std::map<Label, Vec2> means(const std::vector<Hyp>& hs) {
+  std::map<Label, Vec2> sum;
+  std::map<Label, double> w;
+  for (const auto& h : hs)
+    for (const auto& o : h.objs) {
+      auto [it, fresh] = sum.try_emplace(o.label, Vec2::Zero());
+      it->second += h.w * o.g.pos_mean();
+      w[o.label] += h.w;
+    }
+  for (auto& [l, v] : sum) v /= w[l];
+  return sum;
+}
+
+}  // namespace brute
+
+namespace {
+
+Glmb gm_factor(std::vector<std::pair<Label, Vec2>> labels, std::vector<std::pair<std::vector<int>, double>> hyps) {
+  Glmb g;
+  for (const auto& [l, x] : labels) {
+    Gaussian d;
+    d.mean << x.x(), x.y(), 0, 0;
+    d.cov = Vec4(25, 25, 0, 0).asDiagonal();
+    g.tracks.push_back(Track{l, std::make_shared<TrackDensity>(d)});
+  }
+  for (auto& [t, w] : hyps) g.hyps.push_back(Hypothesis{t, std::log(w)});
+  return g;
+}
+
+void check_against(const GlmbFilter& f, const std::vector<brute::Hyp>& ref, bool means) {
+  const auto pf = f.belief().cardinality(), pr = brute::cardinality(ref);
+  REQUIRE(pf.size() >= pr.size());
+  for (std::size_t n = 0; n < pf.size(); ++n) CHECK_THAT(pf[n], WithinAbs(n < pr.size() ? pr[n] : 0.0, 1e-9));
+  const Lmb lmb = to_lmb(f.belief());
+  const auto r = brute::existence(ref);
+  const auto mu = brute::means(ref);
+  for (const auto& [label, rr] : r) {
+    const auto it = std::find_if(lmb.components.begin(), lmb.components.end(), [&](const LmbComponent& c) { return c.label == label; });
+    if (rr < 1e-12) continue;
+    REQUIRE(it != lmb.components.end());
+    CHECK_THAT(it->r, WithinAbs(rr, 1e-9));
+    if (means) CHECK_THAT((it->moments().pos_mean() - mu.at(label)).norm(), WithinAbs(0.0, 1e-6));
+  }
+  for (const auto& c : lmb.components) CHECK(r.count(c.label) == 1);
+}
+
+Mission exact_mission(double gate) {
+  Mission m = test::small_mission({0.0, 1.0});
+  m.survival = 0.95;
+  m.birth.enabled = false;
+  m.sensor.clutter_rate = 0.5;
+  m.filter.association = AssociationMethod::Murty;
+  m.filter.max_hypotheses = 100000;  // Murty then gives every map: no truncation
+  m.filter.prune_threshold = 0.0;
+  m.filter.gate = gate;
+  return m;
+}
+
+FactoredGlmb three_factors(double b_x, Vec2 a2_at) {
+  FactoredGlmb b;
+  const Label a1 = Label::prior(0, 1), a2 = Label::prior(0, 2), b1 = Label::prior(1, 1), c1 = Label::prior(2, 1);
+  b.factors.push_back(gm_factor({{a1, {600, 600}}, {a2, a2_at}}, {{{}, 0.2}, {{0}, 0.5}, {{0, 1}, 0.3}}));
+  b.factors.push_back(gm_factor({{b1, {b_x, 600}}}, {{{}, 0.4}, {{0}, 0.6}}));
+  b.factors.push_back(gm_factor({{c1, {1000, 1000}}}, {{{}, 0.5}, {{0}, 0.5}}));  // never in view
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("the factored belief equals the joint GLMB update when nothing is truncated", "[filter][factors]") {
+  // No gate: every detection couples every row in view, so factors A and B are merged and
+  // updated as one; C (out of view) is updated alone (it can die).
+  const Mission m = exact_mission(1.0);
+  const FactoredGlmb start = three_factors(700, Vec2(640, 600));
+  GlmbFilter f(m, start, 1);
+  GlmbFilter joint(m, joint_glmb(start, 1000), 1);  // the product as one GLMB
+  std::vector<brute::Hyp> ref = brute::product(start);
+  const std::vector<Scan> scans{scan_at(0, Vec2(650, 600), {{601, 599}, {580, 500}}),
+                                scan_at(1, Vec2(650, 600), {{671, 601}}),
+                                scan_at(3, Vec2(650, 600), {})};
+  int last_t = 0;
+  for (const Scan& s : scans) {
+    REQUIRE(f.step(s) == std::nullopt);
+    REQUIRE(joint.step(s) == std::nullopt);
+    ref = brute::step(ref, s, s.t - last_t, m);
+    last_t = s.t;
+    INFO("scan at t = " << s.t);
+    check_against(f, ref, true);
+    check_against(joint, ref, true);
+  }
+  CHECK(f.belief().factors.size() == 2);  // A and B merged, C apart
+}
+
+TEST_CASE("factors that no detection couples are updated apart, and still equal the joint update", "[filter][factors]") {
+  // With the gate, a detection 5 m from A1 is outside B1's gate (160 m away) and the other way
+  // round: A and B stay separate factors. Every term the gate leaves out weighs e^-60 or less
+  // (A2 is 80 m from A1's detections).
+  const Mission m = exact_mission(0.999);
+  const FactoredGlmb start = three_factors(760, Vec2(600, 680));
+  GlmbFilter f(m, start, 1);
+  std::vector<brute::Hyp> ref = brute::product(start);
+  const std::vector<Scan> scans{scan_at(0, Vec2(680, 600), {{601, 599}, {762, 603}}),
+                                scan_at(1, Vec2(680, 600), {{758, 600}}), scan_at(2, Vec2(680, 600), {})};
+  int last_t = 0;
+  for (const Scan& s : scans) {
+    StepSummary sum;
+    REQUIRE(f.step(s, &sum) == std::nullopt);
+    ref = brute::step(ref, s, s.t - last_t, m);
+    last_t = s.t;
+    INFO("scan at t = " << s.t);
+    check_against(f, ref, true);
+    CHECK(sum.factors == 3);
+    CHECK(sum.groups == (s.t == 0 ? 2 : 3));  // each factor alone (C once time passes: it can die)
+  }
+}
+
+TEST_CASE("the first update of the prior's particle clouds equals the joint update", "[filter][factors]") {
+  // Two clusters in view, one far away; SMC tracks, a scan at t = 0 (no prediction).
+  Mission m = exact_mission(0.999);
+  m.prior.clusters = {test::gaussian_cluster("near", Vec2(600, 600), 15, {0.2, 0.5, 0.3}),
+                      test::gaussian_cluster("side", Vec2(700, 640), 10, {0.6, 0.4}),
+                      test::gaussian_cluster("far", Vec2(150, 1100), 30, {0.1, 0.2, 0.7})};
+  m.filter.particles = 300;
+  GlmbFilter f(m, 5);
+  REQUIRE(f.belief().factors.size() == 3);
+  const std::vector<brute::Hyp> start = brute::product(f.belief());
+  const Scan s = scan_at(0, Vec2(640, 600), {{602, 597}, {698, 641}, {560, 700}});
+  REQUIRE(f.step(s) == std::nullopt);
+  check_against(f, brute::step(start, s, 0, m), false);
+  // The far cluster keeps its prior exactly: r = P(N >= i).
+  const Lmb lmb = to_lmb(f.belief());
+  for (const auto& c : lmb.components)
+    if (c.label.a == 2) CHECK_THAT(c.r, WithinAbs(c.label.b == 1 ? 0.9 : 0.7, 1e-12));
+}
+
+TEST_CASE("clusters the sensor never sees keep their prior for 500 scans", "[filter][factors]") {
+  // The agent hovers over one cluster with two objects and clutter (1 false detection a scan);
+  // three other clusters lie far out of view. Each of their labels keeps r = P(N_c >= i).
+  Mission m = test::small_mission({0.1, 0.3, 0.4, 0.2}, 20.0);
+  m.sensor.clutter_rate = 1.0;
+  m.filter.particles = 200;
+  m.prior.clusters.push_back(test::gaussian_cluster("south-west", Vec2(150, 150), 30, {0.1, 0.2, 0.7}));
+  m.prior.clusters.push_back(test::gaussian_cluster("south-east", Vec2(1050, 150), 30, {0.5, 0.2, 0.3}));
+  m.prior.clusters.push_back(test::gaussian_cluster("north-west", Vec2(150, 1100), 30, {0.0, 0.3, 0.5, 0.2}));
+  REQUIRE(!m.validate());
+  const std::map<Label, double> prior_r{{Label::prior(1, 1), 0.9}, {Label::prior(1, 2), 0.7},
+                                        {Label::prior(2, 1), 0.5}, {Label::prior(2, 2), 0.3},
+                                        {Label::prior(3, 1), 1.0}, {Label::prior(3, 2), 0.7},
+                                        {Label::prior(3, 3), 0.2}};
+  GlmbFilter f(m, 17);
+  Rng rng(18);
+  const SensorModel sensor(m.sensor);
+  std::vector<Vec2> truth{{590, 595}, {615, 610}};
+  for (int t = 0; t < 500; ++t) {
+    for (auto& x : truth) x += Vec2(rng.normal(), rng.normal());
+    REQUIRE(f.step(simulate_scan(t, Vec2(600, 600), truth, sensor, rng).scan) == std::nullopt);
+  }
+  const Lmb lmb = to_lmb(f.belief());
+  for (const auto& [label, r] : prior_r) {
+    const auto it = std::find_if(lmb.components.begin(), lmb.components.end(), [&](const LmbComponent& c) { return c.label == label; });
+    REQUIRE(it != lmb.components.end());
+    INFO(label.str());
+    CHECK_THAT(it->r, WithinAbs(r, 0.01));
+    CHECK_THAT(it->r, WithinAbs(r, 1e-12));  // exactly, in fact: a factor out of view keeps its weights
+  }
+  // The cluster under the sensor holds the two objects, found.
+  const auto est = estimate(f.belief(), lmb);
+  int found = 0;
+  for (const auto& e : est) found += e.kind == TrackKind::Gm && (e.moments.pos_mean() - truth[0]).norm() < 15.0 ? 1 : 0;
+  for (const auto& e : est) found += e.kind == TrackKind::Gm && (e.moments.pos_mean() - truth[1]).norm() < 15.0 ? 1 : 0;
+  CHECK(found >= 2);
 }

@@ -1,9 +1,11 @@
 // GLMB to LMB conversion and the estimator.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/belief/estimator.h"
+#include "engine/belief/factored_glmb.h"
 #include "engine/belief/lmb.h"
 
 using namespace unisat;
@@ -55,6 +57,111 @@ TEST_CASE("the estimate is the best hypothesis of the MAP cardinality", "[estima
   CHECK(est[1].label == c);
   CHECK_THAT(est[0].r, WithinAbs(0.8, 1e-12));
   CHECK_THAT(est[1].moments.mean(0), WithinAbs(50, 1e-12));
+}
+
+namespace {
+
+Track smc(Label l, double x, double y, int n) {
+  std::vector<Vec2> pos;
+  for (int i = 0; i < n; ++i) pos.emplace_back(x + i, y);
+  return Track{l, std::make_shared<TrackDensity>(ParticleCloud::from_positions(pos))};
+}
+
+}  // namespace
+
+TEST_CASE("a label with SMC and GM histories keeps both parts of its mixture", "[lmb][mixture]") {
+  // c2:3 missed in one hypothesis (its cloud far west) and detected in another (a GM track):
+  // p_l is the mixture 0.5/0.8 cloud + 0.3/0.8 Gaussian, never one wide Gaussian between them.
+  Glmb g;
+  const Label a = Label::prior(2, 3);
+  g.tracks = {smc(a, 100, 500, 10), gm(a, 600, 600, 4)};
+  g.hyps = {{{0}, std::log(0.5)}, {{1}, std::log(0.3)}, {{}, std::log(0.2)}};
+  const Lmb lmb = to_lmb(g);
+  REQUIRE(lmb.components.size() == 1);
+  const LmbComponent& c = lmb.components[0];
+  CHECK_THAT(c.r, WithinAbs(0.8, 1e-12));
+  CHECK_THAT(c.smc_weight, WithinAbs(0.625, 1e-12));
+  REQUIRE(c.gm.size() == 1);
+  CHECK_THAT(c.gm[0].weight, WithinAbs(0.375, 1e-12));
+  CHECK(c.gm[0].g.mean(0) == 600.0);
+  CHECK(c.cloud.size() == 10);
+  CHECK(c.mixed());
+  CHECK(c.kind() == TrackKind::Smc);
+  // The moments of the whole mixture: its mean lies between the parts.
+  CHECK_THAT(c.moments().mean(0), WithinAbs(0.625 * 104.5 + 0.375 * 600, 1e-9));
+  CHECK_THAT(c.gm_moments().mean(0), WithinAbs(600, 1e-12));
+}
+
+TEST_CASE("a label with many GM histories keeps the heaviest and merges the rest into the nearest", "[lmb][mixture]") {
+  Glmb g;
+  const Label a = Label::birth(1, 0);
+  const int n = static_cast<int>(kMaxGaussianParts) + 4;
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    g.tracks.push_back(gm(a, 100.0 * i, 0, 4));
+    const double w = 1.0 / (i + 1);
+    total += w;
+    g.hyps.push_back({{i}, std::log(w)});
+  }
+  g.normalise();
+  const Lmb lmb = to_lmb(g);
+  REQUIRE(lmb.components.size() == 1);
+  const auto& parts = lmb.components[0].gm;
+  REQUIRE(parts.size() == kMaxGaussianParts);
+  double wsum = 0.0;
+  for (const auto& p : parts) wsum += p.weight;
+  CHECK_THAT(wsum, WithinAbs(1.0, 1e-12));
+  // The lightest kept part (at x = 1500) took the four lighter ones (x = 1600..1900), and the
+  // parts are sorted again by weight.
+  for (std::size_t i = 1; i < parts.size(); ++i) CHECK(parts[i - 1].weight >= parts[i].weight);
+  const auto merged = std::find_if(parts.begin(), parts.end(), [](const GaussianPart& p) { return p.g.mean(0) > 1500; });
+  REQUIRE(merged != parts.end());
+  const auto& last = *merged;
+  double w_tail = 0.0, x_tail = 0.0;
+  for (int i = 15; i < n; ++i) {
+    w_tail += 1.0 / (i + 1) / total;
+    x_tail += 100.0 * i / (i + 1) / total;
+  }
+  CHECK_THAT(last.weight, WithinAbs(w_tail, 1e-12));
+  CHECK_THAT(last.g.mean(0), WithinAbs(x_tail / w_tail, 1e-9));
+}
+
+TEST_CASE("the LMB and the estimate of a factored belief are those of the product", "[lmb][estimator]") {
+  // Three factors; the product's estimate (formed explicitly) and the one found by dynamic
+  // programming over the factors agree, for many random weightings.
+  Rng rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    FactoredGlmb fg;
+    for (int f = 0; f < 3; ++f) {
+      Glmb g;
+      const Label l1 = Label::prior(f, 1), l2 = Label::prior(f, 2);
+      g.tracks = {gm(l1, 100.0 * f, 0, 4), gm(l2, 100.0 * f, 50, 4), gm(l1, 100.0 * f + 10, 0, 9)};
+      g.hyps = {{{}, std::log(rng.uniform() + 1e-3)},
+                {{0}, std::log(rng.uniform() + 1e-3)},
+                {{2}, std::log(rng.uniform() + 1e-3)},
+                {{0, 1}, std::log(rng.uniform() + 1e-3)}};
+      g.normalise();
+      fg.factors.push_back(std::move(g));
+    }
+    const Glmb joint = joint_glmb(fg, 1000);
+    REQUIRE(joint.hyps.size() == 64);
+    const auto pf = fg.cardinality(), pj = joint.cardinality();
+    REQUIRE(pf.size() == pj.size());
+    for (std::size_t n = 0; n < pf.size(); ++n) CHECK_THAT(pf[n], WithinAbs(pj[n], 1e-12));
+    const Lmb lf = to_lmb(fg), lj = to_lmb(joint);
+    REQUIRE(lf.components.size() == lj.components.size());
+    for (std::size_t i = 0; i < lf.components.size(); ++i) {
+      CHECK(lf.components[i].label == lj.components[i].label);
+      CHECK_THAT(lf.components[i].r, WithinAbs(lj.components[i].r, 1e-12));
+      CHECK_THAT(lf.components[i].moments().mean(0), WithinAbs(lj.components[i].moments().mean(0), 1e-9));
+    }
+    const auto ef = estimate(fg, lf), ej = estimate(joint, lj);
+    REQUIRE(ef.size() == ej.size());
+    for (std::size_t i = 0; i < ef.size(); ++i) {
+      CHECK(ef[i].label == ej[i].label);
+      CHECK(ef[i].moments.mean == ej[i].moments.mean);
+    }
+  }
 }
 
 TEST_CASE("labels print and parse", "[label]") {

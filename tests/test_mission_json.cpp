@@ -15,6 +15,7 @@ using unisat::MixtureSpatial;
 using unisat::MotionKind;
 using unisat::ParamError;
 using unisat::Scan;
+using unisat::SmcEntropy;
 using unisat::UniformPolygonSpatial;
 using unisat::Vec2;
 namespace api = unisat::api;
@@ -33,7 +34,8 @@ const char* kExample = R"({"name": "base",
  "birth": {"enabled": true, "r_b": 0.05, "sigma": 0},
  "agent": {"start": [600, 600], "speed": 10, "headings": 12},
  "filter": {"particles": 1000, "max_hypotheses": 1000, "association": "gibbs",
-            "prune_threshold": 1e-9, "gm_threshold": 10, "resample_ess_ratio": 0.5, "entropy_cell": 10},
+            "prune_threshold": 1e-9, "gm_threshold": 10, "resample_ess_ratio": 0.5, "smc_entropy": "weights", "entropy_cell": 10,
+            "gate": 0.999},
  "duration": 500})";
 
 json example() { return json::parse(kExample); }
@@ -166,7 +168,7 @@ TEST_CASE("mission_from_json fills defaults") {
   for (const char* k : {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor", "birth",
                         "agent", "filter", "duration"})
     CHECK(dj.contains(k));
-  CHECK(dj["filter"].size() == 7);
+  CHECK(dj["filter"].size() == 9);
   CHECK(dj["clusters"][0]["spatial"]["cell"] == 10.0);
 }
 
@@ -192,7 +194,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   m.sensor = {0.7, 33.3, 99.9, 4.4, 1e-6};
   m.birth = {false, 0.0123, 7.7};
   m.agent = {Vec2(1.0 / 7.0, 100.0 / 3.0), 12.345, 7};
-  m.filter = {321, 77, AssociationMethod::Murty, 1e-12, 3.3, 0.25, 2.5};
+  m.filter = {321, 77, AssociationMethod::Murty, 1e-12, 3.3, 0.25, SmcEntropy::Histogram, 2.5, 0.99};
   m.duration_steps = 42;
   REQUIRE_FALSE(m.validate());
 
@@ -209,6 +211,8 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   CHECK(back2.prior_survival == m.prior_survival);
   CHECK(back2.motion.model == MotionKind::NearConstantVelocity);
   CHECK(back2.filter.association == AssociationMethod::Murty);
+  CHECK(back2.filter.smc_entropy == SmcEntropy::Histogram);
+  CHECK(back2.filter.gate == 0.99);
   CHECK(!back2.birth.enabled);
   CHECK(back2.prior.clusters[0].cardinality == m.prior.clusters[0].cardinality);
   const auto& o = std::get<std::shared_ptr<MixtureSpatial>>(back2.prior.clusters[0].spatial);
@@ -390,6 +394,9 @@ TEST_CASE("mission_from_json rejects bad input with the exact pointer") {
        "/filter/gm_threshold"},
       {"entropy_cell zero", [](json& j) { j["filter"]["entropy_cell"] = 0; },
        "/filter/entropy_cell"},
+      {"smc_entropy unknown", [](json& j) { j["filter"]["smc_entropy"] = "kde"; }, "/filter/smc_entropy"},
+      {"gate zero", [](json& j) { j["filter"]["gate"] = 0; }, "/filter/gate"},
+      {"gate above one", [](json& j) { j["filter"]["gate"] = 1.5; }, "/filter/gate"},
       {"birth sigma negative", [](json& j) { j["birth"]["sigma"] = -1; }, "/birth/sigma"},
       {"birth enabled a string", [](json& j) { j["birth"]["enabled"] = "yes"; }, "/birth/enabled"},
       {"motion model unknown", [](json& j) { j["motion"]["model"] = "brownian"; }, "/motion/model"},

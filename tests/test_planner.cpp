@@ -28,7 +28,8 @@ struct Belief {
   }
 };
 
-Belief belief_of(const Glmb& g) {
+template <class G>
+Belief belief_of(const G& g) {
   Belief b;
   b.lmb = to_lmb(g);
   b.est = estimate(g, b.lmb);
@@ -156,15 +157,34 @@ TEST_CASE("the global criterion picks the candidate nearest the utopia point", "
   CHECK(w[0] == -1.0);
 }
 
-TEST_CASE("the occupancy grid starts from the prior intensity and loses mass where the sensor looks", "[baseline]") {
+TEST_CASE("the occupancy grid starts uniform, or from the prior intensity when informed, and loses mass where the sensor looks", "[baseline]") {
   const Mission m = two_cluster_mission();
+  const SensorModel s(m.sensor);
+  // Small probabilities per cell: the sum is close to the expected count (3.5 + 0.3) either way.
+  OccupancyGrid uniform(m.workspace, m.prior, 20.0);
+  OccupancyGrid informed(m.workspace, m.prior, 20.0, OccupancyGrid::Start::Informed);
+  CHECK_THAT(uniform.total(), WithinAbs(3.8, 0.1));
+  CHECK_THAT(informed.total(), WithinAbs(3.8, 0.4));
+  // Uniform: every cell the same, the clusters not known; informed: the busy cluster shows.
+  CHECK_THAT(uniform.discovery(Vec2(850, 600), s), WithinAbs(uniform.discovery(Vec2(350, 600), s), 1e-12));
+  const double before = informed.discovery(Vec2(850, 600), s);
+  CHECK(before > informed.discovery(Vec2(350, 600), s));
+  informed.observe(Vec2(850, 600), s);
+  CHECK(informed.discovery(Vec2(850, 600), s) < 0.3 * before);
+  const double u0 = uniform.discovery(Vec2(850, 600), s);
+  uniform.observe(Vec2(850, 600), s);
+  CHECK(uniform.discovery(Vec2(850, 600), s) < 0.3 * u0);
+}
+
+TEST_CASE("a uniform occupancy grid covers only the search area", "[baseline]") {
+  Mission m = two_cluster_mission();
+  m.workspace.boundary_m = {{0, 0}, {600, 0}, {600, 1230}, {0, 1230}};
+  REQUIRE(!m.validate());
   OccupancyGrid g(m.workspace, m.prior, 20.0);
-  // Small probabilities per cell: the sum is close to the expected count (3.5 + 0.3).
-  CHECK_THAT(g.total(), WithinAbs(3.8, 0.4));
-  const double before = g.discovery(Vec2(850, 600), SensorModel(m.sensor));
-  CHECK(before > g.discovery(Vec2(350, 600), SensorModel(m.sensor)));
-  g.observe(Vec2(850, 600), SensorModel(m.sensor));
-  CHECK(g.discovery(Vec2(850, 600), SensorModel(m.sensor)) < 0.3 * before);
+  const SensorModel s(m.sensor);
+  CHECK(g.discovery(Vec2(300, 600), s) > 0.0);
+  CHECK(g.discovery(Vec2(1000, 600), s) == 0.0);
+  CHECK_THAT(g.total(), WithinAbs(3.8, 0.1));
 }
 
 TEST_CASE("the baseline searches where the occupancy is high when it has no tracks", "[baseline]") {
@@ -172,9 +192,80 @@ TEST_CASE("the baseline searches where the occupancy is high when it has no trac
   Glmb empty;
   empty.hyps.push_back(Hypothesis{{}, 0.0});
   const Belief b = belief_of(empty);
-  auto p = make_planner("multiobjective", m, PlannerParams{}, 1);
+  auto p = make_planner("multiobjective-informed", m, PlannerParams{}, 1);
   const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
   CHECK(r.best == kEast);
   REQUIRE(r.candidates[kEast].objectives.size() == 2);
   CHECK(r.candidates[kEast].objectives[0] > r.candidates[kWest].objectives[0]);
+}
+
+namespace {
+
+/// A cloud of n particles drawn from N(centre, sigma^2 I).
+ParticleCloud gaussian_cloud(Vec2 centre, double sigma, int n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Vec2> pos;
+  for (int i = 0; i < n; ++i) pos.emplace_back(centre.x() + sigma * rng.normal(), centre.y() + sigma * rng.normal());
+  return ParticleCloud::from_positions(pos);
+}
+
+}  // namespace
+
+TEST_CASE("finding an expected object lowers the entropy (the paper's SMC term)", "[planner][entropy]") {
+  // An expected object, its cloud a cluster of 50 m under the agent, detected by the PIMS: the
+  // reward must be positive, so that a planner is not paid to avoid finding it (with the 10 m
+  // histogram estimator r = 0.48 gave a negative reduction). For small r (about 0.3 here) one
+  // ideal detection raises the LMB entropy under either estimator: r H(p) grows to H(p') at
+  // r = 1 (a property of a single PIMS outcome, not of the estimator).
+  const Mission m = test::small_mission();
+  const MotionModel motion(m.motion);
+  const SensorModel sensor(m.sensor);
+  const ParticleCloud cloud = gaussian_cloud(Vec2(600, 600), 50.0, 1000, 3);
+  for (double r : {0.48, 0.7, 0.9}) {
+    Lmb lmb;
+    lmb.components.push_back(LmbComponent::of(Label::prior(4, 1), r, cloud));
+    Gaussian at;
+    at.mean << 600, 600, 0, 0;
+    BeliefRollout b(lmb, {{Label::prior(4, 1), at}}, motion, sensor, 0.99, 1.0, EntropyParams{SmcEntropy::Weights, 10.0});
+    const double h0 = b.entropy();
+    const double reduction = b.observe_ideal(Vec2(600, 600));
+    CHECK_THAT(reduction, WithinAbs(h0 - b.entropy(), 1e-9));
+    CHECK(reduction > 0.0);
+    CHECK(b.components()[0].r == 1.0);
+  }
+}
+
+TEST_CASE("the rollout treats each part of a mixed label by its own kind", "[planner][mixture]") {
+  // A label missed in some hypotheses (its cloud far west) and detected in others (a GM part
+  // under the agent): a negative observation lowers only the GM part, with P_D at its mean.
+  const Mission m = test::small_mission();
+  const MotionModel motion(m.motion);
+  const SensorModel sensor(m.sensor);
+  LmbComponent c;
+  c.label = Label::prior(2, 3);
+  c.r = 0.4;
+  c.smc_weight = 0.6;
+  c.cloud = gaussian_cloud(Vec2(200, 600), 30.0, 500, 4);
+  GaussianPart g;
+  g.weight = 0.4;
+  g.g.mean << 600, 600, 0, 0;
+  g.g.cov = Vec4(25, 25, 0, 0).asDiagonal();
+  c.gm.push_back(g);
+  Lmb lmb;
+  lmb.components.push_back(c);
+  BeliefRollout b(lmb, {}, motion, sensor, 0.99, 1.0, EntropyParams{});
+  CHECK(b.observe_ideal(Vec2(600, 600)) > 0.0);
+  const auto& k = b.components()[0];
+  const double q = 1.0 - m.sensor.p_d;
+  const double eta = 0.6 + 0.4 * q;
+  CHECK_THAT(k.r, WithinAbs(0.4 * eta / (0.6 + 0.4 * eta), 1e-12));
+  CHECK_THAT(k.smc_weight, WithinAbs(0.6 / eta, 1e-12));
+  REQUIRE(k.gm.size() == 1);
+  CHECK_THAT(k.gm[0].weight, WithinAbs(0.4 * q / eta, 1e-12));
+  // Survival by kind: 10 steps with P_S 0.9 for the GM part and 1 for the SMC part.
+  BeliefRollout p(lmb, {}, motion, sensor, 0.9, 1.0, EntropyParams{});
+  p.predict(10);
+  const double s = 0.6 + 0.4 * std::pow(0.9, 10);
+  CHECK_THAT(p.components()[0].r, WithinAbs(0.4 * s, 1e-12));
+  CHECK_THAT(p.components()[0].smc_weight, WithinAbs(0.6 / s, 1e-12));
 }

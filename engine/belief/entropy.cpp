@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/log_math.h"
+
 namespace unisat {
 
 double bernoulli_entropy(double r) {
@@ -122,14 +124,90 @@ double cloud_entropy(const ParticleCloud& c, double cell_m) {
       cell_m);
 }
 
-double density_entropy(const TrackDensity& d, double cell_m) {
-  if (const auto* c = std::get_if<ParticleCloud>(&d)) return cloud_entropy(*c, cell_m);
-  return gaussian_entropy(std::get<Gaussian>(d).pos_cov());
+double weights_entropy(const ParticleCloud& c) {
+  double h = 0.0;
+  for (double lw : c.log_w)
+    if (lw > kNegInf) h -= std::exp(lw) * lw;
+  return h;
 }
 
-double lmb_entropy(const Lmb& lmb, double cell_m) {
+double smc_part_figure(const ParticleCloud& c, const EntropyParams& p) {
+  return p.smc == SmcEntropy::Weights ? weights_entropy(c) : cloud_entropy(c, p.cell_m);
+}
+
+double smc_part_entropy(double figure, double r, const EntropyParams& p) {
+  if (p.smc == SmcEntropy::Histogram) return figure;
+  return r > 0.0 ? figure - std::log(r) : figure;
+}
+
+double gaussian_mixture_entropy(const std::vector<GaussianPart>& parts) {
+  if (parts.empty()) return 0.0;
+  if (parts.size() == 1) return gaussian_entropy(parts.front().g.pos_cov());
+  // Per component: the position covariance (floored like gaussian_entropy's determinant),
+  // its Cholesky factor, inverse and log normaliser.
+  struct Comp {
+    double log_w;
+    Vec2 m;
+    Mat2 L, inv;
+    double log_norm;  // -ln(2 pi) - 0.5 ln det
+  };
+  std::vector<Comp> comps;
+  double total = 0.0;
+  for (const auto& p : parts) total += p.weight;
+  for (const auto& p : parts) {
+    if (!(p.weight > 0.0)) continue;
+    Mat2 S = p.g.pos_cov();
+    if (S.determinant() < 1e-12) S += Mat2::Identity() * 1e-6;
+    const Eigen::LLT<Mat2> llt(S);
+    Comp c;
+    c.log_w = std::log(p.weight / total);
+    c.m = p.g.pos_mean();
+    c.L = llt.matrixL();
+    c.inv = S.inverse();
+    c.log_norm = -std::log(2.0 * std::numbers::pi) - (std::log(c.L(0, 0)) + std::log(c.L(1, 1)));
+    comps.push_back(c);
+  }
+  if (comps.size() == 1) {
+    for (const auto& p : parts)
+      if (p.weight > 0.0) return gaussian_entropy(p.g.pos_cov());
+  }
+  const double s2 = std::sqrt(2.0);
   double h = 0.0;
-  for (const auto& c : lmb.components) h += bernoulli_entropy(c.r) + c.r * density_entropy(c.density, cell_m);
+  std::vector<double> terms(comps.size());
+  for (const auto& k : comps) {
+    double e = 0.0;  // (1/4) sum over the sigma points of ln p(x)
+    for (int i = 0; i < 2; ++i)
+      for (double sign : {1.0, -1.0}) {
+        const Vec2 x = k.m + sign * s2 * k.L.col(i);
+        for (std::size_t j = 0; j < comps.size(); ++j) {
+          const Vec2 d = x - comps[j].m;
+          terms[j] = comps[j].log_w + comps[j].log_norm - 0.5 * d.dot(comps[j].inv * d);
+        }
+        e += 0.25 * log_sum_exp(terms);
+      }
+    h -= std::exp(k.log_w) * e;
+  }
+  return h;
+}
+
+double mixture_entropy(double r, double smc_weight, double smc_figure, double gm_entropy, const EntropyParams& p) {
+  if (smc_weight >= 1.0) return smc_part_entropy(smc_figure, r, p);
+  if (smc_weight <= 0.0) return gm_entropy;
+  return bernoulli_entropy(smc_weight) + smc_weight * smc_part_entropy(smc_figure, r, p) +
+         (1.0 - smc_weight) * gm_entropy;
+}
+
+double label_entropy(double r, double H) { return r > 0.0 ? bernoulli_entropy(r) + r * H : 0.0; }
+
+double component_entropy(const LmbComponent& c, const EntropyParams& p) {
+  const double fig = c.smc_weight > 0.0 ? smc_part_figure(c.cloud, p) : 0.0;
+  const double hg = c.gm.empty() ? 0.0 : gaussian_mixture_entropy(c.gm);
+  return mixture_entropy(c.r, c.smc_weight, fig, hg, p);
+}
+
+double lmb_entropy(const Lmb& lmb, const EntropyParams& p) {
+  double h = 0.0;
+  for (const auto& c : lmb.components) h += label_entropy(c.r, component_entropy(c, p));
   return h;
 }
 

@@ -3,30 +3,35 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <numeric>
 #include <unordered_map>
 
 #include "engine/belief/association.h"
-#include "engine/core/log_math.h"
 #include "engine/belief/measurement_update.h"
+#include "engine/core/log_math.h"
 
 namespace unisat {
 namespace {
 
-/// Per-scan likelihood terms of one track (science brief section 3, eq. 6).
+/// Per-scan likelihood terms of one row (science brief section 3, eq. 6).
 struct TrackTerms {
   double log_miss = 0.0;        // log <1 - P_D, p>
-  std::vector<double> log_det;  // log <P_D g(z_j | .), p> - log kappa(z_j)
+  std::vector<double> log_det;  // log <P_D g(z_j | .), p> - log kappa(z_j); -inf outside the gate
   ParticlesInView in_view;      // SMC: particles with P_D > 0
   std::vector<double> log_pd;   // SMC: log P_D of those particles
+  bool seen = false;            // P_D > 0 somewhere on the density
 };
 
-TrackTerms cloud_terms(const ParticleCloud& c, const Scan& scan, const SensorModel& s) {
+TrackTerms cloud_terms(const ParticleCloud& c, const Scan& scan, const SensorModel& s, double gate_d2) {
   TrackTerms tt;
   const std::size_t m = scan.detections_m.size();
   tt.log_det.assign(m, kNegInf);
   tt.in_view = particles_in_view(c, scan.agent_m, s);
+  tt.seen = !tt.in_view.empty();
   double detect_mass = 0.0;  // <P_D, p>
+  tt.log_pd.reserve(tt.in_view.size());
   for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
     const double pd = tt.in_view.p_d[k];
     tt.log_pd.push_back(std::log(pd));
@@ -34,68 +39,101 @@ TrackTerms cloud_terms(const ParticleCloud& c, const Scan& scan, const SensorMod
   }
   tt.log_miss = safe_log(std::max(0.0, 1.0 - detect_mass));
   if (tt.in_view.empty() || m == 0) return tt;
+  const double inv_var = 1.0 / (s.params().sigma * s.params().sigma);
   std::vector<double> terms(tt.in_view.size());
   for (std::size_t j = 0; j < m; ++j) {
     const Vec2& z = scan.detections_m[j];
+    double min_d2 = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
       const auto i = static_cast<std::size_t>(tt.in_view.index[k]);
+      const double dx = z.x() - c.px[i], dy = z.y() - c.py[i];
+      min_d2 = std::min(min_d2, (dx * dx + dy * dy) * inv_var);
       terms[k] = c.log_w[i] + tt.log_pd[k] + s.log_likelihood(z.x(), z.y(), c.px[i], c.py[i]);
     }
-    tt.log_det[j] = log_sum_exp(terms) - s.log_kappa();
+    if (min_d2 <= gate_d2) tt.log_det[j] = log_sum_exp(terms) - s.log_kappa();
   }
   return tt;
 }
 
-/// log N(z; H m, H P H' + R) for a Gaussian track.
-double gaussian_log_likelihood(const Gaussian& g, const Vec2& z, const SensorModel& s) {
-  const Mat2 S = g.pos_cov() + s.R();
-  const Vec2 e = z - g.pos_mean();
-  const Eigen::LLT<Mat2> llt(S);
-  const Mat2 L = llt.matrixL();
-  const double logdet = 2.0 * (std::log(L(0, 0)) + std::log(L(1, 1)));
-  return -std::log(2.0 * std::numbers::pi) - 0.5 * logdet - 0.5 * e.dot(llt.solve(e));
-}
-
-TrackTerms gaussian_terms(const Gaussian& g, const Scan& scan, const SensorModel& s) {
+TrackTerms gaussian_terms(const Gaussian& g, const Scan& scan, const SensorModel& s, double gate_d2) {
   // P_D is evaluated at the mean, as in the GM-GLMB with state-dependent detection.
   TrackTerms tt;
   const std::size_t m = scan.detections_m.size();
   const double pd = s.p_d(scan.agent_m, g.mean(0), g.mean(1));
   tt.log_miss = safe_log(1.0 - pd);
   tt.log_det.assign(m, kNegInf);
+  tt.seen = pd > 0.0;
   if (pd <= 0.0) return tt;
-  for (std::size_t j = 0; j < m; ++j)
-    tt.log_det[j] = std::log(pd) + gaussian_log_likelihood(g, scan.detections_m[j], s) - s.log_kappa();
+  // log N(z; H m, H P H' + R), gated on the Mahalanobis distance e' S^-1 e.
+  const Mat2 S = g.pos_cov() + s.R();
+  const Eigen::LLT<Mat2> llt(S);
+  const Mat2 L = llt.matrixL();
+  const double lnorm = -std::log(2.0 * std::numbers::pi) - (std::log(L(0, 0)) + std::log(L(1, 1)));
+  for (std::size_t j = 0; j < m; ++j) {
+    const Vec2 e = scan.detections_m[j] - g.pos_mean();
+    const double d2 = e.dot(llt.solve(e));
+    if (d2 <= gate_d2) tt.log_det[j] = std::log(pd) + lnorm - 0.5 * d2 - s.log_kappa();
+  }
   return tt;
 }
 
-TrackTerms terms_of(const TrackDensity& d, const Scan& scan, const SensorModel& s) {
-  if (const auto* c = std::get_if<ParticleCloud>(&d)) return cloud_terms(*c, scan, s);
-  return gaussian_terms(std::get<Gaussian>(d), scan, s);
+TrackTerms terms_of(const TrackDensity& d, const Scan& scan, const SensorModel& s, double gate_d2) {
+  if (const auto* c = std::get_if<ParticleCloud>(&d)) return cloud_terms(*c, scan, s, gate_d2);
+  return gaussian_terms(std::get<Gaussian>(d), scan, s, gate_d2);
 }
 
 /// Moment-matched conversion of a concentrated particle cloud into a Gaussian track.
 std::shared_ptr<TrackDensity> maybe_to_gaussian(ParticleCloud&& c, double threshold_m) {
   const Gaussian g = c.moments();
-  if (std::sqrt(std::max(0.0, g.pos_cov().trace())) < threshold_m)
-    return std::make_shared<TrackDensity>(g);
+  if (std::sqrt(std::max(0.0, g.pos_cov().trace())) < threshold_m) return std::make_shared<TrackDensity>(g);
   return std::make_shared<TrackDensity>(std::move(c));
 }
 
 struct KeyHash {
   std::size_t operator()(const std::vector<std::int64_t>& v) const {
     std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ v.size();
-    for (std::int64_t x : v) {
-      h ^= static_cast<std::uint64_t>(x) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-    }
+    for (std::int64_t x : v) h ^= static_cast<std::uint64_t>(x) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
     return static_cast<std::size_t>(h);
   }
 };
 
 struct Child {
-  std::vector<std::int64_t> keys;  // sorted (row * (m + 1) + gamma) for every row that exists
+  std::vector<std::int64_t> keys;  // sorted (local row * (m + 1) + gamma) for every row that exists
   double log_w;
 };
+
+/// Disjoint sets over the units (factors, then birth candidates) that detections couple.
+struct UnionFind {
+  std::vector<int> up;
+  explicit UnionFind(int n) : up(static_cast<std::size_t>(n)) { std::iota(up.begin(), up.end(), 0); }
+  int find(int a) {
+    while (up[static_cast<std::size_t>(a)] != a) a = up[static_cast<std::size_t>(a)];
+    return a;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) up[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+/// Factors and births updated jointly this step.
+struct Group {
+  std::vector<int> factors;  // indices into the belief's factors, ascending
+  std::vector<int> births;   // indices into the birth candidates, ascending
+};
+
+/// What a group's update produced.
+struct GroupResult {
+  Glmb factor;
+  int children = 0;
+  double removed = 0.0;  // mass removed by the merge, pruning and capping
+  int births_used = 0;
+};
+
+/// Gate of FilterParams::gate: the chi-square quantile with 2 degrees of freedom,
+/// -2 ln(1 - p); no gate at p = 1.
+double gate_d2_of(double p) { return p >= 1.0 ? std::numeric_limits<double>::infinity() : -2.0 * std::log1p(-p); }
 
 }  // namespace
 
@@ -103,14 +141,30 @@ GlmbFilter::GlmbFilter(const Mission& mission, std::uint64_t seed)
     : mission_(mission), motion_(mission.motion), sensor_(mission.sensor), rng_(seed) {
   assert(!mission.validate());
   init_ = initialise_belief(mission_.prior, mission_.filter, motion_, rng_);
-  glmb_ = init_.glmb;
-  init_.glmb = Glmb{};  // the summary keeps only the figures
+  glmb_ = std::move(init_.glmb);
+  init_.glmb = FactoredGlmb{};  // the summary keeps only the figures
 }
 
-GlmbFilter::GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed)
+GlmbFilter::GlmbFilter(const Mission& mission, FactoredGlmb belief, std::uint64_t seed)
     : mission_(mission), motion_(mission.motion), sensor_(mission.sensor), rng_(seed), glmb_(std::move(belief)) {
   assert(!mission.validate());
 }
+
+namespace {
+
+FactoredGlmb one_factor(Glmb g) {
+  FactoredGlmb out;
+  out.t = g.t;
+  // One hypothesis without tracks is the empty set for sure: no factor at all.
+  const bool empty_only = g.hyps.size() == 1 && g.hyps.front().tracks.empty();
+  if (!empty_only) out.factors.push_back(std::move(g));
+  return out;
+}
+
+}  // namespace
+
+GlmbFilter::GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed)
+    : GlmbFilter(mission, one_factor(std::move(belief)), seed) {}
 
 Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
   if (auto e = scan.validate()) return e;
@@ -120,9 +174,11 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
   const FilterParams& fp = mission_.filter;
   const int steps = scan.t - glmb_.t;
   const int m = static_cast<int>(scan.detections_m.size());
+  const double gate_d2 = gate_d2_of(fp.gate);
 
   // --- Prediction of every distinct track once (eq. 3), into new densities, so that a scan
-  // that is rejected below leaves the belief as it was.
+  // that is rejected below leaves the belief as it was. Rows: the factors' tracks, factor by
+  // factor, then the birth candidates.
   const Rng rng_before = rng_;
   auto predicted = [&](const std::shared_ptr<TrackDensity>& d) -> std::shared_ptr<TrackDensity> {
     if (steps == 0) return d;
@@ -135,170 +191,284 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     }
     return out;
   };
-  std::vector<std::shared_ptr<TrackDensity>> pred_density;
-  pred_density.reserve(glmb_.tracks.size() + births_.size());
-  for (const auto& tr : glmb_.tracks) pred_density.push_back(predicted(tr.density));
-  for (const auto& b : births_) pred_density.push_back(predicted(std::make_shared<TrackDensity>(b.density)));
+  const int F = static_cast<int>(glmb_.factors.size());
+  const int B = static_cast<int>(births_.size());
+  std::vector<int> row_base(static_cast<std::size_t>(F) + 1, 0);
+  std::vector<std::shared_ptr<TrackDensity>> pred;
+  std::vector<int> unit_of;  // factor index, or F + birth index
+  for (int f = 0; f < F; ++f) {
+    row_base[static_cast<std::size_t>(f)] = static_cast<int>(pred.size());
+    for (const auto& tr : glmb_.factors[static_cast<std::size_t>(f)].tracks) {
+      pred.push_back(predicted(tr.density));
+      unit_of.push_back(f);
+    }
+  }
+  row_base[static_cast<std::size_t>(F)] = static_cast<int>(pred.size());
+  const int birth_row0 = row_base[static_cast<std::size_t>(F)];
+  for (int b = 0; b < B; ++b) {
+    pred.push_back(predicted(std::make_shared<TrackDensity>(births_[static_cast<std::size_t>(b)].density)));
+    unit_of.push_back(F + b);
+  }
+  const int R = static_cast<int>(pred.size());
 
   // P_S(x, l) by track kind: found objects (GM) and expected ones (SMC) may differ.
   const double ps_gm = std::pow(mission_.survival, steps);
   const double ps_smc = std::pow(mission_.prior_survival, steps);
 
-  // --- Likelihood terms of every row: table tracks first, then birth candidates.
-  const int T = static_cast<int>(glmb_.tracks.size());
-  const int B = static_cast<int>(births_.size());
+  // --- Likelihood terms and existence factors of every row.
   std::vector<TrackTerms> terms;
-  terms.reserve(static_cast<std::size_t>(T + B));
-  for (const auto& d : pred_density) terms.push_back(terms_of(*d, scan, sensor_));
-
-  // --- Children of every parent hypothesis. The number of maps requested from a parent is
-  // proportional to the square root of its weight (Vo, Vo and Hoang 2017).
-  double sqrt_total = 0.0;
-  for (const auto& h : glmb_.hyps) sqrt_total += std::exp(0.5 * h.log_w);
-  std::vector<Child> children;
-  std::unordered_map<std::vector<std::int64_t>, std::size_t, KeyHash> child_index;
-  const std::int64_t stride = m + 1;
-  AssociationProblem prob;
-  prob.meas = m;
-  std::vector<int> rows;
-  for (const auto& h : glmb_.hyps) {
-    rows.assign(h.tracks.begin(), h.tracks.end());
-    for (int b = 0; b < B; ++b) rows.push_back(T + b);
-    prob.rows = static_cast<int>(rows.size());
-    prob.log_eta.assign(static_cast<std::size_t>(prob.rows * prob.cols()), kNegInf);
-    for (int r = 0; r < prob.rows; ++r) {
-      const int src = rows[static_cast<std::size_t>(r)];
-      const TrackTerms& tt = terms[static_cast<std::size_t>(src)];
-      double lexist, lnot;
-      if (src < T) {
-        const double ps = std::holds_alternative<ParticleCloud>(*pred_density[static_cast<std::size_t>(src)]) ? ps_smc : ps_gm;
-        lexist = safe_log(ps);
-        lnot = safe_log(1.0 - ps);
-      } else {
-        const double lr = births_[static_cast<std::size_t>(src - T)].log_r;
-        lexist = lr;
-        lnot = safe_log(-std::expm1(lr));
-      }
-      prob.at(r, 0) = lnot;
-      prob.at(r, 1) = lexist + tt.log_miss;
-      for (int j = 0; j < m; ++j) prob.at(r, 2 + j) = lexist + tt.log_det[static_cast<std::size_t>(j)];
-    }
-    const int want = std::max(
-        1, static_cast<int>(std::ceil(fp.max_hypotheses * std::exp(0.5 * h.log_w) / sqrt_total)));
-    const std::vector<AssociationMap> maps = fp.association == AssociationMethod::Gibbs
-                                                 ? gibbs_associations(prob, want, rng_)
-                                                 : murty_associations(prob, want);
-    for (const auto& gamma : maps) {
-      const double lw = h.log_w + prob.log_weight(gamma);
-      if (lw == kNegInf) continue;
-      std::vector<std::int64_t> keys;
-      keys.reserve(gamma.size());
-      for (int r = 0; r < prob.rows; ++r) {
-        const int g = gamma[static_cast<std::size_t>(r)];
-        if (g >= 0) keys.push_back(rows[static_cast<std::size_t>(r)] * stride + g);
-      }
-      std::sort(keys.begin(), keys.end());
-      auto [it, fresh] = child_index.try_emplace(keys, children.size());
-      if (fresh) {
-        children.push_back(Child{std::move(keys), lw});
-      } else {
-        children[it->second].log_w = log_add(children[it->second].log_w, lw);
-      }
-    }
-  }
-
-  // --- Normalise, prune, cap, renormalise.
-  std::vector<double> lws;
-  lws.reserve(children.size());
-  for (const auto& c : children) lws.push_back(c.log_w);
-  const double lz = log_sum_exp(lws);
-  if (lz == kNegInf) {
-    // Only possible with P_D = 1: every hypothesis is contradicted by the scan.
-    rng_ = rng_before;
-    return ParamError{"/detections", "the scan has zero likelihood under the current belief"};
-  }
-  std::vector<std::size_t> order;
-  const double log_thr = safe_log(fp.prune_threshold);
-  for (std::size_t i = 0; i < children.size(); ++i) {
-    children[i].log_w -= lz;
-    if (children[i].log_w >= log_thr) order.push_back(i);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return children[a].log_w > children[b].log_w;
-  });
-  if (order.size() > static_cast<std::size_t>(fp.max_hypotheses))
-    order.resize(static_cast<std::size_t>(fp.max_hypotheses));
-  double kept = 0.0;
-  for (std::size_t i : order) kept += std::exp(children[i].log_w);
-
-  // --- Association probability of every measurement, for adaptive birth.
-  std::vector<double> r_u(static_cast<std::size_t>(m), 0.0);
-  for (std::size_t i : order) {
-    const double w = std::exp(children[i].log_w) / kept;
-    for (std::int64_t key : children[i].keys)
-      if (const auto g = static_cast<int>(key % stride); g > 0) r_u[static_cast<std::size_t>(g - 1)] += w;
-  }
-
-  // --- Materialise the tracks the surviving hypotheses use.
-  std::vector<std::int64_t> used;
-  for (std::size_t i : order) used.insert(used.end(), children[i].keys.begin(), children[i].keys.end());
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  std::vector<Track> table;
-  table.reserve(used.size());
-  int births_used = 0;
-  for (std::int64_t key : used) {
-    const int src = static_cast<int>(key / stride);
-    const int g = static_cast<int>(key % stride);
-    const TrackTerms& tt = terms[static_cast<std::size_t>(src)];
-    const bool is_birth = src >= T;
-    births_used += is_birth ? 1 : 0;
-    const Label label = is_birth ? births_[static_cast<std::size_t>(src - T)].label
-                                 : glmb_.tracks[static_cast<std::size_t>(src)].label;
-    const std::shared_ptr<TrackDensity>& pred = pred_density[static_cast<std::size_t>(src)];
-    std::shared_ptr<TrackDensity> post;
-    if (const auto* c = std::get_if<ParticleCloud>(pred.get())) {
-      if (g == 0 && tt.in_view.empty()) {
-        post = pred;  // nothing under the sensor: the negative observation changes nothing
-      } else if (g == 0) {
-        ParticleCloud nc = *c;
-        for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
-          const auto i = static_cast<std::size_t>(tt.in_view.index[k]);
-          nc.log_w[i] += safe_log(-std::expm1(tt.log_pd[k]));  // 1 - P_D(x_i)
-        }
-        nc.normalise();
-        if (nc.ess() < fp.resample_ess_ratio * static_cast<double>(nc.size()))
-          nc.resample(static_cast<std::size_t>(fp.particles), rng_);
-        post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);
-      } else {
-        // Only particles under the sensor can explain a detection; the posterior is
-        // resampled back to N particles.
-        const Vec2& z = scan.detections_m[static_cast<std::size_t>(g - 1)];
-        ParticleCloud nc = detected_particles(*c, tt.in_view, tt.log_pd, z, sensor_);
-        nc.normalise();
-        nc.resample(static_cast<std::size_t>(fp.particles), rng_);
-        post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);
-      }
+  terms.reserve(static_cast<std::size_t>(R));
+  std::vector<double> lexist(static_cast<std::size_t>(R)), lnot(static_cast<std::size_t>(R));
+  for (int r = 0; r < R; ++r) {
+    const auto ur = static_cast<std::size_t>(r);
+    terms.push_back(terms_of(*pred[ur], scan, sensor_, gate_d2));
+    if (r < birth_row0) {
+      const double ps = std::holds_alternative<ParticleCloud>(*pred[ur]) ? ps_smc : ps_gm;
+      lexist[ur] = safe_log(ps);
+      lnot[ur] = safe_log(1.0 - ps);
     } else {
-      const auto& gauss = std::get<Gaussian>(*pred);
-      post = g == 0 ? pred
-                    : std::make_shared<TrackDensity>(
-                          kalman_update(gauss, scan.detections_m[static_cast<std::size_t>(g - 1)], sensor_));
+      const double lr = births_[static_cast<std::size_t>(r - birth_row0)].log_r;
+      lexist[ur] = lr;
+      lnot[ur] = safe_log(-std::expm1(lr));
     }
-    table.push_back(Track{label, std::move(post)});
   }
 
-  std::vector<Hypothesis> hyps;
-  hyps.reserve(order.size());
-  for (std::size_t i : order) {
-    Hypothesis h;
-    h.log_w = children[i].log_w - std::log(kept);
-    h.tracks.reserve(children[i].keys.size());
-    for (std::int64_t key : children[i].keys)
-      h.tracks.push_back(static_cast<int>(std::lower_bound(used.begin(), used.end(), key) - used.begin()));
-    std::sort(h.tracks.begin(), h.tracks.end());
-    hyps.push_back(std::move(h));
+  // --- Groups: the units one detection couples (both gate it), and every unit that changes
+  // at all (a row the sensor can see, a row that can die, a birth candidate). A factor in no
+  // group keeps its weights: every row's only option is "missed" with eta = 1.
+  UnionFind uf(F + B);
+  for (int j = 0; j < m; ++j) {
+    int first = -1;
+    for (int r = 0; r < R; ++r) {
+      if (terms[static_cast<std::size_t>(r)].log_det[static_cast<std::size_t>(j)] == kNegInf) continue;
+      if (first < 0) first = unit_of[static_cast<std::size_t>(r)];
+      else uf.unite(first, unit_of[static_cast<std::size_t>(r)]);
+    }
   }
+  std::vector<char> active(static_cast<std::size_t>(F + B), 0);
+  for (int r = 0; r < R; ++r) {
+    const auto ur = static_cast<std::size_t>(r);
+    if (r >= birth_row0 || terms[ur].seen || lnot[ur] > kNegInf) active[static_cast<std::size_t>(unit_of[ur])] = 1;
+  }
+  std::vector<Group> groups;
+  std::vector<int> group_of_root(static_cast<std::size_t>(F + B), -1);
+  std::vector<int> group_of_unit(static_cast<std::size_t>(F + B), -1);
+  for (int u = 0; u < F + B; ++u) {
+    if (!active[static_cast<std::size_t>(u)]) continue;
+    int& gi = group_of_root[static_cast<std::size_t>(uf.find(u))];
+    if (gi < 0) {
+      gi = static_cast<int>(groups.size());
+      groups.emplace_back();
+    }
+    group_of_unit[static_cast<std::size_t>(u)] = gi;
+    auto& g = groups[static_cast<std::size_t>(gi)];
+    if (u < F) g.factors.push_back(u);
+    else g.births.push_back(u - F);
+  }
+
+  // --- The joint prediction-update of every group (Vo, Vo and Hoang 2017), on the product of
+  // its factors' hypotheses, with the detections its rows gate.
+  std::vector<double> r_u(static_cast<std::size_t>(m), 0.0);  // association probability of z_j
+  std::vector<GroupResult> results(groups.size());
+  int children_total = 0;
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const Group& grp = groups[gi];
+    GroupResult& res = results[gi];
+    std::vector<const Glmb*> fs;
+    for (int f : grp.factors) fs.push_back(&glmb_.factors[static_cast<std::size_t>(f)]);
+    Glmb merged;
+    double merge_dropped = 0.0;
+    const Glmb* parents = nullptr;
+    if (fs.size() == 1) {
+      parents = fs.front();
+    } else {
+      merged = glmb_product(fs, fp.max_hypotheses, &merge_dropped);
+      parents = &merged;
+    }
+    // Local rows: the parents' track table (the factors' tables one after the other), then
+    // the group's births.
+    std::vector<int> row_of;  // local row -> global row
+    for (int f : grp.factors) {
+      const int n = static_cast<int>(glmb_.factors[static_cast<std::size_t>(f)].tracks.size());
+      for (int i = 0; i < n; ++i) row_of.push_back(row_base[static_cast<std::size_t>(f)] + i);
+    }
+    const int T = static_cast<int>(row_of.size());
+    for (int b : grp.births) row_of.push_back(birth_row0 + b);
+    const int L = static_cast<int>(row_of.size());
+    // The detections the group's rows gate, ascending.
+    std::vector<int> dets;
+    for (int j = 0; j < m; ++j)
+      for (int r : row_of)
+        if (terms[static_cast<std::size_t>(r)].log_det[static_cast<std::size_t>(j)] > kNegInf) {
+          dets.push_back(j);
+          break;
+        }
+    const int mg = static_cast<int>(dets.size());
+    const std::int64_t stride = mg + 1;
+
+    // Children of every parent hypothesis. The number of maps requested from a parent is
+    // proportional to the square root of its weight (Vo, Vo and Hoang 2017).
+    double sqrt_total = 0.0;
+    for (const auto& h : parents->hyps) sqrt_total += std::exp(0.5 * h.log_w);
+    std::vector<Child> children;
+    std::unordered_map<std::vector<std::int64_t>, std::size_t, KeyHash> child_index;
+    AssociationProblem prob;
+    prob.meas = mg;
+    std::vector<int> rows;  // local rows of this parent
+    for (const auto& h : parents->hyps) {
+      rows.assign(h.tracks.begin(), h.tracks.end());
+      for (int b = T; b < L; ++b) rows.push_back(b);
+      prob.rows = static_cast<int>(rows.size());
+      prob.log_eta.assign(static_cast<std::size_t>(prob.rows * prob.cols()), kNegInf);
+      for (int r = 0; r < prob.rows; ++r) {
+        const auto src = static_cast<std::size_t>(row_of[static_cast<std::size_t>(rows[static_cast<std::size_t>(r)])]);
+        const TrackTerms& tt = terms[src];
+        prob.at(r, 0) = lnot[src];
+        prob.at(r, 1) = lexist[src] + tt.log_miss;
+        for (int j = 0; j < mg; ++j) prob.at(r, 2 + j) = lexist[src] + tt.log_det[static_cast<std::size_t>(dets[static_cast<std::size_t>(j)])];
+      }
+      const int want = std::max(1, static_cast<int>(std::ceil(fp.max_hypotheses * std::exp(0.5 * h.log_w) / sqrt_total)));
+      const std::vector<AssociationMap> maps = fp.association == AssociationMethod::Gibbs
+                                                   ? gibbs_associations(prob, want, rng_)
+                                                   : murty_associations(prob, want);
+      for (const auto& gamma : maps) {
+        const double lw = h.log_w + prob.log_weight(gamma);
+        if (lw == kNegInf) continue;
+        std::vector<std::int64_t> keys;
+        keys.reserve(gamma.size());
+        for (int r = 0; r < prob.rows; ++r) {
+          const int g = gamma[static_cast<std::size_t>(r)];
+          if (g >= 0) keys.push_back(rows[static_cast<std::size_t>(r)] * stride + g);
+        }
+        std::sort(keys.begin(), keys.end());
+        auto [it, fresh] = child_index.try_emplace(keys, children.size());
+        if (fresh) children.push_back(Child{std::move(keys), lw});
+        else children[it->second].log_w = log_add(children[it->second].log_w, lw);
+      }
+    }
+    children_total += static_cast<int>(children.size());
+
+    // Normalise, prune, cap, renormalise.
+    std::vector<double> lws;
+    lws.reserve(children.size());
+    for (const auto& c : children) lws.push_back(c.log_w);
+    const double lz = log_sum_exp(lws);
+    if (lz == kNegInf) {
+      // Only possible with P_D = 1: every hypothesis is contradicted by the scan.
+      rng_ = rng_before;
+      return ParamError{"/detections", "the scan has zero likelihood under the current belief"};
+    }
+    std::vector<std::size_t> order;
+    const double log_thr = safe_log(fp.prune_threshold);
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      children[i].log_w -= lz;
+      if (children[i].log_w >= log_thr) order.push_back(i);
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return children[a].log_w > children[b].log_w; });
+    if (order.size() > static_cast<std::size_t>(fp.max_hypotheses)) order.resize(static_cast<std::size_t>(fp.max_hypotheses));
+    double kept = 0.0;
+    for (std::size_t i : order) kept += std::exp(children[i].log_w);
+    res.removed = 1.0 - (1.0 - merge_dropped) * std::min(1.0, kept);
+    res.children = static_cast<int>(children.size());
+
+    // Association probability of the group's measurements, for adaptive birth.
+    for (std::size_t i : order) {
+      const double w = std::exp(children[i].log_w) / kept;
+      for (std::int64_t key : children[i].keys)
+        if (const auto g = static_cast<int>(key % stride); g > 0) r_u[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])] += w;
+    }
+
+    // Materialise the tracks the surviving hypotheses use.
+    std::vector<std::int64_t> used;
+    for (std::size_t i : order) used.insert(used.end(), children[i].keys.begin(), children[i].keys.end());
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    Glmb& out = res.factor;
+    out.t = scan.t;
+    out.tracks.reserve(used.size());
+    for (std::int64_t key : used) {
+      const int local = static_cast<int>(key / stride);
+      const int g = static_cast<int>(key % stride);
+      const auto src = static_cast<std::size_t>(row_of[static_cast<std::size_t>(local)]);
+      const TrackTerms& tt = terms[src];
+      const bool is_birth = local >= T;
+      res.births_used += is_birth ? 1 : 0;
+      const Label label = is_birth ? births_[static_cast<std::size_t>(static_cast<int>(src) - birth_row0)].label
+                                   : parents->tracks[static_cast<std::size_t>(local)].label;
+      const std::shared_ptr<TrackDensity>& pd = pred[src];
+      std::shared_ptr<TrackDensity> post;
+      if (const auto* c = std::get_if<ParticleCloud>(pd.get())) {
+        if (g == 0 && tt.in_view.empty()) {
+          post = pd;  // nothing under the sensor: the negative observation changes nothing
+        } else if (g == 0) {
+          ParticleCloud nc = *c;
+          for (std::size_t k = 0; k < tt.in_view.size(); ++k) {
+            const auto i = static_cast<std::size_t>(tt.in_view.index[k]);
+            nc.log_w[i] += safe_log(-std::expm1(tt.log_pd[k]));  // 1 - P_D(x_i)
+          }
+          nc.normalise();
+          if (nc.ess() < fp.resample_ess_ratio * static_cast<double>(nc.size()))
+            nc.resample(static_cast<std::size_t>(fp.particles), rng_);
+          post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);
+        } else {
+          // Only particles under the sensor can explain a detection; the posterior is
+          // resampled back to N particles.
+          const Vec2& z = scan.detections_m[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])];
+          ParticleCloud nc = detected_particles(*c, tt.in_view, tt.log_pd, z, sensor_);
+          nc.normalise();
+          nc.resample(static_cast<std::size_t>(fp.particles), rng_);
+          post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);
+        }
+      } else {
+        const auto& gauss = std::get<Gaussian>(*pd);
+        post = g == 0 ? pd
+                      : std::make_shared<TrackDensity>(kalman_update(
+                            gauss, scan.detections_m[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])],
+                            sensor_));
+      }
+      out.tracks.push_back(Track{label, std::move(post)});
+    }
+    out.hyps.reserve(order.size());
+    for (std::size_t i : order) {
+      Hypothesis h;
+      h.log_w = children[i].log_w - std::log(kept);
+      h.tracks.reserve(children[i].keys.size());
+      for (std::int64_t key : children[i].keys)
+        h.tracks.push_back(static_cast<int>(std::lower_bound(used.begin(), used.end(), key) - used.begin()));
+      std::sort(h.tracks.begin(), h.tracks.end());
+      out.hyps.push_back(std::move(h));
+    }
+  }
+
+  // --- The new factors: a factor in no group with its predicted densities and its weights, a
+  // group's result where its first factor was, groups of births only at the end. A factor
+  // whose one hypothesis is the empty set holds nothing and is dropped.
+  auto holds_something = [](const Glmb& g) { return !(g.hyps.size() == 1 && g.hyps.front().tracks.empty()); };
+  FactoredGlmb next_belief;
+  next_belief.t = scan.t;
+  double kept_joint = 1.0;
+  int births_used = 0;
+  for (const auto& r : results) {
+    kept_joint *= 1.0 - r.removed;
+    births_used += r.births_used;
+  }
+  for (int f = 0; f < F; ++f) {
+    const int gi = group_of_unit[static_cast<std::size_t>(f)];
+    if (gi < 0) {
+      Glmb g = std::move(glmb_.factors[static_cast<std::size_t>(f)]);
+      g.t = scan.t;
+      for (std::size_t i = 0; i < g.tracks.size(); ++i)
+        g.tracks[i].density = pred[static_cast<std::size_t>(row_base[static_cast<std::size_t>(f)]) + i];
+      next_belief.factors.push_back(std::move(g));
+    } else if (groups[static_cast<std::size_t>(gi)].factors.front() == f) {
+      if (holds_something(results[static_cast<std::size_t>(gi)].factor))
+        next_belief.factors.push_back(std::move(results[static_cast<std::size_t>(gi)].factor));
+    }
+  }
+  for (std::size_t gi = 0; gi < groups.size(); ++gi)
+    if (groups[gi].factors.empty() && holds_something(results[gi].factor))
+      next_belief.factors.push_back(std::move(results[gi].factor));
 
   // --- Adaptive birth for the next step: one candidate per measurement inside the
   // workspace, with existence r_b (1 - r_U(z)) (Reuter et al. 2014, section IV).
@@ -319,18 +489,18 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     }
   }
 
+  glmb_ = std::move(next_belief);
   if (summary) {
     summary->t = scan.t;
-    summary->children = static_cast<int>(children.size());
-    summary->hypotheses = static_cast<int>(hyps.size());
-    summary->pruned_mass = std::max(0.0, 1.0 - kept);
+    summary->children = children_total;
+    summary->hypotheses = glmb_.hypotheses();
+    summary->pruned_mass = std::max(0.0, 1.0 - kept_joint);
     summary->births_used = births_used;
     summary->births_next = static_cast<int>(next.size());
-    summary->tracks = static_cast<int>(table.size());
+    summary->tracks = glmb_.tracks();
+    summary->factors = static_cast<int>(glmb_.factors.size());
+    summary->groups = static_cast<int>(groups.size());
   }
-  glmb_.tracks = std::move(table);
-  glmb_.hyps = std::move(hyps);
-  glmb_.t = scan.t;
   births_ = std::move(next);
   ++updates_;
   return std::nullopt;

@@ -15,6 +15,18 @@
 // (label, association history); an update does the particle work once per distinct
 // (track, gamma) pair that a surviving hypothesis uses.
 //
+// The belief is a product of independent factors (factored_glmb.h). A detection z_j couples
+// the rows whose gate holds it: a GM row when its Mahalanobis distance e' S^-1 e to z_j is
+// within the chi-square bound of FilterParams::gate (2 degrees of freedom), an SMC row when
+// one of its particles under the sensor is (e' R^-1 e, the particle's own measurement
+// density), a birth like a GM row; outside the gate a row's eta_l(j) is 0. Each step, the
+// factors and birth candidates that one detection couples are merged (the product of their
+// hypotheses, the heaviest H_max kept) and updated as one GLMB; a factor none of whose rows
+// the sensor can see and none of whose rows can die keeps its weights exactly (its densities
+// are predicted); the others are updated alone. With no truncation the result equals the
+// joint GLMB update of the product (tests/test_glmb_filter.cpp checks it against a brute
+// force enumeration).
+//
 // References: Vo and Vo (2013) "Labeled random finite sets and multi-object conjugate
 // priors"; Vo, Vo and Hoang (2017) "An efficient implementation of the generalized
 // labeled multi-Bernoulli filter"; Reuter et al. (2014) "The labeled multi-Bernoulli filter".
@@ -24,6 +36,7 @@
 #include <vector>
 
 #include "engine/belief/belief_init.h"
+#include "engine/belief/factored_glmb.h"
 #include "engine/belief/glmb.h"
 #include "engine/models/mission.h"
 #include "engine/models/motion_model.h"
@@ -42,9 +55,13 @@ struct BirthCandidate {
 /// What one step did (for logs, the CLI and benchmarks).
 struct StepSummary {
   int t = 0;
-  int children = 0;           ///< distinct child hypotheses before pruning
-  int hypotheses = 0;         ///< after pruning and capping
-  double pruned_mass = 0.0;   ///< normalised weight removed by pruning and capping
+  int children = 0;           ///< distinct child hypotheses before pruning (all groups)
+  int hypotheses = 0;         ///< after pruning and capping (sum over factors)
+  /// Probability mass removed by merging, pruning and capping: 1 - prod_g (1 - removed_g)
+  /// over the groups updated this step.
+  double pruned_mass = 0.0;
+  int factors = 0;            ///< factors of the belief after the step
+  int groups = 0;             ///< groups updated jointly this step (the rest kept their weights)
   int births_used = 0;        ///< birth candidates of this step kept in some hypothesis
   int births_next = 0;        ///< birth candidates created for the next step
   int tracks = 0;             ///< distinct tracks in the table
@@ -55,7 +72,9 @@ class GlmbFilter {
   /// Initialises the belief from the mission's population prior. The mission must be valid.
   GlmbFilter(const Mission& mission, std::uint64_t seed);
   /// Starts from a given belief instead of the prior (tests, restored missions). Its
-  /// weights must be normalised and its hypotheses must index its track table.
+  /// weights must be normalised and its hypotheses must index its track table. A GLMB is
+  /// taken as one factor.
+  GlmbFilter(const Mission& mission, FactoredGlmb belief, std::uint64_t seed);
   GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed);
 
   /// Joint prediction (from belief().t to scan.t) and update with the scan. The scan time
@@ -63,7 +82,7 @@ class GlmbFilter {
   /// nothing changes and the error says why.
   Validation step(const Scan& scan, StepSummary* summary = nullptr);
 
-  const Glmb& belief() const { return glmb_; }
+  const FactoredGlmb& belief() const { return glmb_; }
   const BeliefInit& init_info() const { return init_; }
   const std::vector<BirthCandidate>& pending_births() const { return births_; }
   const Mission& mission() const { return mission_; }
@@ -78,7 +97,7 @@ class GlmbFilter {
   SensorModel sensor_;
   Rng rng_;
   BeliefInit init_;
-  Glmb glmb_;
+  FactoredGlmb glmb_;
   std::vector<BirthCandidate> births_;
   int updates_ = 0;
 };

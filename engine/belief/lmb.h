@@ -3,37 +3,59 @@
 //   p_l = (1 / r_l) sum_h w_h p_l^{(h)}  (the weight-averaged mixture of its densities),
 // which keeps the first moment (PHD) of the GLMB.
 //
-// Representation of p_l: when all of l's densities are particle clouds, the exact mixture
-// as one pooled cloud (weights pi_h w_i); when all are Gaussians, the moment-matched
-// Gaussian (science brief section 4); when they are mixed (a label detected in some
-// hypotheses and missed in others, a transient state), the moment-matched Gaussian of the
-// whole mixture.
+// p_l is kept as that mixture, never collapsed (science brief section 4): its SMC histories
+// pooled into one weighted particle cloud (weights pi_h w_i) and its GM histories as
+// Gaussian components. A label detected in some hypotheses (a GM track) and missed in others
+// (a particle cloud with a hole where the sensor looked) is both: one moment-matched
+// Gaussian of the two would be wide, centred where no object is, and pay the planner for
+// information the filter can never get. A label with more than kMaxGaussianParts Gaussian
+// histories keeps the heaviest as they are; each lighter one is merged (moment matching)
+// into the kept component nearest to it in Mahalanobis distance.
 #pragma once
 
 #include <vector>
 
+#include "engine/belief/factored_glmb.h"
 #include "engine/belief/glmb.h"
 
 namespace unisat {
 
+struct GaussianPart {
+  double weight = 0.0;  ///< mixture weight within p_l
+  Gaussian g;
+};
+
 struct LmbComponent {
   Label label;
   double r = 0.0;
-  TrackDensity density;
+  /// p_l = smc_weight * cloud + sum_k gm[k].weight * N(gm[k].g), smc_weight + sum_k gm[k].weight = 1.
+  double smc_weight = 0.0;
+  ParticleCloud cloud;           ///< the SMC part (normalised); empty when smc_weight = 0
+  std::vector<GaussianPart> gm;  ///< the GM part, heaviest first
 
-  TrackKind kind() const {
-    return std::holds_alternative<ParticleCloud>(density) ? TrackKind::Smc : TrackKind::Gm;
-  }
-  Gaussian moments() const {
-    if (const auto* c = std::get_if<ParticleCloud>(&density)) return c->moments();
-    return std::get<Gaussian>(density);
-  }
+  /// A component with one density (a cloud or a Gaussian).
+  static LmbComponent of(const Label& label, double r, const TrackDensity& d);
+  /// The larger part: SMC when smc_weight >= 1/2 (an object rather expected than found).
+  TrackKind kind() const { return smc_weight >= 0.5 ? TrackKind::Smc : TrackKind::Gm; }
+  /// Both an SMC and a GM part, or several GM parts.
+  bool mixed() const { return gm.size() + (smc_weight > 0.0 ? 1 : 0) > 1; }
+  /// Mean and covariance of the whole mixture p_l.
+  Gaussian moments() const;
+  /// Mean and covariance of the GM part alone (renormalised); requires !gm.empty().
+  Gaussian gm_moments() const;
 };
 
 struct Lmb {
   std::vector<LmbComponent> components;  ///< sorted by label
 };
 
+inline constexpr std::size_t kMaxGaussianParts = 16;
+
 Lmb to_lmb(const Glmb& g);
+/// The LMB of a product of independent factors: the union of their LMBs.
+Lmb to_lmb(const FactoredGlmb& g);
+
+/// Moment matching of a weighted set of Gaussians (weights need not sum to 1).
+Gaussian moment_match(const std::vector<GaussianPart>& parts);
 
 }  // namespace unisat

@@ -24,7 +24,7 @@ MissionEngine::MissionEngine(const Mission& mission, const std::string& planner,
                              std::uint64_t seed)
     : mission_(mission) {
   assert(!mission.validate());
-  if (planner == "multiobjective")
+  if (planner == "multiobjective" || planner == "multiobjective-informed")
     filter_ = std::make_unique<GlmbFilter>(mission_, empty_belief(), filter_seed(seed));
   else
     filter_ = std::make_unique<GlmbFilter>(mission_, filter_seed(seed));
@@ -47,8 +47,8 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   out.lmb = to_lmb(filter_->belief());
   out.estimates = estimate(filter_->belief(), out.lmb);
   out.cardinality = filter_->belief().cardinality();
-  out.entropy = lmb_entropy(out.lmb, mission_.filter.entropy_cell_m);
-  out.hypotheses = static_cast<int>(filter_->belief().hyps.size());
+  out.entropy = lmb_entropy(out.lmb, EntropyParams::of(mission_.filter));
+  out.hypotheses = filter_->belief().hypotheses();
   out.filter_seconds = seconds_since(f0);
   bool cancelled = false;
   if (scan.t % planner_->replan_interval() == 0) {

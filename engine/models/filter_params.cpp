@@ -14,6 +14,7 @@ Validation FilterParams::validate() const {
     return ParamError{"/resample_ess_ratio", "must be in [0, 1]"};
   if (!is_finite(entropy_cell_m) || entropy_cell_m <= 0.0)
     return ParamError{"/entropy_cell", "must be a finite number > 0"};
+  if (!is_finite(gate) || gate <= 0.0 || gate > 1.0) return ParamError{"/gate", "must be in (0, 1]"};
   return std::nullopt;
 }
 

@@ -10,6 +10,12 @@ enum class AssociationMethod {
   Murty,  ///< ranked assignment, k best maps per hypothesis (Murty 1968)
 };
 
+/// Estimator of the entropy of an SMC track's density (entropy.h).
+enum class SmcEntropy {
+  Weights,    ///< the paper's -w' ln(r w) over the particle weights
+  Histogram,  ///< the plug-in estimator on entropy_cell_m cells, -sum_c P_c ln(P_c / a^2)
+};
+
 struct FilterParams {
   int particles = 1000;          ///< particles per SMC track
   int max_hypotheses = 1000;     ///< H_max: hypotheses kept after each step and at start
@@ -20,8 +26,15 @@ struct FilterParams {
   double gm_threshold_m = 10.0;
   /// Resample an SMC track when its effective sample size falls below this fraction of N.
   double resample_ess_ratio = 0.5;
+  /// Estimator of the SMC tracks' entropy, in the filter's reported entropy and the planner's
+  /// reward alike (entropy.h).
+  SmcEntropy smc_entropy = SmcEntropy::Weights;
   /// Cell side (metres) of the histogram estimator of SMC track entropy (see entropy.h).
   double entropy_cell_m = 10.0;
+  /// Gate: a detection can be assigned to a track only inside the track's chi-square bound
+  /// of this probability (2 degrees of freedom: -2 ln(1 - gate), 13.8 at 0.999); 1 = no gate.
+  /// Detections outside every gate of two factors do not couple them (glmb_filter.h).
+  double gate = 0.999;
 
   Validation validate() const;
 };

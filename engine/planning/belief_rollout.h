@@ -1,22 +1,27 @@
 // The belief a planner rolls forward along a candidate trajectory (science brief section 5):
 // the LMB approximation of the GLMB, predicted to each sample point and updated with the
-// predicted ideal measurement set (PIMS; Mahler 2007):
+// predicted ideal measurement set (PIMS; Mahler 2007). Each label keeps its mixture
+// (lmb.h): an SMC part (a particle cloud, P_D per particle) and GM parts (Gaussians, P_D at
+// each part's mean), each with the survival of its kind.
 //
-//   a label the estimator says exists, whose mean the sensor would see, is detected at its
-//   mean with no noise, no clutter and no miss: GM tracks take the Kalman covariance update
-//   (mean unchanged) and SMC clouds are reweighted by P_D(x) N(mean; x, R); r becomes 1;
-//   every other label under the sensor gets a negative observation: SMC particles are
-//   reweighted by 1 - P_D(x) (GM: 1 - P_D(mean)) and
-//       r' = r eta / (1 - r + r eta),  eta = <1 - P_D, p>.
+//   A label the estimator says exists, whose estimated position z the sensor would see, is
+//   detected at z with no noise, no clutter and no miss: every part is updated with z and
+//   reweighted by its likelihood of it, pi_k' ~ pi_k <P_D g(z | .), p_k> (GM parts: the
+//   Kalman update; the SMC part: its particles under the sensor reweighted by
+//   P_D(x) N(z; x, R)); r becomes 1.
+//   Every other label with mass under the sensor gets a negative observation: each part is
+//   reweighted by eta_k = <1 - P_D, p_k> (the SMC particles by 1 - P_D(x)), pi_k' ~ pi_k eta_k,
+//   and  r' = r eta / (1 - r + r eta),  eta = sum_k pi_k eta_k.
 //
-// Prediction: r' = P_S^k r with the P_S of the track's kind (as in the filter); GM:
-// P' = F P F' + Q per step; SMC clouds keep their particles (a 40-step random walk of 1 m/step spreads by about 6 m, under the 10 m entropy cell; the
-// planner stays deterministic). Densities are shared copy-on-write, so rolling out 13
-// candidates does not copy clouds that never come under the sensor.
+// Prediction: every part by its kind, r' = r sum_k pi_k P_S,k^n and pi_k' ~ pi_k P_S,k^n (the
+// P_S of the part's kind, as in the filter); GM parts P' = F P F' + Q per step, the estimated
+// position by F; SMC clouds keep their particles (a 40-step random walk of 1 m/step spreads by
+// about 6 m; the planner stays deterministic). Clouds are shared copy-on-write, so rolling out
+// 13 candidates does not copy clouds that never come under the sensor.
 #pragma once
 
+#include <map>
 #include <memory>
-#include <set>
 #include <vector>
 
 #include "engine/belief/entropy.h"
@@ -28,8 +33,10 @@ namespace unisat {
 
 class BeliefRollout {
  public:
-  BeliefRollout(const Lmb& lmb, const std::set<Label>& estimated, const MotionModel& motion,
-                const SensorModel& sensor, double survival_gm, double survival_smc, double entropy_cell_m);
+  /// `estimated`: the labels of the estimate with their estimated state (the PIMS detects
+  /// them there).
+  BeliefRollout(const Lmb& lmb, const std::map<Label, Gaussian>& estimated, const MotionModel& motion,
+                const SensorModel& sensor, double survival_gm, double survival_smc, const EntropyParams& entropy);
 
   /// h(X) of the rolled-out LMB.
   double entropy() const;
@@ -41,21 +48,28 @@ class BeliefRollout {
   struct Component {
     Label label;
     double r = 0.0;
-    std::shared_ptr<const TrackDensity> density;
-    double H = 0.0;  ///< H(p) of the density
+    double smc_weight = 0.0;
+    std::shared_ptr<const ParticleCloud> cloud;  ///< the SMC part; null when smc_weight = 0
+    double smc_figure = 0.0;                     ///< smc_part_figure of the cloud
+    std::vector<GaussianPart> gm;                ///< the GM parts (weights sum to 1 - smc_weight)
+    double gm_entropy = 0.0;                     ///< entropy of the GM part (renormalised)
+    double H = 0.0;                              ///< H(p) of the label's density
     bool estimated = false;
-    Vec2 mean_m = Vec2::Zero();
-    double h() const { return bernoulli_entropy(r) + r * H; }
+    Vec4 est_state = Vec4::Zero();               ///< the estimated state (PIMS detection at its position)
+    double h() const { return label_entropy(r, H); }
   };
   const std::vector<Component>& components() const { return comps_; }
 
  private:
+  void refresh_gm(Component& c) const;
+  void refresh_h(Component& c) const;
+
   std::vector<Component> comps_;
   const MotionModel* motion_;
   const SensorModel* sensor_;
   double survival_gm_;
   double survival_smc_;
-  double cell_m_;
+  EntropyParams entropy_;
 };
 
 }  // namespace unisat

@@ -26,13 +26,15 @@ std::vector<double> global_criterion(const std::vector<std::vector<double>>& obj
   return out;
 }
 
-MultiObjectivePlanner::MultiObjectivePlanner(const Mission& mission, const PlannerParams& params)
+MultiObjectivePlanner::MultiObjectivePlanner(const Mission& mission, const PlannerParams& params, bool informed)
     : mission_(mission),
       params_(params),
       agent_(mission.agent, mission.workspace, mission.motion.dt),
       motion_(mission.motion),
       sensor_(mission.sensor),
-      grid_(mission.workspace, mission.prior, params.grid_cell_m) {}
+      informed_(informed),
+      grid_(mission.workspace, mission.prior, params.grid_cell_m,
+            informed ? OccupancyGrid::Start::Informed : OccupancyGrid::Start::Uniform) {}
 
 void MultiObjectivePlanner::observe(const Scan& scan) { grid_.observe(scan.agent_m, sensor_); }
 

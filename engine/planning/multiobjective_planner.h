@@ -20,8 +20,10 @@ namespace unisat {
 
 class MultiObjectivePlanner : public Planner {
  public:
-  MultiObjectivePlanner(const Mission& mission, const PlannerParams& params);
-  std::string name() const override { return "multiobjective"; }
+  /// `informed`: the occupancy grid starts from the prior's intensity ("multiobjective-informed")
+  /// instead of the paper's uniform start ("multiobjective"); see occupancy_grid.h.
+  MultiObjectivePlanner(const Mission& mission, const PlannerParams& params, bool informed = false);
+  std::string name() const override { return informed_ ? "multiobjective-informed" : "multiobjective"; }
   int replan_interval() const override { return params_.replan_interval; }
   void observe(const Scan& scan) override;
   PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) override;
@@ -34,6 +36,7 @@ class MultiObjectivePlanner : public Planner {
   AgentModel agent_;
   MotionModel motion_;
   SensorModel sensor_;
+  bool informed_;
   OccupancyGrid grid_;
 };
 

@@ -5,17 +5,28 @@
 
 namespace unisat {
 
-OccupancyGrid::OccupancyGrid(const Workspace& ws, const PopulationPrior& prior, double cell_m)
+OccupancyGrid::OccupancyGrid(const Workspace& ws, const PopulationPrior& prior, double cell_m, Start start)
     : cols_(std::max(1, static_cast<int>(std::ceil(ws.width_m / cell_m)))),
       rows_(std::max(1, static_cast<int>(std::ceil(ws.height_m / cell_m)))),
       cell_m_(cell_m),
       occ_(static_cast<std::size_t>(cols_ * rows_), 0.0) {
   const double area = cell_m * cell_m;
+  double expected = 0.0;
+  for (const auto& c : prior.clusters) expected += c.expected_cardinality();
+  // Uniform start: the cells whose centre is in the search area share E[N] equally.
+  int inside = 0;
+  if (start == Start::Uniform)
+    for (int i = 0; i < rows_; ++i)
+      for (int j = 0; j < cols_; ++j) inside += ws.contains(Vec2((j + 0.5) * cell_m, (i + 0.5) * cell_m)) ? 1 : 0;
   for (int i = 0; i < rows_; ++i)
     for (int j = 0; j < cols_; ++j) {
       const Vec2 centre((j + 0.5) * cell_m, (i + 0.5) * cell_m);
       double lambda = 0.0;
-      for (const auto& c : prior.clusters) lambda += c.expected_cardinality() * pdf(c.spatial, centre) * area;
+      if (start == Start::Informed) {
+        for (const auto& c : prior.clusters) lambda += c.expected_cardinality() * pdf(c.spatial, centre) * area;
+      } else if (inside > 0 && ws.contains(centre)) {
+        lambda = expected / inside;
+      }
       occ_[static_cast<std::size_t>(i * cols_ + j)] = std::min(1.0 - 1e-9, -std::expm1(-lambda));
     }
 }

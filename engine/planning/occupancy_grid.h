@@ -1,8 +1,11 @@
 // The search map of the multi-objective baseline (Nguyen et al. 2023): a grid over the
 // workspace holding, per cell, the probability that an undiscovered object is there.
-// Initialised from the population prior's intensity (o = 1 - exp(-lambda), lambda the
-// expected number of objects in the cell), so the baseline gets the same prior knowledge
-// as UniSaT; every scan applies the negative observation
+// Initialised, as the paper's baseline is, without knowing where the prior puts the objects:
+// the prior's expected number of objects spread uniformly over the search area (o = 1 -
+// exp(-lambda), lambda = E[N] a / A for a cell of area a inside the area A, 0 outside). The
+// `informed` variant (planner "multiobjective-informed") starts from the prior's intensity
+// instead (lambda the expected number of objects in the cell), the same spatial knowledge
+// UniSaT gets. Every scan applies the negative observation
 //   o' = o (1 - P_D) / (1 - o P_D)
 // to the cells under the sensor.
 #pragma once
@@ -17,7 +20,8 @@ namespace unisat {
 
 class OccupancyGrid {
  public:
-  OccupancyGrid(const Workspace& ws, const PopulationPrior& prior, double cell_m);
+  enum class Start { Uniform, Informed };
+  OccupancyGrid(const Workspace& ws, const PopulationPrior& prior, double cell_m, Start start = Start::Uniform);
 
   /// Negative observation of every cell under the sensor.
   void observe(const Vec2& agent_m, const SensorModel& sensor);

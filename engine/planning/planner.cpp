@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <set>
+#include <map>
 #include <thread>
 
 #include "engine/planning/multiobjective_planner.h"
@@ -26,7 +26,7 @@ Validation PlannerParams::validate() const {
 }
 
 Validation PlannerParams::validate_for(const std::string& planner, const Mission& m) const {
-  if (planner == "multiobjective") {
+  if (planner == "multiobjective" || planner == "multiobjective-informed") {
     const double cells = std::ceil(m.workspace.width_m / grid_cell_m) * std::ceil(m.workspace.height_m / grid_cell_m);
     if (!(cells <= kMaxGridCells))
       return ParamError{"/grid_cell", "gives " + std::to_string(static_cast<long long>(std::min(cells, 9e18))) +
@@ -45,6 +45,7 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const Mission& mi
                                       const PlannerParams& params, std::uint64_t seed) {
   if (name == "unisat") return std::make_unique<UnisatPlanner>(mission, params);
   if (name == "multiobjective") return std::make_unique<MultiObjectivePlanner>(mission, params);
+  if (name == "multiobjective-informed") return std::make_unique<MultiObjectivePlanner>(mission, params, true);
   if (name == "lawnmower") return std::make_unique<LawnmowerPlanner>(mission, params);
   if (name == "random") return std::make_unique<RandomPlanner>(mission, params, seed);
   return nullptr;
@@ -92,10 +93,10 @@ PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& p
 
 BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,
                            const SensorModel& sensor) {
-  std::set<Label> estimated;
-  for (const auto& e : *req.estimates) estimated.insert(e.label);
+  std::map<Label, Gaussian> estimated;
+  for (const auto& e : *req.estimates) estimated.emplace(e.label, e.moments);
   return BeliefRollout(*req.lmb, estimated, motion, sensor, mission.survival, mission.prior_survival,
-                       mission.filter.entropy_cell_m);
+                       EntropyParams::of(mission.filter));
 }
 
 int argmax(const std::vector<PlanCandidate>& c) {

@@ -76,8 +76,16 @@ class Planner {
 
 /// Names accepted by make_planner.
 inline const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"unisat", "multiobjective", "lawnmower", "random"};
+  static const std::vector<std::string> names{"unisat", "multiobjective", "multiobjective-informed", "lawnmower",
+                                              "random"};
   return names;
+}
+
+/// planner_names() joined by ", " (for messages).
+inline std::string planner_names_text() {
+  std::string s;
+  for (const auto& n : planner_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
 }
 
 /// A planner by name; nullptr for an unknown name. `seed` feeds the random planner.

@@ -10,7 +10,7 @@ Validation SimulationSetup::validate() const {
   if (auto e = ospa.validate()) return e->prefixed("/ospa");
   const auto& names = planner_names();
   if (std::find(names.begin(), names.end(), planner) == names.end())
-    return ParamError{"/planner", "must be one of unisat, multiobjective, lawnmower, random"};
+    return ParamError{"/planner", "must be one of " + planner_names_text()};
   return std::nullopt;
 }
 

@@ -21,7 +21,7 @@ using namespace unisat;
 namespace {
 
 struct Figures {
-  double median_ms = 0, p90_ms = 0, max_ms = 0, mean_hyps = 0, mean_tracks = 0;
+  double median_ms = 0, p90_ms = 0, max_ms = 0, mean_hyps = 0, mean_tracks = 0, mean_factors = 0;
   int labels = 0;
 };
 
@@ -29,9 +29,9 @@ Figures run(const Mission& m, int steps, std::uint64_t seed) {
   const bench::RecordedScene scene = bench::record_scene(m, steps, seed);
   GlmbFilter f(m, seed);
   Figures fig;
-  fig.labels = static_cast<int>(f.belief().tracks.size());
+  fig.labels = f.belief().tracks();
   std::vector<double> ms;
-  double hyps = 0, tracks = 0;
+  double hyps = 0, tracks = 0, factors = 0;
   for (const Scan& s : scene.scans) {
     StepSummary sum;
     const auto t0 = std::chrono::steady_clock::now();
@@ -40,6 +40,7 @@ Figures run(const Mission& m, int steps, std::uint64_t seed) {
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     hyps += sum.hypotheses;
     tracks += sum.tracks;
+    factors += sum.factors;
   }
   std::sort(ms.begin(), ms.end());
   fig.median_ms = ms[ms.size() / 2];
@@ -47,17 +48,19 @@ Figures run(const Mission& m, int steps, std::uint64_t seed) {
   fig.max_ms = ms.back();
   fig.mean_hyps = hyps / static_cast<double>(ms.size());
   fig.mean_tracks = tracks / static_cast<double>(ms.size());
+  fig.mean_factors = factors / static_cast<double>(ms.size());
   return fig;
 }
 
 nlohmann::json to_json(const Figures& f) {
   return {{"median_ms", f.median_ms}, {"p90_ms", f.p90_ms}, {"max_ms", f.max_ms},
-          {"mean_hypotheses", f.mean_hyps}, {"mean_tracks", f.mean_tracks}, {"labels", f.labels}};
+          {"mean_hypotheses", f.mean_hyps}, {"mean_tracks", f.mean_tracks}, {"mean_factors", f.mean_factors},
+          {"labels", f.labels}};
 }
 
 void print_row(const char* what, const std::string& value, const Figures& f) {
-  std::printf("%-16s %8s %7d %10.1f %10.1f %10.3f %10.3f %10.3f\n", what, value.c_str(), f.labels,
-              f.mean_hyps, f.mean_tracks, f.median_ms, f.p90_ms, f.max_ms);
+  std::printf("%-16s %8s %7d %10.1f %8.1f %10.1f %10.3f %10.3f %10.3f\n", what, value.c_str(), f.labels,
+              f.mean_hyps, f.mean_factors, f.mean_tracks, f.median_ms, f.p90_ms, f.max_ms);
 }
 
 }  // namespace
@@ -74,8 +77,8 @@ int main(int argc, char** argv) {
   const int scale_steps = std::min(steps, 200);
   nlohmann::json report;
 
-  std::printf("%-16s %8s %7s %10s %10s %10s %10s %10s\n", "series", "value", "labels", "hyps",
-              "tracks", "median ms", "p90 ms", "max ms");
+  std::printf("%-16s %8s %7s %10s %8s %10s %10s %10s %10s\n", "series", "value", "labels", "hyps",
+              "factors", "tracks", "median ms", "p90 ms", "max ms");
   const Figures b = run(base, steps, 1);
   struct rusage ru {};
   getrusage(RUSAGE_SELF, &ru);

@@ -23,7 +23,7 @@ export const DEFAULTS = Object.freeze({
   motion: { sigma: 1 },
 });
 
-export const PLANNERS = ['unisat', 'multiobjective', 'lawnmower', 'random'];
+export const PLANNERS = ['unisat', 'multiobjective', 'multiobjective-informed', 'lawnmower', 'random'];
 
 const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
 
@@ -119,7 +119,7 @@ export function definition(model) {
   body.clusters = model.prior.map(toApi);
   const pp = body.planner_params;
   if (pp) {
-    if (body.planner !== 'multiobjective') delete pp.grid_cell;
+    if (!String(body.planner).startsWith('multiobjective')) delete pp.grid_cell;
     if (body.planner !== 'lawnmower') delete pp.lane_spacing;
   }
   if (body.random_start === false) delete body.random_start;

@@ -44,7 +44,7 @@ const SECTIONS = [
     { ptr: '/planner_params/horizon', label: 'Horizon (steps)', type: 'int', min: 1 },
     { ptr: '/planner_params/sample_interval', label: 'Sample interval', type: 'int', min: 1 },
     { ptr: '/planner_params/replan_interval', label: 'Replan interval', type: 'int', min: 1 },
-    { ptr: '/planner_params/grid_cell', label: 'Grid cell (m)', type: 'number', min: 1, step: 1, when: (m) => m.def.planner === 'multiobjective' },
+    { ptr: '/planner_params/grid_cell', label: 'Grid cell (m)', type: 'number', min: 1, step: 1, when: (m) => String(m.def.planner).startsWith('multiobjective') },
     { ptr: '/planner_params/lane_spacing', label: 'Lane spacing (m)', type: 'number', min: 0, step: 1, title: '0 = 2 r_in', when: (m) => m.def.planner === 'lawnmower' },
   ] },
   { title: 'Filter and dynamics', fields: [
