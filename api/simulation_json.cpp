@@ -47,9 +47,19 @@ nlohmann::json summary_json(const SimulationSummary& s) {
 }
 
 nlohmann::json run_result_json(const RunResult& r) {
-  return {{"scenario", r.scenario}, {"planner", r.planner},         {"run", r.run},
-          {"seed", r.seed},         {"ospa2_final", r.ospa2_final}, {"ospa2_mean", r.ospa2_mean},
-          {"found", r.found},       {"truth", r.truth},             {"seconds", r.seconds},
+  return {{"scenario", r.scenario},
+          {"planner", r.planner},
+          {"run", r.run},
+          {"seed", r.seed},
+          {"ospa2_final", r.ospa2_final},
+          {"ospa2_mean", r.ospa2_mean},
+          {"ospa2_all_final", r.ospa2_all_final},
+          {"ospa2_found_final", r.ospa2_found_final},
+          {"found", r.found},
+          {"truth", r.truth},
+          {"plans", r.plans},
+          {"stay_fraction", r.stay_fraction},
+          {"seconds", r.seconds},
           {"ospa2_curve", r.ospa2_curve}};
 }
 
@@ -62,6 +72,10 @@ std::variant<RunResult, ParamError> run_result_from_json(const nlohmann::json& j
     r.seed = j.at("seed").get<std::uint64_t>();
     r.ospa2_final = j.at("ospa2_final").get<double>();
     r.ospa2_mean = j.at("ospa2_mean").get<double>();
+    r.ospa2_all_final = j.at("ospa2_all_final").get<double>();
+    r.ospa2_found_final = j.at("ospa2_found_final").get<double>();
+    r.plans = j.at("plans").get<int>();
+    r.stay_fraction = j.at("stay_fraction").get<double>();
     r.found = j.at("found").get<int>();
     r.truth = j.at("truth").get<int>();
     r.seconds = j.at("seconds").get<double>();
@@ -78,6 +92,13 @@ nlohmann::json aggregate_json(const Aggregate& a) {
           {"runs", a.runs},
           {"ospa2_final_mean", a.ospa2_final_mean},
           {"ospa2_final_ci95", a.ospa2_final_ci95},
+          {"ospa2_all_final_mean", a.ospa2_all_final_mean},
+          {"ospa2_all_final_ci95", a.ospa2_all_final_ci95},
+          {"ospa2_found_final_mean", a.ospa2_found_final_mean},
+          {"ospa2_found_final_ci95", a.ospa2_found_final_ci95},
+          {"found_mean", a.found_mean},
+          {"truth_mean", a.truth_mean},
+          {"stay_fraction_mean", a.stay_fraction_mean},
           {"ospa2_curve_mean", a.ospa2_curve_mean},
           {"ospa2_curve_ci95", a.ospa2_curve_ci95}};
 }

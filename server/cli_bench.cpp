@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "api/mission_request.h"
 #include "api/scenario_json.h"
 #include "api/simulation_json.h"
 #include "server/cli_args.h"
@@ -23,6 +24,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: unisat bench --scenario FILE|NAME... --planners unisat,multiobjective --runs N --seed S\n"
     "                    [--jobs J] [--shard i/n] [--steps T] [--ospa-tracks found|all]\n"
+    "                    [--smc-entropy weights|histogram] [--planner-params JSON]\n"
     "                    [--out results.json] [--svg plot.svg]\n"
     "       unisat bench merge SHARD.json... --out results.json [--svg plot.svg]\n"
     "  Runs the Monte Carlo study: run r of every scenario uses seed S + r for every planner (the\n"
@@ -30,7 +32,10 @@ constexpr const char* kUsage =
     "  confidence margin; --out writes the JSON results (aggregates and every run), --svg the plot\n"
     "  of mean OSPA(2) over time. --shard i/n keeps the runs with r % n == i; `bench merge` joins\n"
     "  shards into the same result as one run. --ospa-tracks: OSPA(2) on every estimated track\n"
-    "  (default; SMC tracks of expected objects included) or on the found (GM) tracks only.";
+    "  (default; SMC tracks of expected objects included) or on the found (GM) tracks only; the\n"
+    "  table and the results give both metrics' final values either way. --smc-entropy sets every\n"
+    "  scenario's filter.smc_entropy (the SMC entropy estimator of UniSaT's belief and reward);\n"
+    "  --planner-params '{\"horizon\": 80}' sets planner parameters as a mission's planner_params.";
 
 int fail(const std::string& msg) { return usage_error("bench", kUsage, msg); }
 
@@ -43,6 +48,9 @@ struct Config {
   int shard_i = 0, shard_n = 1;
   int steps = 0;  // 0: the scenario's duration
   OspaTracks ospa_tracks = OspaTracks::All;
+  std::optional<SmcEntropy> smc_entropy;
+  PlannerParams planner_params;
+  nlohmann::json planner_params_json;
   std::string out, svg;
 };
 
@@ -76,10 +84,13 @@ nlohmann::json results_json(const std::vector<Aggregate>& aggs, const std::vecto
 }
 
 void print_table(const std::vector<Aggregate>& aggs) {
-  std::printf("%-16s %-16s %6s   %s\n", "scenario", "planner", "runs", "final OSPA(2) (m), mean +- 95% margin");
+  std::printf("%-16s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s\n", "scenario", "planner", "runs", "final OSPA(2) (m)",
+              "all tracks", "found tracks", "found", "truth", "stay");
   for (const auto& a : aggs)
-    std::printf("%-16s %-16s %6d   %6.2f +- %.2f\n", a.scenario.c_str(), a.planner.c_str(), a.runs, a.ospa2_final_mean,
-                a.ospa2_final_ci95);
+    std::printf("%-16s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f\n", a.scenario.c_str(),
+                a.planner.c_str(), a.runs, a.ospa2_final_mean, a.ospa2_final_ci95, a.ospa2_all_final_mean,
+                a.ospa2_all_final_ci95, a.ospa2_found_final_mean, a.ospa2_found_final_ci95, a.found_mean, a.truth_mean,
+                a.stay_fraction_mean);
   std::fflush(stdout);
 }
 
@@ -202,6 +213,16 @@ int run_bench(const std::vector<std::string>& argv) {
     } else if (f == "--ospa-tracks") {
       if (v != "found" && v != "all") return fail("--ospa-tracks must be found or all, got '" + v + "'");
       cfg.ospa_tracks = v == "all" ? OspaTracks::All : OspaTracks::Found;
+    } else if (f == "--smc-entropy") {
+      if (v != "weights" && v != "histogram") return fail("--smc-entropy must be weights or histogram, got '" + v + "'");
+      cfg.smc_entropy = v == "weights" ? SmcEntropy::Weights : SmcEntropy::Histogram;
+    } else if (f == "--planner-params") {
+      const auto j = nlohmann::json::parse(v, nullptr, false);
+      if (j.is_discarded()) return fail("--planner-params: not valid JSON");
+      auto pp = api::planner_params_from_json(j, "");
+      if (auto* e = std::get_if<ParamError>(&pp)) return fail("--planner-params: " + e->field + ": " + e->reason);
+      cfg.planner_params = std::get<PlannerParams>(pp);
+      cfg.planner_params_json = j;
     } else if (f == "--out") {
       cfg.out = v;
     } else if (f == "--svg") {
@@ -224,6 +245,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (auto* e = std::get_if<std::string>(&loaded)) return fail(*e);
     Scenario sc = std::get<Scenario>(loaded);
     if (cfg.steps > 0) sc.mission.duration_steps = cfg.steps;
+    if (cfg.smc_entropy) sc.mission.filter.smc_entropy = *cfg.smc_entropy;
     if (std::find(scenario_names.begin(), scenario_names.end(), sc.name) != scenario_names.end())
       return fail("--scenario: '" + sc.name + "' is given twice");
     scenario_names.push_back(sc.name);
@@ -246,6 +268,7 @@ int run_bench(const std::vector<std::string>& argv) {
     SimulationSetup su;
     su.scenario = scenarios[s];
     su.planner = cfg.planners.front();
+    su.planner_params = cfg.planner_params;
     if (auto e = su.validate()) return fail(scenario_names[s] + ": " + e->field + ": " + e->reason);
   }
 
@@ -260,6 +283,7 @@ int run_bench(const std::vector<std::string>& argv) {
       su.scenario = scenarios[t.scenario];
       su.planner = t.planner;
       su.seed = cfg.seed + static_cast<std::uint64_t>(t.run);
+      su.planner_params = cfg.planner_params;
       su.planner_params.threads = 1;  // runs are the parallel unit here
       su.ospa_tracks = cfg.ospa_tracks;
       const auto r0 = std::chrono::steady_clock::now();
@@ -273,6 +297,10 @@ int run_bench(const std::vector<std::string>& argv) {
       rr.seed = su.seed;
       rr.ospa2_final = sm.ospa2_final;
       rr.ospa2_mean = sm.ospa2_mean;
+      rr.ospa2_all_final = sm.ospa2_all_final;
+      rr.ospa2_found_final = sm.ospa2_found_final;
+      rr.plans = sm.plans;
+      rr.stay_fraction = sm.stay_fraction;
       rr.found = sm.found;
       rr.truth = sm.truth;
       rr.ospa2_curve = sm.ospa2_curve;
@@ -306,6 +334,8 @@ int run_bench(const std::vector<std::string>& argv) {
   nlohmann::json config{{"scenarios", scenario_names}, {"planners", cfg.planners}, {"runs", cfg.runs},
                         {"seed", cfg.seed},           {"steps", cfg.steps},
                         {"ospa_tracks", cfg.ospa_tracks == OspaTracks::All ? "all" : "found"}};
+  if (!cfg.planner_params_json.is_null()) config["planner_params"] = cfg.planner_params_json;
+  if (cfg.smc_entropy) config["smc_entropy"] = *cfg.smc_entropy == SmcEntropy::Weights ? "weights" : "histogram";
   if (cfg.shard_n > 1) config["shard"] = std::to_string(cfg.shard_i) + "/" + std::to_string(cfg.shard_n);
   return write_outputs(aggs, results, config, cfg.out, cfg.svg, 50.0);
 }

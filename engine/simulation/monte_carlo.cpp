@@ -55,13 +55,24 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
     a.scenario = runs[i].scenario;
     a.planner = runs[i].planner;
     a.runs = static_cast<int>(j - i);
-    std::vector<double> finals;
+    std::vector<double> finals, all, found_t, found, truth, stay;
     std::size_t T = 0;
     for (std::size_t k = i; k < j; ++k) {
       finals.push_back(runs[k].ospa2_final);
+      all.push_back(runs[k].ospa2_all_final);
+      found_t.push_back(runs[k].ospa2_found_final);
+      found.push_back(runs[k].found);
+      truth.push_back(runs[k].truth);
+      stay.push_back(runs[k].stay_fraction);
       T = std::max(T, runs[k].ospa2_curve.size());
     }
     mean_ci(finals, a.ospa2_final_mean, a.ospa2_final_ci95);
+    mean_ci(all, a.ospa2_all_final_mean, a.ospa2_all_final_ci95);
+    mean_ci(found_t, a.ospa2_found_final_mean, a.ospa2_found_final_ci95);
+    double unused = 0.0;
+    mean_ci(found, a.found_mean, unused);
+    mean_ci(truth, a.truth_mean, unused);
+    mean_ci(stay, a.stay_fraction_mean, unused);
     for (std::size_t t = 0; t < T; ++t) {
       std::vector<double> col;
       for (std::size_t k = i; k < j; ++k)

@@ -15,10 +15,14 @@ struct RunResult {
   std::string planner;
   int run = 0;
   std::uint64_t seed = 0;
-  double ospa2_final = 0.0;
+  double ospa2_final = 0.0;  ///< of the study's --ospa-tracks
   double ospa2_mean = 0.0;
-  int found = 0;
+  double ospa2_all_final = 0.0;    ///< on every estimated track
+  double ospa2_found_final = 0.0;  ///< on the found (GM) tracks
+  int found = 0;                   ///< objects tracked (GM estimates) at the end
   int truth = 0;
+  int plans = 0;
+  double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
   double seconds = 0.0;  ///< wall time of the run (not part of the aggregates)
   std::vector<double> ospa2_curve;
 };
@@ -29,6 +33,11 @@ struct Aggregate {
   int runs = 0;
   double ospa2_final_mean = 0.0;
   double ospa2_final_ci95 = 0.0;  ///< half-width: t_{0.975, n-1} s / sqrt(n)
+  double ospa2_all_final_mean = 0.0, ospa2_all_final_ci95 = 0.0;
+  double ospa2_found_final_mean = 0.0, ospa2_found_final_ci95 = 0.0;
+  double found_mean = 0.0;          ///< objects tracked at the end
+  double truth_mean = 0.0;
+  double stay_fraction_mean = 0.0;
   std::vector<double> ospa2_curve_mean;
   std::vector<double> ospa2_curve_ci95;
 };

@@ -45,7 +45,8 @@ Simulation::Simulation(const SimulationSetup& setup)
       sensor_rng_(Rng(setup.seed).split(1)),
       agent_pos_(mission_.agent.start_m),
       duration_(mission_.duration_steps),
-      ospa_(setup.ospa) {
+      ospa_(setup.ospa),
+      ospa_other_(setup.ospa) {
   assert(!setup.validate());
   engine_ = std::make_unique<MissionEngine>(mission_, setup.planner, setup.planner_params, setup.seed);
   objects_ = draw_truth(truth_prior_, motion_, mission_.workspace, truth_rng_);
@@ -73,12 +74,21 @@ const StepRecord& Simulation::step() {
   rec.plan = engine_step_.plan;
   rec.truth = objects_;
 
-  std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts;
+  if (rec.replanned) {
+    ++plans_;
+    stays_ += rec.action == 0 ? 1 : 0;
+  }
+
+  std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts, other_pts;
   for (const auto& o : objects_) truth_pts.emplace_back(std::to_string(o.id), o.pos());
-  for (const auto& e : rec.estimates)
-    if (setup_.ospa_tracks == OspaTracks::All || e.kind == TrackKind::Gm)
-      est_pts.emplace_back(e.label.str(), e.moments.pos_mean());
+  for (const auto& e : rec.estimates) {
+    const bool in_primary = setup_.ospa_tracks == OspaTracks::All || e.kind == TrackKind::Gm;
+    const bool in_other = setup_.ospa_tracks == OspaTracks::Found || e.kind == TrackKind::Gm;
+    if (in_primary) est_pts.emplace_back(e.label.str(), e.moments.pos_mean());
+    if (in_other) other_pts.emplace_back(e.label.str(), e.moments.pos_mean());
+  }
   ospa_.add_step(t_, truth_pts, est_pts);
+  ospa_other_.add_step(t_, truth_pts, other_pts);
   rec.ospa2 = ospa_.value();
   curve_.push_back(rec.ospa2);
   ++t_;
@@ -96,6 +106,11 @@ SimulationSummary Simulation::summary() const {
     for (double v : curve_) sum += v;
     s.ospa2_mean = sum / static_cast<double>(curve_.size());
   }
+  const double other = t_ > 0 ? ospa_other_.value() : 0.0;
+  s.ospa2_all_final = setup_.ospa_tracks == OspaTracks::All ? s.ospa2_final : other;
+  s.ospa2_found_final = setup_.ospa_tracks == OspaTracks::Found ? s.ospa2_final : other;
+  s.plans = plans_;
+  s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / plans_ : 0.0;
   for (const auto& e : last_.estimates) s.found += e.kind == TrackKind::Gm ? 1 : 0;
   s.truth = static_cast<int>(objects_.size());
   return s;

@@ -56,8 +56,12 @@ struct StepRecord {
 };
 
 struct SimulationSummary {
-  double ospa2_final = 0.0;
+  double ospa2_final = 0.0;  ///< of the setup's OspaTracks
   double ospa2_mean = 0.0;
+  double ospa2_all_final = 0.0;    ///< final OSPA(2) on every estimated track
+  double ospa2_found_final = 0.0;  ///< final OSPA(2) on the found (GM) tracks only
+  int plans = 0;                   ///< planning steps
+  double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
   int found = 0;   ///< GM estimates at the end
   int truth = 0;   ///< true objects
   int steps = 0;
@@ -98,6 +102,8 @@ class Simulation {
   int t_ = 0;
   int duration_ = 0;
   Ospa2Accumulator ospa_;
+  Ospa2Accumulator ospa_other_;  // the other OspaTracks, for the summary
+  int plans_ = 0, stays_ = 0;
   StepRecord last_;
   std::vector<double> curve_;
 };
