@@ -31,7 +31,7 @@ test: build
 # (the browser tests run in the Release tree only). -g1: line tables for the sanitizers'
 # stack traces, without the full debug info that doubles compile time. -O1 (AddressSanitizer's
 # recommended level): the Beast files compile in half the time they take at -O2 under the
-# sanitizers (server/http_session.cpp: 145 s at -O2, 70 s at -O1).
+# sanitizers (server/http/http_session.cpp: 145 s at -O2, 70 s at -O1).
 asan: setup
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
 	  -DUNISAT_SANITIZE=ON -DUNISAT_WEB=OFF $(CMAKE_ARGS)

@@ -15,7 +15,7 @@ namespace unisat::api {
 /// Deepest JSON nesting a request body may have (deeper bodies are 400 before any parse
 /// result exists, so nothing recursive ever sees them).
 inline constexpr int kMaxJsonDepth = 64;
-/// The import route (POST), which takes bodies larger than the others (server/cli_serve.cpp).
+/// The import route (POST), which takes bodies larger than the others (server/cli/cli_serve.cpp).
 inline constexpr const char* kImportPath = "/api/v1/missions/import";
 
 /// Parses a request body as JSON: nullopt and `err` filled (400 malformed, 415 wrong media

@@ -36,7 +36,7 @@ struct MissionListQuery {
   int limit = 50;
 };
 
-/// Every state a mission can be in (server/mission_session.h has the transitions).
+/// Every state a mission can be in (server/runtime/mission_session.h has the transitions).
 inline constexpr const char* kMissionStates[] = {"draft",   "running", "paused",     "finished",
                                                  "stopped", "failed",  "interrupted"};
 

@@ -1,23 +1,29 @@
-# The `unisat` executable: the subcommands and the mission server (`unisat serve`).
+# The `unisat` executable: the subcommands and the mission server (`unisat serve`), in groups:
+#   http/       the HTTP/WebSocket transport (Beast sessions, limits) and the front that every
+#               request passes (bearer tokens, the Origin check, the browser app's static files)
+#   runtime/    the missions: MissionManager, a MissionSession per mission, a ReplaySession per
+#               replay socket, the CoT push
+#   telemetry/  the Prometheus metrics and the log line formats (with the request id)
+#   cli/        main.cpp, the subcommands (cli_*.cpp), `serve`'s configuration, the study's SVG
 find_package(Boost 1.74 REQUIRED)
 add_library(unisat_cli
-  auth.cpp
-  cli_args.cpp
-  cli_bench.cpp
-  cli_filter.cpp
-  cli_ospa2.cpp
-  cli_serve.cpp
-  cli_simulate.cpp
-  cot_push.cpp
-  front.cpp
-  metrics.cpp
-  mission_manager.cpp
-  mission_session.cpp
-  origin_policy.cpp
-  replay_session.cpp
-  serve_config.cpp
-  static_files.cpp
-  svg_plot.cpp
+  cli/cli_args.cpp
+  cli/cli_bench.cpp
+  cli/cli_filter.cpp
+  cli/cli_ospa2.cpp
+  cli/cli_serve.cpp
+  cli/cli_simulate.cpp
+  cli/serve_config.cpp
+  cli/svg_plot.cpp
+  http/auth.cpp
+  http/front.cpp
+  http/origin_policy.cpp
+  http/static_files.cpp
+  runtime/cot_push.cpp
+  runtime/mission_manager.cpp
+  runtime/mission_session.cpp
+  runtime/replay_session.cpp
+  telemetry/metrics.cpp
 )
 target_include_directories(unisat_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # unisat_net (the Beast front) is defined below.
@@ -31,18 +37,18 @@ if(UNISAT_PCH)
 endif()
 
 
-add_executable(unisat main.cpp)
+add_executable(unisat cli/main.cpp)
 target_link_libraries(unisat PRIVATE unisat_cli unisat_warnings)
 set_target_properties(unisat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The network front (Boost.Beast): HTTP/1.1 and WebSocket on one port (server/http_server.h).
+# The network front (Boost.Beast): HTTP/1.1 and WebSocket on one port (server/http/http_server.h).
 find_package(Boost 1.74 REQUIRED)
 add_library(unisat_net
-  http_server.cpp
-  http_session.cpp
-  log_format.cpp
-  server_core.cpp
-  ws_session.cpp
+  http/http_server.cpp
+  http/http_session.cpp
+  http/server_core.cpp
+  http/ws_session.cpp
+  telemetry/log_format.cpp
 )
 target_include_directories(unisat_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(unisat_net PUBLIC unisat_api Boost::headers Threads::Threads spdlog::spdlog

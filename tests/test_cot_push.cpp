@@ -1,4 +1,4 @@
-// The CoT push of a real server (server/cot_push.h): `--cot-push udp://...` sends one
+// The CoT push of a real server (server/runtime/cot_push.h): `--cot-push udp://...` sends one
 // datagram per event of every tick of a mission with an origin to a listener on loopback,
 // `tcp://...` writes them on one connection; missions without an origin send nothing; a bad
 // URL stops the server at start.

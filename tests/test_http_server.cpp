@@ -1,4 +1,4 @@
-// The network front (server/http_server.h) against a real server on a loopback port with toy
+// The network front (server/http/http_server.h) against a real server on a loopback port with toy
 // handlers: the request as handlers see it, limits, keep-alive and pipelining, late, dropped
 // and failing handlers, the WebSocket queues of api/ws_connection.h, and shutdown. Timing
 // bounds are generous liveness bounds, not performance claims.
@@ -23,7 +23,7 @@
 #include "api/http_message.h"
 #include "api/ws_connection.h"
 #include "http_client.h"
-#include "server/http_server.h"
+#include "server/http/http_server.h"
 
 namespace {
 

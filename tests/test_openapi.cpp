@@ -27,8 +27,8 @@
 #include "cli_runner.h"
 #include "db/store.h"
 #include "http_client.h"
-#include "server/metrics.h"
-#include "server/mission_manager.h"
+#include "server/telemetry/metrics.h"
+#include "server/runtime/mission_manager.h"
 #include "server_process.h"
 
 using nlohmann::json;

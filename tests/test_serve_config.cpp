@@ -1,4 +1,4 @@
-// `unisat serve`'s configuration (server/serve_config.h) and log format (server/log_format.h):
+// `unisat serve`'s configuration (server/cli/serve_config.h) and log format (server/telemetry/log_format.h):
 // the precedence default < config file < environment < flag, errors that name their source and
 // key, the help text and the Markdown table generated from the one table, the JSON log lines,
 // and real servers started from a config file and the environment.
@@ -17,8 +17,8 @@
 #include "cli_runner.h"
 #include "http_client.h"
 #include "mission_helpers.h"
-#include "server/log_format.h"
-#include "server/serve_config.h"
+#include "server/telemetry/log_format.h"
+#include "server/cli/serve_config.h"
 #include "server_process.h"
 
 using namespace unisat::cli;

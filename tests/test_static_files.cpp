@@ -1,4 +1,4 @@
-// The browser app's static files (server/static_files.h) through a real `unisat serve` with
+// The browser app's static files (server/http/static_files.h) through a real `unisat serve` with
 // its own web root: what is served, with which type, and that nothing outside the root is.
 #include <catch2/catch.hpp>
 
@@ -8,7 +8,7 @@
 #include "cli_runner.h"
 #include "http_client.h"
 #include "mission_helpers.h"
-#include "server/static_files.h"
+#include "server/http/static_files.h"
 #include "server_process.h"
 
 using namespace unisat::test;

@@ -33,7 +33,7 @@ foreach(_name IN LISTS UNISAT_FUZZ_TARGETS)
   set_tests_properties("fuzz replay: ${_name}" PROPERTIES TIMEOUT 300)
 endforeach()
 # The HTTP path runs the real service: the mission manager, its sessions and the SQLite store;
-# the front runs the real network front (server/http_server.h) and server/front.h.
+# the front runs the real network front (server/http/http_server.h) and server/http/front.h.
 foreach(_name http_path http_front)
   if(UNISAT_FUZZ)
     target_link_libraries(fuzz_${_name} PRIVATE unisat_cli)

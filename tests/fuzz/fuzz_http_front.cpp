@@ -1,9 +1,9 @@
 // Fuzz target: the network front, from raw bytes on a socket. The input is sent as it is over
 // a loopback TCP connection to a real server::HttpServer in this process (Boost.Beast's parser,
 // the session's limits, pipelining, Expect: 100-continue, the WebSocket upgrade and frames),
-// whose handlers are the real server::Front of `unisat serve`: bearer tokens (server/auth.h),
-// the Origin check (server/origin_policy.h) and the browser app's static files
-// (server/static_files.h), then a real api::Router. Behind the router are stand-in routes, so
+// whose handlers are the real server::Front of `unisat serve`: bearer tokens (server/http/auth.h),
+// the Origin check (server/http/origin_policy.h) and the browser app's static files
+// (server/http/static_files.h), then a real api::Router. Behind the router are stand-in routes, so
 // that every input starts from the same state and nothing runs in the background (the real
 // routes are fuzz_http_path's):
 //   GET /api/v1/whoami (viewer), POST (operator), DELETE (admin): 200 {"role": ..., "bytes": N}
@@ -45,12 +45,12 @@
 
 #include "api/http_message.h"
 #include "api/router.h"
-#include "server/auth.h"
-#include "server/front.h"
-#include "server/http_server.h"
-#include "server/metrics.h"
-#include "server/origin_policy.h"
-#include "server/static_files.h"
+#include "server/http/auth.h"
+#include "server/http/front.h"
+#include "server/http/http_server.h"
+#include "server/telemetry/metrics.h"
+#include "server/http/origin_policy.h"
+#include "server/http/static_files.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Fuzz target: the HTTP request path behind the network front. The request target goes through
-// api::split_target as server/http_session.cpp does, and the request through api::Router::dispatch
+// api::split_target as server/http/http_session.cpp does, and the request through api::Router::dispatch
 // with the real route table (api::add_mission_routes) over the real service the server uses
 // (server::MissionManager on a scratch SQLite file). Each answer must come exactly once, with a
 // status in 200..499 (a 5xx is a bug: 500 is what the server answers when a handler throws or
@@ -58,8 +58,8 @@
 #include "api/mission_routes.h"
 #include "api/router.h"
 #include "db/store.h"
-#include "server/metrics.h"
-#include "server/mission_manager.h"
+#include "server/telemetry/metrics.h"
+#include "server/runtime/mission_manager.h"
 
 namespace {
 
@@ -408,7 +408,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     req.headers["content-type"] = (control >> 5) & 1 ? "text/plain" : "application/json";
     req.remote = "127.0.0.1";
     req.request_id = "r-fuzz";
-    // server/http_session.cpp answers 400 itself when the target does not split.
+    // server/http/http_session.cpp answers 400 itself when the target does not split.
     if (!api::split_target(req.target, req.path, req.query)) continue;
 
     if (upgrade) {

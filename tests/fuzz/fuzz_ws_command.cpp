@@ -1,6 +1,6 @@
 // Fuzz target: the text a client sends on a WebSocket. The replay socket's commands
-// (api::parse_replay_command, called by server/replay_session.cpp on every text message) are
-// the only such parser: the live stream (server/mission_session.cpp) answers any text with a
+// (api::parse_replay_command, called by server/runtime/replay_session.cpp on every text message) are
+// the only such parser: the live stream (server/runtime/mission_session.cpp) answers any text with a
 // fixed error without reading it. The raw bytes go in as they arrive, JSON or not, any length.
 // An accepted command must be consistent (a seek has exactly one of tick and time, a finite
 // time >= 0, a speed in range) and its canonical text must parse to the same command; a refused

@@ -1,0 +1,100 @@
+// The server's missions: creates them, finds them (in memory, or loaded from the database
+// on first use after a restart), and answers the mission routes (api::MissionService).
+// Missions tick on a worker pool of their own, each on its strand; the I/O threads only
+// post to them.
+#pragma once
+
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <chrono>
+#include <optional>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "api/mission_service.h"
+#include "db/store.h"
+#include "server/telemetry/metrics.h"
+#include "server/runtime/mission_session.h"
+#include "server/runtime/replay_session.h"
+
+namespace unisat::server {
+
+struct ManagerOptions {
+  SessionLimits limits;
+  std::size_t max_active = 64;  ///< missions in draft, running or paused at once
+  int workers = 0;              ///< mission worker threads; 0 = hardware concurrency
+  /// Retention of ended missions (finished, stopped, failed, interrupted): deleted, with all
+  /// their rows, when not updated for this long, and/or beyond the newest `retain_count`.
+  /// Applied at start and every `retention_period`.
+  std::optional<std::chrono::milliseconds> retain_age;
+  std::optional<int> retain_count;
+  std::chrono::milliseconds retention_period{std::chrono::hours(1)};
+};
+
+/// Figures the manager cannot see itself (the HTTP server's), for /metrics.
+struct NetStats {
+  std::function<std::size_t()> connections, websockets;
+  std::function<std::uint64_t()> dropped_frames;
+  std::function<std::uint64_t()> cot_sent, cot_dropped;  ///< the CoT push, when configured
+};
+
+class MissionManager : public api::MissionService {
+ public:
+  MissionManager(db::Store& store, Metrics& metrics, ManagerOptions options);
+  ~MissionManager() override;
+
+  /// Every mission finishes its tick in progress and is stored; running and paused ones are
+  /// marked interrupted. Then the workers stop. Idempotent.
+  void shutdown();
+  void set_net_stats(NetStats s);
+
+  api::JsonResult create(const api::MissionRequest& req) override;
+  api::JsonResult list(const api::MissionListQuery& q) override;
+  api::JsonResult get(const std::string& id) override;
+  api::JsonResult remove(const std::string& id) override;
+  void act(const std::string& id, api::MissionAction a, std::optional<double> speed, api::JsonDone done) override;
+  api::Result<std::string> view(const std::string& id, api::MissionView v) override;
+  api::JsonResult ticks(const std::string& id, int from, int to, int limit) override;
+  api::JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) override;
+  void post_scan(const std::string& id, const Scan& scan, api::JsonDone done) override;
+  api::WsUpgrade stream(const std::string& id, std::size_t particles) override;
+  api::WsUpgrade replay(const std::string& id, const api::ReplayQuery& q) override;
+  api::JsonResult rerun(const std::string& id, const nlohmann::json& overrides) override;
+  api::Result<std::string> export_bundle(const std::string& id) override;
+  api::JsonResult import_bundle(const api::MissionBundle& bundle) override;
+  api::Result<std::string> tracks_csv(const std::string& id) override;
+  api::Result<std::string> definition(const std::string& id) override;
+  api::Result<api::TickSnapshot> snapshot(const std::string& id, std::optional<int> t) override;
+  std::size_t max_stream_particles() const override { return options_.limits.stored_particles; }
+  bool ready(std::string& why) const override;
+  std::string metrics() const override;
+
+  /// Applies the retention options now; returns the ids deleted.
+  std::vector<std::string> apply_retention();
+
+ private:
+  void arm_retention();
+  /// Forgets deleted missions' sessions and closes their streams.
+  void drop_sessions(const std::vector<std::string>& ids);
+  /// The session of mission `id`, loading it from the database when needed; nullptr and
+  /// `err` when there is none (404) or its stored definition cannot be read (500).
+  std::shared_ptr<MissionSession> find(const std::string& id, api::ApiError& err);
+
+  db::Store& store_;
+  Metrics& metrics_;
+  const ManagerOptions options_;
+  boost::asio::thread_pool pool_;
+  mutable std::mutex m_;
+  std::map<std::string, std::shared_ptr<MissionSession>> sessions_;
+  std::vector<std::weak_ptr<ReplaySession>> replays_;
+  boost::asio::strand<boost::asio::thread_pool::executor_type> retention_strand_;
+  boost::asio::steady_timer retention_timer_;  ///< on retention_strand_
+  NetStats net_;
+  bool shut_down_ = false;
+};
+
+}  // namespace unisat::server

@@ -1,0 +1,146 @@
+// One mission in the server: its state machine, its engine (a Simulation for simulated
+// missions, a MissionEngine fed by posted scans for live ones), its pacing, its subscribers,
+// and the latest tick's views. Every change runs on the mission's strand of the worker pool
+// (never on an I/O thread); readers (views, resource) take a short lock on cached strings.
+//
+// States: draft -> running <-> paused -> finished | stopped | failed | interrupted.
+//   start  draft -> running          pause  running -> paused
+//   resume paused -> running         stop   draft | running | paused | interrupted -> stopped
+//   step   draft | paused -> paused, one tick (simulated only)
+//   resume interrupted -> running (after a restart: the engine is rebuilt from the stored
+//          definition, seed and scans, and continues exactly as if it had not stopped)
+// A live mission ticks once per posted scan while running. A tick that cannot be stored
+// fails the mission (event "error"); other missions go on.
+#pragma once
+
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/mission_service.h"
+#include "api/tick_json.h"
+#include "db/store.h"
+#include "engine/loop/mission_engine.h"
+#include "engine/simulation/simulation.h"
+#include "server/telemetry/metrics.h"
+
+namespace unisat::server {
+
+struct SessionLimits {
+  std::size_t stored_particles = 256;  ///< points per label in the database and the stream's cap
+  std::size_t clients = 128;           ///< WebSocket subscribers per mission
+  /// Called on the mission's strand after each tick is stored and sent (the CoT push);
+  /// empty = nothing. Must not block.
+  std::function<void(const std::string& id, const api::MissionRequest& req, const nlohmann::json& tick)> on_tick;
+};
+
+/// Unix milliseconds now.
+std::int64_t now_ms();
+/// "2026-12-13T12:35:19.123Z".
+std::string iso_time(std::int64_t ms);
+/// Particle samples of a stored tick: the rows, with each label's r from the tick's LMB.
+std::vector<api::ParticleSample> stored_samples(const nlohmann::json& tick, const std::vector<db::ParticleRow>& rows);
+/// The mission resource of a stored row (api/mission_service.h); `duration` in steps,
+/// `rerun_of` the mission it re-runs or "".
+nlohmann::json mission_resource(const db::MissionRow& row, int duration, const std::string& rerun_of = "");
+
+class MissionSession : public std::enable_shared_from_this<MissionSession> {
+ public:
+  using Executor = boost::asio::thread_pool::executor_type;
+
+  /// `row` as stored; `req` parsed from row.definition_json.
+  MissionSession(db::MissionRow row, api::MissionRequest req, Executor ex, db::Store& store, Metrics& metrics,
+                 SessionLimits limits);
+  ~MissionSession();
+
+  const std::string& id() const { return id_; }
+  /// The mission resource (api/mission_service.h).
+  nlohmann::json resource() const;
+  std::string state() const;
+  const api::MissionRequest& request() const { return req_; }
+
+  void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
+  void post_scan(const Scan& scan, api::JsonDone done);
+  api::WsUpgrade stream(std::size_t particles);
+  /// The latest tick's view; 404-free: a mission without ticks gives {"t": null, ...}.
+  std::string view(api::MissionView v) const;
+  /// The latest tick's particle frame cut to `max`, or nullopt before the first tick.
+  std::optional<nlohmann::json> latest_particles(std::size_t max) const;
+  int ticks() const;
+
+  /// Tells every stream client the mission is gone and closes it (after a delete).
+  void close_streams();
+
+  /// Lets the tick in progress finish and be stored, stops pacing, and marks a running or
+  /// paused mission interrupted; then calls `done` (from the strand).
+  void shutdown(std::function<void()> done);
+
+ private:
+  struct Latest {
+    int t = -1;
+    std::string tick_text;  ///< the tick message
+    std::string belief, tracks, plan;
+    std::vector<api::ParticleSample> particles;
+  };
+  struct Subscriber {
+    std::shared_ptr<api::WsConnection> conn;  ///< held until the socket closes
+    std::size_t particles = 0;
+  };
+
+  // On the strand.
+  void set_state(const std::string& to, const std::string& reason, const std::string& error = "");
+  /// Stores row_'s state and unstored_event_; on failure tries again every kStateRetry until
+  /// both are stored or the server shuts down, so that a mission failed by a full disk is
+  /// still "failed" after a restart once there is room again.
+  void store_state();
+  static constexpr std::chrono::seconds kStateRetry{2};
+  bool ensure_engine(std::string& error);
+  /// A new engine brought to the state after the last stored tick by replaying the mission's
+  /// inputs; false (and `error`, no engine) when the replay does not give the stored ticks.
+  bool rebuild_engine(std::string& error);
+  /// True when the engine has run the mission's whole duration.
+  bool engine_done() const;
+  void run_ticks();  ///< starts a running simulated mission's pacing
+  void pace(std::uint64_t epoch);
+  /// One simulated tick; false when the mission can no longer tick (failed or finished).
+  bool tick_simulated();
+  /// Stores and publishes a tick; false (mission failed) when storing failed. `tick_out`
+  /// gets the tick message for a caller that answers with it.
+  bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
+               std::optional<double> ospa2, nlohmann::json* tick_out = nullptr);
+  void broadcast_event(const std::string& text);
+  void finish_if_done(int t);
+
+  const std::string id_;
+  const api::MissionRequest req_;
+  boost::asio::strand<Executor> strand_;
+  boost::asio::steady_timer timer_;
+  boost::asio::steady_timer state_retry_;
+  bool state_unstored_ = false;  ///< row_'s state is not in the store yet
+  std::string unstored_event_;   ///< the state event still to store, or ""
+  db::Store& store_;
+  Metrics& metrics_;
+  const SessionLimits limits_;
+
+  // Engine, only touched on the strand.
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<MissionEngine> live_;
+  std::unique_ptr<AgentModel> agent_;
+  std::chrono::steady_clock::time_point next_due_;
+  std::uint64_t pacing_epoch_ = 0;  ///< bumps when pacing restarts, so a stale timer does nothing
+  bool shutting_down_ = false;
+
+  mutable std::mutex m_;  // guards row_, latest_, subs_
+  db::MissionRow row_;
+  Latest latest_;
+  std::vector<Subscriber> subs_;
+};
+
+}  // namespace unisat::server
