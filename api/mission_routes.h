@@ -1,7 +1,7 @@
 // The REST API and the WebSocket stream under /api/v1, bound to a MissionService:
 // request parsing and validation (body, query, content type), then the service's answer in
 // the wire format. See the OpenAPI document (api/openapi.json, served at
-// /api/v1/openapi.json) for every route, and README.md for the conventions.
+// /api/v1/openapi.json) for every route, and docs/api.md for the conventions.
 #pragma once
 
 #include <cstddef>

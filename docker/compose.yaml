@@ -4,7 +4,7 @@
 #   docker compose -f docker/compose.yaml up -d --build
 #   curl -s http://127.0.0.1:8080/healthz
 # Tokens: {"tokens": [{"name": "ops", "token": "at least 16 characters", "role": "viewer" |
-# "operator" | "admin"}]} (README.md, Auth). Inside the container the server listens on
+# "operator" | "admin"}]} (docs/api.md, Auth). Inside the container the server listens on
 # 0.0.0.0, which it refuses to do without tokens. Compose mounts a file secret as it is on the
 # host (its owner and mode included), hence the chown to uid 10001 (user `unisat`).
 # The port is published on the host's loopback only: put a TLS reverse proxy in front to

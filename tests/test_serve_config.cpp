@@ -237,8 +237,8 @@ TEST_CASE("the --help text and the Markdown table are generated from the table, 
   const auto markdown = run_cli("serve --help-markdown");
   CHECK(markdown.exit_code == 0);
   CHECK(markdown.out == md);
-  // README.md's table is this one (regenerate it with `unisat serve --help-markdown`).
-  CHECK(slurp(std::filesystem::path(UNISAT_SOURCE_DIR) / "README.md").find(md) != std::string::npos);
+  // docs/operations.md's table is this one (regenerate it with `unisat serve --help-markdown`).
+  CHECK(slurp(std::filesystem::path(UNISAT_SOURCE_DIR) / "docs" / "operations.md").find(md) != std::string::npos);
 }
 
 TEST_CASE("json log lines: UTC time, level, escaped message, the request id while one is set",

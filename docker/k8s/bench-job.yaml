@@ -1,4 +1,4 @@
-# The Monte Carlo study of the README (`make bench`: base scenario, unisat vs multiobjective,
+# The Monte Carlo study of docs/study.md (`make bench`: base scenario, unisat vs multiobjective,
 # 100 runs, seed 1) as 8 Kubernetes pods, then one merge: `unisat bench --shard i/8` keeps the
 # runs r with r % 8 == i, and `unisat bench merge` joins the shards into the very result one
 # process gives (tests/test_bench_job.sh runs these commands without Kubernetes and checks it).

@@ -28,7 +28,7 @@
 namespace unisat::cli {
 namespace {
 
-// Generated from the option table (server/cli/serve_config.h), so it matches the README's table.
+// Generated from the option table (server/cli/serve_config.h), so it matches the table in docs/operations.md.
 const std::string& usage() {
   static const std::string text = serve_usage();
   return text;

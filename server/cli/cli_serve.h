@@ -1,4 +1,4 @@
-// `unisat serve`: the HTTP/WebSocket mission server (see README.md "Server").
+// `unisat serve`: the HTTP/WebSocket mission server (docs/operations.md).
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // The options of `unisat serve` in one table, the single source of their parsing, of the
-// `--help` text and of the README's Markdown table. Every option can come from four places,
+// `--help` text and of the Markdown table in docs/operations.md. Every option can come from four places,
 // lowest to highest precedence: its built-in default, a JSON config file (`--config FILE` or
 // UNISAT_CONFIG), the environment (UNISAT_<FLAG>), the command line.
 #pragma once
