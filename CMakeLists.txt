@@ -26,6 +26,35 @@ if(UNISAT_HAVE_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
 
+# Debian's ccache (scripts/setup.sh installs it) as the compiler launcher when it is there:
+# developers and CI build on the same machine, and `make test` compiles two trees from scratch
+# in every fresh clone. The cache is one folder outside the clone, shared by every clone and
+# both trees: $CCACHE_DIR, else ${XDG_CACHE_HOME:-$HOME/.cache}/unisat-ccache. Paths under
+# the clone are hashed relative to it (base_dir) and the working directory is not hashed
+# (hash_dir false), so another clone in another folder hits the same entries. The
+# precompiled headers are cached too: CMake passes them with -include, and ccache needs the
+# sloppiness pch_defines and time_macros for them (include_file_mtime and _ctime: a fresh
+# clone's files are all newer than the compile start's second, which would turn direct mode
+# off). UNISAT_CCACHE=OFF, or a CMAKE_CXX_COMPILER_LAUNCHER of one's own, builds without it.
+option(UNISAT_CCACHE "Use ccache (when installed) as the compiler launcher, cache outside the clone" ON)
+if(UNISAT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(UNISAT_CCACHE_PROGRAM ccache)
+  if(UNISAT_CCACHE_PROGRAM)
+    if(DEFINED ENV{CCACHE_DIR})
+      set(_unisat_ccache_dir "$ENV{CCACHE_DIR}")
+    elseif(DEFINED ENV{XDG_CACHE_HOME})
+      set(_unisat_ccache_dir "$ENV{XDG_CACHE_HOME}/unisat-ccache")
+    else()
+      set(_unisat_ccache_dir "$ENV{HOME}/.cache/unisat-ccache")
+    endif()
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        ${CMAKE_COMMAND} -E env "CCACHE_DIR=${_unisat_ccache_dir}" "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}"
+        CCACHE_NOHASHDIR=1 "CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime"
+        ${UNISAT_CCACHE_PROGRAM})
+    message(STATUS "ccache: ${UNISAT_CCACHE_PROGRAM}, cache in ${_unisat_ccache_dir} (ccache -s -d DIR for its hits)")
+  endif()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(spdlog REQUIRED)

@@ -33,6 +33,9 @@ struct ChildOptions {
   int uid = -1;
   /// Where the child's stderr (its log) goes; "" = DB.log, beside the database.
   std::string log_path;
+  /// The executable to run; "" = UNISAT_BINARY (the build tree's). A child of another uid
+  /// may need a copy it can reach (test_faults).
+  std::string binary;
 };
 
 class ServerProcess {
@@ -45,7 +48,8 @@ class ServerProcess {
     log_ = child.log_path.empty() ? db.string() + ".log" : child.log_path;
     int out[2];
     if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
-    std::vector<std::string> argv{UNISAT_BINARY, "serve", "--port", "0", "--db", db.string()};
+    const std::string binary = child.binary.empty() ? std::string(UNISAT_BINARY) : child.binary;
+    std::vector<std::string> argv{binary, "serve", "--port", "0", "--db", db.string()};
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> cargv;
     for (auto& a : argv) cargv.push_back(a.data());
@@ -75,7 +79,7 @@ class ServerProcess {
       if (child.uid >= 0 && (setgroups(0, nullptr) != 0 || setgid(static_cast<gid_t>(child.uid)) != 0 ||
                              setuid(static_cast<uid_t>(child.uid)) != 0))
         _exit(126);
-      execv(UNISAT_BINARY, cargv.data());
+      execv(binary.c_str(), cargv.data());
       _exit(127);
     }
     close(out[1]);

@@ -56,6 +56,42 @@ std::pair<std::string, std::vector<std::string>> stored_mission(const fs::path& 
   return {id, std::move(stored)};
 }
 
+/// A folder of the test's own that a server run as another user (nobody) can reach wherever
+/// the clone lives: the build tree may be inside a folder only its owner may enter (a clone
+/// in `mktemp -d`), so the binary and the web root beside it are copied into the system's
+/// temporary folder, every folder 0755 and every file readable, the binary 0755. The layout
+/// is the build tree's (the web root beside the binary, where `unisat serve` looks by
+/// default), so the server serves what it serves from the build tree. Removed at the end.
+struct ReachableCopy {
+  fs::path dir;
+  fs::path binary;
+  bool web = false;
+  explicit ReachableCopy(const std::string& name)
+      : dir(fs::temp_directory_path() / ("unisat_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir / "bin");
+    binary = dir / "bin" / "unisat";
+    fs::copy_file(UNISAT_BINARY, binary);
+    const fs::path web_root = fs::path(UNISAT_BINARY).parent_path() / "web";
+    web = fs::exists(web_root / "index.html");
+    if (web) fs::copy(web_root, dir / "bin" / "web", fs::copy_options::recursive);
+    const auto dir_mode = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec;
+    const auto file_mode = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                           fs::perms::others_read;
+    fs::permissions(dir, dir_mode);
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      fs::permissions(e.path(), e.is_directory() ? dir_mode : file_mode);
+    fs::permissions(binary, dir_mode);
+  }
+  ~ReachableCopy() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  ReachableCopy(const ReachableCopy&) = delete;
+  ReachableCopy& operator=(const ReachableCopy&) = delete;
+};
+
 /// How many tick messages a replay of `id` at 16x sends before it ends.
 int replayed_ticks(std::uint16_t port, const std::string& id) {
   WsClient replay(port, kApi + id + "/replay?speed=16");
@@ -202,7 +238,7 @@ TEST_CASE("a full disk fails the writing mission with a clear event, and stored 
       db,
       [&db] {
         // Room for about 1 MB more in any file (the WAL grows by ~60 kB per tick).
-        return ChildOptions{static_cast<long long>(fs::file_size(db)) + (1 << 20), -1, ""};
+        return ChildOptions{static_cast<long long>(fs::file_size(db)) + (1 << 20), -1, "", ""};
       },
       [](ServerProcess& server) { return server.lift_file_size_limit(); });
 }
@@ -222,7 +258,7 @@ TEST_CASE("a really full file system (ENOSPC on a small tmpfs of the test's own)
       dir / "full.db",
       [&] {
         REQUIRE(resize_tmpfs(dir, used_bytes(dir) + (1 << 20)));  // about 1 MB left
-        return ChildOptions{-1, -1, log.string()};
+        return ChildOptions{-1, -1, log.string(), ""};
       },
       [&](ServerProcess&) { return resize_tmpfs(dir, 256u << 20); });
   INFO(log.string());
@@ -231,8 +267,12 @@ TEST_CASE("a really full file system (ENOSPC on a small tmpfs of the test's own)
 
 TEST_CASE("a read-only database file: the server serves what is stored and refuses writes with 503, changing nothing",
           "[faults]") {
-  const fs::path dir = scratch_dir() / "faults_ro";
-  fs::remove_all(dir);
+  // The server runs as nobody when the tests run as root (root writes through mode 0444):
+  // its binary, web root and database folder must be reachable by nobody wherever the clone
+  // is, so they are a copy in a folder of this test's own.
+  const bool as_nobody = ::geteuid() == 0;
+  const ReachableCopy copy("faults_ro");
+  const fs::path dir = copy.dir / "db";
   fs::create_directories(dir);
   const auto db = dir / "ro.db";
   const auto [id, ticks] = stored_mission(db, 5);
@@ -243,10 +283,14 @@ TEST_CASE("a read-only database file: the server serves what is stored and refus
   // The folder stays writable: SQLite may make its -shm beside a read-only WAL database.
   fs::permissions(dir, fs::perms::all);
   const auto bytes_before = fs::file_size(db);
-  // Root writes through mode 0444: run the server as nobody then.
-  ServerProcess server(db, {}, ChildOptions{-1, ::geteuid() == 0 ? 65534 : -1, ""});
+  ServerProcess server(db, {}, ChildOptions{-1, as_nobody ? 65534 : -1, "", copy.binary.string()});
   HttpClient c(server.port());
   CHECK(server.log().find("read-only") != std::string::npos);
+  if (copy.web) {  // and it serves the app from the copy beside its binary
+    const auto app = c.get("/");
+    CHECK(app.status == 200);
+    CHECK(app.body.find("<main id=\"app\">") != std::string::npos);
+  }
   CHECK(stored_ticks(c, id) == ticks);
   const auto made = c.post("/api/v1/missions", short_mission(5, 0).dump());
   CHECK(made.status == 503);

@@ -86,7 +86,8 @@ setup = open(os.path.join(src, "scripts", "setup.sh")).read()
 m = re.search(r"^packages=\((.*?)\)", setup, re.S | re.M) or fail("scripts/setup.sh: no packages=(...)")
 setup_pkgs = set(m.group(1).split())
 test_only = {"catch2", "sqlite3", "wrk", "curl", "chromium", "python3", "python3-yaml", "gdal-bin",
-             "clang", "libclang-rt-14-dev"}  # the last two: `make fuzz`
+             "clang", "libclang-rt-14-dev",  # `make fuzz`
+             "ccache"}  # a developer's compiler cache: an image is built once
 expected = (setup_pkgs - test_only) | {"nodejs", "npm", "ca-certificates"}
 if set(build_pkgs) != expected:
     fail(f"Dockerfile build stage apt packages {sorted(build_pkgs)}; scripts/setup.sh without the test-only "
