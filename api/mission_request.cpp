@@ -50,7 +50,7 @@ std::string read_planner(const json& v, const std::string& at) {
 }
 
 PlannerParams read_planner_params(const json& v, const std::string& at) {
-  const Object o(v, at, {"horizon", "sample_interval", "replan_interval", "grid_cell", "lane_spacing"});
+  const Object o(v, at, {"horizon", "sample_interval", "replan_interval", "grid_cell", "lane_spacing", "reward"});
   PlannerParams p;
   p.threads = 0;
   o.opt("horizon", p.horizon, json_reader::integer);
@@ -58,6 +58,12 @@ PlannerParams read_planner_params(const json& v, const std::string& at) {
   o.opt("replan_interval", p.replan_interval, json_reader::integer);
   o.opt("grid_cell", p.grid_cell_m, json_reader::num);
   o.opt("lane_spacing", p.lane_spacing_m, json_reader::num);
+  o.opt("reward", p.reward, [](const json& x, const std::string& ptr) {
+    const std::string s = json_reader::str(x, ptr);
+    if (s == "information") return UnisatReward::Information;
+    if (s == "posterior_entropy") return UnisatReward::PosteriorEntropy;
+    fail(ptr, "must be information or posterior_entropy");
+  });
   if (auto e = p.validate()) throw Bad{e->prefixed(at)};
   return p;
 }
@@ -210,7 +216,8 @@ json planner_params_to_json(const PlannerParams& p) {
           {"sample_interval", p.sample_interval},
           {"replan_interval", p.replan_interval},
           {"grid_cell", p.grid_cell_m},
-          {"lane_spacing", p.lane_spacing_m}};
+          {"lane_spacing", p.lane_spacing_m},
+          {"reward", p.reward == UnisatReward::Information ? "information" : "posterior_entropy"}};
 }
 
 std::variant<PlannerParams, ParamError> planner_params_from_json(const json& j, const std::string& at) {

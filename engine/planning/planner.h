@@ -21,6 +21,12 @@
 
 namespace unisat {
 
+/// What UniSaT's value adds up over the sample points j of a trajectory (unisat_planner.h).
+enum class UnisatReward {
+  Information,       ///< sum_j [h(X_j | Z_{1:j-1}) - h(X_j | Z_{1:j})]: the information of each point (eq. 8)
+  PosteriorEntropy,  ///< -sum_j h(X_j | Z_{1:j}): the paper's "equivalent" form (eq. 9)
+};
+
 struct PlannerParams {
   int horizon = 40;           ///< H: look-ahead steps
   int sample_interval = 10;   ///< belief sampled (and PIMS applied) every this many steps
@@ -28,6 +34,7 @@ struct PlannerParams {
   int threads = 0;            ///< candidate evaluation threads; 0 = hardware concurrency
   double grid_cell_m = 20.0;  ///< occupancy grid cell of the multi-objective baseline
   double lane_spacing_m = 0;  ///< lawnmower lane spacing; 0 = 2 r_in
+  UnisatReward reward = UnisatReward::Information;  ///< UniSaT's value
 
   Validation validate() const;
   /// What `planner` would build over `m`'s workspace stays bounded: the multi-objective grid

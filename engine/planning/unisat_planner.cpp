@@ -13,9 +13,11 @@ UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params
 PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
   const BeliefRollout start = rollout_from(req, mission_, motion_, sensor_);
   PlanResult res = evaluate_trajectories(agent_, params_, req.agent_m, cancel, [&]() -> PointEvaluator {
-    return [b = start](PlanCandidate& c, const Vec2& u, int steps) mutable {
+    return [b = start, posterior = params_.reward == UnisatReward::PosteriorEntropy](PlanCandidate& c, const Vec2& u,
+                                                                                      int steps) mutable {
       b.predict(steps);
-      c.value += b.observe_ideal(u);
+      const double reduction = b.observe_ideal(u);
+      c.value += posterior ? -b.entropy() : reduction;
     };
   });
   res.best = argmax(res.candidates);

@@ -6,6 +6,11 @@
 //
 //   V(a) = sum_j [ h(X_j | Z_{1:j-1}) - h(X_j | Z_{1:j}) ],
 //
+// (the paper's eq. 8; science brief section 5). The paper goes on to write it as
+// V(a) = -sum_j h(X_j | Z_j) (eq. 9), "since h(X) does not depend on the action", which holds
+// for the first point only: h(X_j) for j > 1 is the prediction of a belief the earlier points
+// of this trajectory updated. PlannerParams::reward = PosteriorEntropy plans with that form.
+//
 // which balances search (SMC labels that could be found, or ruled out by negative
 // observations) and track (GM covariances shrunk by a new measurement) with no weight.
 #pragma once
