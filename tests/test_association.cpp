@@ -94,3 +94,29 @@ TEST_CASE("Gibbs association is deterministic for a seed", "[association]") {
   Rng a(77), b(77);
   CHECK(gibbs_associations(p, 300, a) == gibbs_associations(p, 300, b));
 }
+
+TEST_CASE("a small problem's maps are enumerated exactly, and only when few enough", "[association]") {
+  Rng rng(31);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int rows = static_cast<int>(rng.below(5)), meas = static_cast<int>(rng.below(4));
+    AssociationProblem p = random_problem(rows, meas, rng);
+    if (rows > 0 && rng.uniform() < 0.2) p.at(0, 0) = kNegInf;  // a row that cannot die
+    auto brute = all_maps(p);
+    std::set<AssociationMap> expect;
+    for (const auto& [w, g] : brute) expect.insert(g);
+    const auto got = all_associations(p, 1e9);
+    REQUIRE(got.has_value());
+    CHECK(std::set<AssociationMap>(got->begin(), got->end()) == expect);
+    CHECK(std::is_sorted(got->begin(), got->end()));
+    CHECK(got->size() == expect.size());  // no duplicates
+    // The bound is the product of the rows' options: with a limit below it, nothing.
+    double bound = 1.0;
+    for (int i = 0; i < rows; ++i) {
+      int o = 0;
+      for (int c = 0; c < p.cols(); ++c) o += p.at(i, c) > kNegInf ? 1 : 0;
+      bound *= o;
+    }
+    if (bound >= 2) CHECK(!all_associations(p, bound - 1).has_value());
+    CHECK(all_associations(p, bound).has_value());
+  }
+}

@@ -6,7 +6,6 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
-#include <unordered_map>
 
 #include "engine/belief/association.h"
 #include "engine/belief/measurement_update.h"
@@ -64,15 +63,21 @@ TrackTerms gaussian_terms(const Gaussian& g, const Scan& scan, const SensorModel
   tt.log_det.assign(m, kNegInf);
   tt.seen = pd > 0.0;
   if (pd <= 0.0) return tt;
-  // log N(z; H m, H P H' + R), gated on the Mahalanobis distance e' S^-1 e.
+  // log N(z; H m, H P H' + R), gated on the Mahalanobis distance e' S^-1 e (S^-1 of the 2x2
+  // written out: a detection costs a few multiplications, and most are outside the gate).
   const Mat2 S = g.pos_cov() + s.R();
-  const Eigen::LLT<Mat2> llt(S);
-  const Mat2 L = llt.matrixL();
-  const double lnorm = -std::log(2.0 * std::numbers::pi) - (std::log(L(0, 0)) + std::log(L(1, 1)));
+  const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  const double ia = S(1, 1) / det, ib = -0.5 * (S(0, 1) + S(1, 0)) / det, ic = S(0, 0) / det;
+  const double lnorm = -std::log(2.0 * std::numbers::pi) - 0.5 * std::log(det);
+  const double base = std::log(pd) + lnorm - s.log_kappa();
+  const double mx = g.mean(0), my = g.mean(1);
+  // The gate's bounding box: |e_x| <= sqrt(gate S_xx), |e_y| <= sqrt(gate S_yy).
+  const double bx = std::sqrt(gate_d2 * S(0, 0)), by = std::sqrt(gate_d2 * S(1, 1));
   for (std::size_t j = 0; j < m; ++j) {
-    const Vec2 e = scan.detections_m[j] - g.pos_mean();
-    const double d2 = e.dot(llt.solve(e));
-    if (d2 <= gate_d2) tt.log_det[j] = std::log(pd) + lnorm - 0.5 * d2 - s.log_kappa();
+    const double ex = scan.detections_m[j].x() - mx, ey = scan.detections_m[j].y() - my;
+    if (std::abs(ex) > bx || std::abs(ey) > by) continue;
+    const double d2 = ia * ex * ex + 2.0 * ib * ex * ey + ic * ey * ey;
+    if (d2 <= gate_d2) tt.log_det[j] = base - 0.5 * d2;
   }
   return tt;
 }
@@ -89,17 +94,59 @@ std::shared_ptr<TrackDensity> maybe_to_gaussian(ParticleCloud&& c, double thresh
   return std::make_shared<TrackDensity>(std::move(c));
 }
 
-struct KeyHash {
-  std::size_t operator()(const std::vector<std::int64_t>& v) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ v.size();
-    for (std::int64_t x : v) h ^= static_cast<std::uint64_t>(x) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h);
-  }
-};
+/// The distinct children of a group's update: each a sorted list of keys (local row * (m + 1)
+/// + gamma, for every row that exists), stored one after the other, found again by an open
+/// hash table, their weights summed (identical children are one hypothesis).
+class ChildTable {
+ public:
+  struct Child {
+    std::size_t off;
+    std::uint32_t len;
+    double log_w;
+  };
 
-struct Child {
-  std::vector<std::int64_t> keys;  // sorted (local row * (m + 1) + gamma) for every row that exists
-  double log_w;
+  void add(const std::int64_t* keys, std::uint32_t len, double log_w) {
+    if (2 * (children_.size() + 1) > slots_.size()) grow();
+    const std::uint64_t h = hash(keys, len);
+    for (std::size_t s = h & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
+      const std::int32_t c = slots_[s];
+      if (c < 0) {
+        slots_[s] = static_cast<std::int32_t>(children_.size());
+        hashes_.push_back(h);
+        children_.push_back(Child{arena_.size(), len, log_w});
+        arena_.insert(arena_.end(), keys, keys + len);
+        return;
+      }
+      const Child& ch = children_[static_cast<std::size_t>(c)];
+      if (hashes_[static_cast<std::size_t>(c)] == h && ch.len == len &&
+          std::equal(keys, keys + len, arena_.begin() + static_cast<std::ptrdiff_t>(ch.off))) {
+        children_[static_cast<std::size_t>(c)].log_w = log_add(ch.log_w, log_w);
+        return;
+      }
+    }
+  }
+  std::vector<Child>& children() { return children_; }
+  const std::int64_t* keys(const Child& c) const { return arena_.data() + c.off; }
+
+ private:
+  static std::uint64_t hash(const std::int64_t* k, std::uint32_t len) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ len;
+    for (std::uint32_t i = 0; i < len; ++i) h ^= static_cast<std::uint64_t>(k[i]) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h * 0xbf58476d1ce4e5b9ULL;
+  }
+  void grow() {
+    slots_.assign(std::max<std::size_t>(64, 2 * slots_.size()), -1);
+    for (std::size_t c = 0; c < children_.size(); ++c)
+      for (std::size_t s = hashes_[c] & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1))
+        if (slots_[s] < 0) {
+          slots_[s] = static_cast<std::int32_t>(c);
+          break;
+        }
+  }
+  std::vector<Child> children_;
+  std::vector<std::uint64_t> hashes_;
+  std::vector<std::int64_t> arena_;
+  std::vector<std::int32_t> slots_;
 };
 
 /// Disjoint sets over the units (factors, then birth candidates) that detections couple.
@@ -310,11 +357,12 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     // proportional to the square root of its weight (Vo, Vo and Hoang 2017).
     double sqrt_total = 0.0;
     for (const auto& h : parents->hyps) sqrt_total += std::exp(0.5 * h.log_w);
-    std::vector<Child> children;
-    std::unordered_map<std::vector<std::int64_t>, std::size_t, KeyHash> child_index;
+    ChildTable table;
     AssociationProblem prob;
     prob.meas = mg;
     std::vector<int> rows;  // local rows of this parent
+    AssociationMaps maps;
+    std::vector<std::int64_t> keys;
     for (const auto& h : parents->hyps) {
       rows.assign(h.tracks.begin(), h.tracks.end());
       for (int b = T; b < L; ++b) rows.push_back(b);
@@ -328,24 +376,23 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
         for (int j = 0; j < mg; ++j) prob.at(r, 2 + j) = lexist[src] + tt.log_det[static_cast<std::size_t>(dets[static_cast<std::size_t>(j)])];
       }
       const int want = std::max(1, static_cast<int>(std::ceil(fp.max_hypotheses * std::exp(0.5 * h.log_w) / sqrt_total)));
-      const std::vector<AssociationMap> maps = fp.association == AssociationMethod::Gibbs
-                                                   ? gibbs_associations(prob, want, rng_)
-                                                   : murty_associations(prob, want);
-      for (const auto& gamma : maps) {
+      // A problem with at most `want` maps gets all of them; a larger one the sampler's.
+      if (!all_associations(prob, want, maps)) {
+        if (fp.association == AssociationMethod::Gibbs) gibbs_associations(prob, want, rng_, maps);
+        else murty_associations(prob, want, maps);
+      }
+      for (std::size_t k = 0; k < maps.count; ++k) {
+        const int* gamma = maps[k];
         const double lw = h.log_w + prob.log_weight(gamma);
         if (lw == kNegInf) continue;
-        std::vector<std::int64_t> keys;
-        keys.reserve(gamma.size());
-        for (int r = 0; r < prob.rows; ++r) {
-          const int g = gamma[static_cast<std::size_t>(r)];
-          if (g >= 0) keys.push_back(rows[static_cast<std::size_t>(r)] * stride + g);
-        }
+        keys.clear();
+        for (int r = 0; r < prob.rows; ++r)
+          if (gamma[r] >= 0) keys.push_back(rows[static_cast<std::size_t>(r)] * stride + gamma[r]);
         std::sort(keys.begin(), keys.end());
-        auto [it, fresh] = child_index.try_emplace(keys, children.size());
-        if (fresh) children.push_back(Child{std::move(keys), lw});
-        else children[it->second].log_w = log_add(children[it->second].log_w, lw);
+        table.add(keys.data(), static_cast<std::uint32_t>(keys.size()), lw);
       }
     }
+    auto& children = table.children();
     children_total += static_cast<int>(children.size());
 
     // Normalise, prune, cap, renormalise.
@@ -375,13 +422,14 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     // Association probability of the group's measurements, for adaptive birth.
     for (std::size_t i : order) {
       const double w = std::exp(children[i].log_w) / kept;
-      for (std::int64_t key : children[i].keys)
-        if (const auto g = static_cast<int>(key % stride); g > 0) r_u[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])] += w;
+      const std::int64_t* ck = table.keys(children[i]);
+      for (std::uint32_t q = 0; q < children[i].len; ++q)
+        if (const auto g = static_cast<int>(ck[q] % stride); g > 0) r_u[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])] += w;
     }
 
     // Materialise the tracks the surviving hypotheses use.
     std::vector<std::int64_t> used;
-    for (std::size_t i : order) used.insert(used.end(), children[i].keys.begin(), children[i].keys.end());
+    for (std::size_t i : order) used.insert(used.end(), table.keys(children[i]), table.keys(children[i]) + children[i].len);
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
     Glmb& out = res.factor;
@@ -433,9 +481,10 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     for (std::size_t i : order) {
       Hypothesis h;
       h.log_w = children[i].log_w - std::log(kept);
-      h.tracks.reserve(children[i].keys.size());
-      for (std::int64_t key : children[i].keys)
-        h.tracks.push_back(static_cast<int>(std::lower_bound(used.begin(), used.end(), key) - used.begin()));
+      h.tracks.reserve(children[i].len);
+      const std::int64_t* ck = table.keys(children[i]);
+      for (std::uint32_t q = 0; q < children[i].len; ++q)
+        h.tracks.push_back(static_cast<int>(std::lower_bound(used.begin(), used.end(), ck[q]) - used.begin()));
       std::sort(h.tracks.begin(), h.tracks.end());
       out.hyps.push_back(std::move(h));
     }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "engine/core/log_math.h"
 
@@ -91,12 +90,21 @@ Lmb to_lmb(const Glmb& g) {
   for (const auto& h : g.hyps)
     for (int t : h.tracks) track_w[static_cast<std::size_t>(t)] += std::exp(h.log_w);
 
-  std::map<Label, std::vector<int>> by_label;
+  // The tracks each label holds, labels in order (a sort of the track indices, stable: a
+  // label's tracks keep their table order).
+  std::vector<int> order;
   for (std::size_t t = 0; t < g.tracks.size(); ++t)
-    if (track_w[t] > 0.0) by_label[g.tracks[t].label].push_back(static_cast<int>(t));
+    if (track_w[t] > 0.0) order.push_back(static_cast<int>(t));
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return g.tracks[static_cast<std::size_t>(a)].label < g.tracks[static_cast<std::size_t>(b)].label;
+  });
 
   Lmb out;
-  for (const auto& [label, ts] : by_label) {
+  std::vector<int> ts;
+  for (std::size_t i = 0; i < order.size();) {
+    const Label label = g.tracks[static_cast<std::size_t>(order[i])].label;
+    ts.clear();
+    for (; i < order.size() && g.tracks[static_cast<std::size_t>(order[i])].label == label; ++i) ts.push_back(order[i]);
     LmbComponent c;
     c.label = label;
     double smc_w = 0.0;

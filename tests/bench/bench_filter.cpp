@@ -1,9 +1,15 @@
 // Filter step benchmark: median time of one joint prediction-update on base-config sizes
 // (5 clusters, 1000 particles per label, up to 1000 hypotheses), peak memory, and how the
-// step time grows with particles, labels and the hypothesis cap.
+// step time grows with particles, labels and the hypothesis cap; then a cluttered scene
+// (clutter_scene.h: the sensor over the whole 2 km square, P_D 0.98, objects entering by
+// adaptive birth) over the clutter rate and the objects in view, each series in a process of
+// its own so that its peak resident memory is its own, with the mean count error against the
+// truth.
 //
 // usage: bench_filter MISSION.json REPORT.json [steps]
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +19,10 @@
 #include <string>
 
 #include "api/mission_json.h"
+#include "clutter_scene.h"
+#include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
+#include "engine/belief/lmb.h"
 #include "scene.h"
 
 using namespace unisat;
@@ -56,6 +65,82 @@ nlohmann::json to_json(const Figures& f) {
   return {{"median_ms", f.median_ms}, {"p90_ms", f.p90_ms}, {"max_ms", f.max_ms},
           {"mean_hypotheses", f.mean_hyps}, {"mean_tracks", f.mean_tracks}, {"mean_factors", f.mean_factors},
           {"labels", f.labels}};
+}
+
+struct ClutterFigures {
+  double median_ms = 0, p90_ms = 0, max_ms = 0, mean_hyps = 0, mean_tracks = 0, mean_factors = 0;
+  double count_error = 0, mean_detections = 0, peak_rss_mb = 0;
+};
+
+/// One cluttered series: the filter from an empty belief over the scene's scans; the step time
+/// covers the update, the LMB and the estimate (what a tick computes before planning).
+ClutterFigures run_cluttered(int objects, double clutter, int steps, std::uint64_t seed) {
+  const bench::ClutterScene scene = bench::clutter_scene(objects, clutter, steps, seed);
+  Glmb empty;
+  empty.hyps.push_back(Hypothesis{{}, 0.0});
+  GlmbFilter f(scene.mission, empty, seed);
+  ClutterFigures fig;
+  std::vector<double> ms;
+  for (std::size_t t = 0; t < scene.scans.size(); ++t) {
+    StepSummary sum;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (f.step(scene.scans[t], &sum)) std::abort();
+    const Lmb lmb = to_lmb(f.belief());
+    const auto est = estimate(f.belief(), lmb);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    fig.mean_hyps += sum.hypotheses;
+    fig.mean_tracks += sum.tracks;
+    fig.mean_factors += sum.factors;
+    fig.mean_detections += static_cast<double>(scene.scans[t].detections_m.size());
+    fig.count_error += std::abs(static_cast<double>(est.size()) - scene.alive[t]);
+  }
+  const auto n = static_cast<double>(ms.size());
+  std::sort(ms.begin(), ms.end());
+  fig.median_ms = ms[ms.size() / 2];
+  fig.p90_ms = ms[ms.size() * 9 / 10];
+  fig.max_ms = ms.back();
+  fig.mean_hyps /= n;
+  fig.mean_tracks /= n;
+  fig.mean_factors /= n;
+  fig.mean_detections /= n;
+  fig.count_error /= n;
+  return fig;
+}
+
+/// run_cluttered in a child process; its peak RSS from wait4.
+ClutterFigures run_cluttered_apart(int objects, double clutter, int steps, std::uint64_t seed) {
+  int fd[2];
+  if (pipe(fd) != 0) std::abort();
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    const ClutterFigures f = run_cluttered(objects, clutter, steps, seed);
+    if (write(fd[1], &f, sizeof f) != static_cast<ssize_t>(sizeof f)) _exit(1);
+    _exit(0);
+  }
+  close(fd[1]);
+  ClutterFigures f;
+  const ssize_t got = read(fd[0], &f, sizeof f);
+  close(fd[0]);
+  int status = 0;
+  struct rusage ru {};
+  wait4(pid, &status, 0, &ru);
+  if (got != static_cast<ssize_t>(sizeof f) || !WIFEXITED(status) || WEXITSTATUS(status) != 0) std::abort();
+  f.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  return f;
+}
+
+nlohmann::json to_json(const ClutterFigures& f) {
+  return {{"median_ms", f.median_ms},       {"p90_ms", f.p90_ms},           {"max_ms", f.max_ms},
+          {"mean_hypotheses", f.mean_hyps}, {"mean_tracks", f.mean_tracks}, {"mean_factors", f.mean_factors},
+          {"count_error", f.count_error},   {"mean_detections", f.mean_detections}, {"peak_rss_mb", f.peak_rss_mb}};
+}
+
+void print_clutter_row(const char* what, int value, const ClutterFigures& f) {
+  std::printf("%-16s %8d %8.1f %10.1f %8.1f %10.1f %10.3f %10.3f %10.3f %9.3f %8.1f\n", what, value, f.mean_detections,
+              f.mean_hyps, f.mean_factors, f.mean_tracks, f.median_ms, f.p90_ms, f.max_ms, f.count_error, f.peak_rss_mb);
 }
 
 void print_row(const char* what, const std::string& value, const Figures& f) {
@@ -117,6 +202,22 @@ int main(int argc, char** argv) {
     report["max_hypotheses"][std::to_string(h)] = to_json(f);
   }
   std::printf("peak RSS after the base run: %.1f MB\n", peak_mb);
+
+  // The cluttered scene: 200 steps per series.
+  const int clutter_steps = std::min(steps, 200);
+  std::printf("\ncluttered scene (%d steps; step = update + LMB + estimate)\n", clutter_steps);
+  std::printf("%-16s %8s %8s %10s %8s %10s %10s %10s %10s %9s %8s\n", "series", "value", "dets", "hyps", "factors",
+              "tracks", "median ms", "p90 ms", "max ms", "count err", "RSS MB");
+  for (int c : {0, 1, 10, 30, 100}) {
+    const ClutterFigures f = run_cluttered_apart(10, c, clutter_steps, 1);
+    print_clutter_row("clutter (10 obj)", c, f);
+    report["cluttered"]["clutter"][std::to_string(c)] = to_json(f);
+  }
+  for (int n : {1, 5, 10, 20}) {
+    const ClutterFigures f = run_cluttered_apart(n, 30, clutter_steps, 1);
+    print_clutter_row("objects (30 cl)", n, f);
+    report["cluttered"]["objects"][std::to_string(n)] = to_json(f);
+  }
   std::ofstream(argv[2]) << report.dump(2) << "\n";
   return 0;
 }
