@@ -28,7 +28,7 @@ nlohmann::json lmb_component_json(const LmbComponent& c) {
                        {"mean", {g.mean(0), g.mean(1)}},
                        {"cov", pos_cov_json(g)}});
     };
-    if (c.smc_weight > 0.0) part(TrackKind::Smc, c.smc_weight, c.cloud.moments());
+    if (c.smc_weight > 0.0 && c.cloud) part(TrackKind::Smc, c.smc_weight, c.cloud->moments());
     for (const auto& p : c.gm) part(TrackKind::Gm, p.weight, p.g);
     j["parts"] = std::move(parts);
   }

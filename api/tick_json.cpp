@@ -91,8 +91,8 @@ std::vector<ParticleSample> sample_particles(const Lmb& lmb, std::size_t max) {
   std::vector<ParticleSample> out;
   for (const auto& c : lmb.components) {
     // The SMC part of the label's mixture (the whole label when it has only that part).
-    if (!(c.smc_weight > 0.0) || c.cloud.size() == 0) continue;
-    const ParticleCloud* cloud = &c.cloud;
+    if (!(c.smc_weight > 0.0) || !c.cloud || c.cloud->size() == 0) continue;
+    const ParticleCloud* cloud = c.cloud.get();
     ParticleSample s;
     s.label = c.label.str();
     s.r = c.r;

@@ -146,7 +146,7 @@ TEST_CASE("a label with an SMC part and a GM part far apart has the grouping ent
   c.label = Label::prior(0, 1);
   c.r = 0.8;
   c.smc_weight = 0.4;
-  c.cloud = ParticleCloud::from_positions(pos);
+  c.cloud = std::make_shared<const ParticleCloud>(ParticleCloud::from_positions(pos));
   c.gm.push_back(part(0.6, 900, 900, 16, 16));
   const double hg = gaussian_entropy(Vec2(16, 16).asDiagonal());
   const EntropyParams hist{SmcEntropy::Histogram, 10.0};

@@ -84,7 +84,7 @@ TEST_CASE("a label with SMC and GM histories keeps both parts of its mixture", "
   REQUIRE(c.gm.size() == 1);
   CHECK_THAT(c.gm[0].weight, WithinAbs(0.375, 1e-12));
   CHECK(c.gm[0].g.mean(0) == 600.0);
-  CHECK(c.cloud.size() == 10);
+  CHECK(c.cloud->size() == 10);
   CHECK(c.mixed());
   CHECK(c.kind() == TrackKind::Smc);
   // The moments of the whole mixture: its mean lies between the parts.

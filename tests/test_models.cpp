@@ -1,7 +1,9 @@
 // Motion, sensor and agent models; the seeded generator; the sensor simulator.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/models/agent_model.h"
 #include "engine/models/motion_model.h"
@@ -31,6 +33,31 @@ TEST_CASE("the generator is seeded and its normals have unit variance", "[rng]")
     REQUIRE((u >= 0.0 && u < 1.0));
     REQUIRE(r.below(7) < 7);
   }
+}
+
+TEST_CASE("the generator's normals follow the standard normal distribution, tails included", "[rng]") {
+  // Kolmogorov-Smirnov against Phi on 200 000 draws (the 0.1% critical value is 1.95 / sqrt(n)),
+  // and the tail beyond the ziggurat's base (R = 3.44) at its expected rate.
+  Rng r(77);
+  const int n = 200000;
+  std::vector<double> x(n);
+  int beyond3 = 0, beyond_r = 0;
+  for (int i = 0; i < n; ++i) {
+    x[static_cast<std::size_t>(i)] = r.normal();
+    beyond3 += std::abs(x[static_cast<std::size_t>(i)]) > 3.0 ? 1 : 0;
+    beyond_r += std::abs(x[static_cast<std::size_t>(i)]) > 3.442619855899 ? 1 : 0;
+  }
+  std::sort(x.begin(), x.end());
+  double d = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double phi = 0.5 * std::erfc(-x[static_cast<std::size_t>(i)] / std::sqrt(2.0));
+    d = std::max({d, std::abs(phi - static_cast<double>(i) / n), std::abs(phi - static_cast<double>(i + 1) / n)});
+  }
+  CHECK(d < 1.95 / std::sqrt(static_cast<double>(n)));
+  // P(|X| > 3) = 0.0026998, P(|X| > R) = 0.00057607: within 4 binomial standard deviations.
+  auto near = [&](int k, double p) { return std::abs(k - n * p) < 4.0 * std::sqrt(n * p * (1 - p)); };
+  CHECK(near(beyond3, 0.0026998));
+  CHECK(near(beyond_r, 0.00057607));
 }
 
 TEST_CASE("random walk and near-constant velocity predictions", "[motion]") {

@@ -245,7 +245,7 @@ TEST_CASE("the rollout treats each part of a mixed label by its own kind", "[pla
   c.label = Label::prior(2, 3);
   c.r = 0.4;
   c.smc_weight = 0.6;
-  c.cloud = gaussian_cloud(Vec2(200, 600), 30.0, 500, 4);
+  c.cloud = std::make_shared<const ParticleCloud>(gaussian_cloud(Vec2(200, 600), 30.0, 500, 4));
   GaussianPart g;
   g.weight = 0.4;
   g.g.mean << 600, 600, 0, 0;

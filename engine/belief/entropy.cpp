@@ -50,7 +50,14 @@ double entropy_of_cells(ForEachCell&& for_each_cell, double cell_m) {
 
 }  // namespace
 
-double cloud_entropy(const ParticleCloud& c, double cell_m) {
+double cloud_entropy(const ParticleCloud& c, double cell_m) { return cloud_entropy(c.px, c.py, c.log_w, cell_m); }
+
+double cloud_entropy(std::span<const double> px, std::span<const double> py, std::span<const double> log_w,
+                     double cell_m) {
+  struct View {
+    std::span<const double> px, py, log_w;
+    std::size_t size() const { return px.size(); }
+  } c{px, py, log_w};
   const std::size_t n = c.size();
   if (n == 0) return 0.0;
   const double inv = 1.0 / cell_m;
@@ -124,9 +131,14 @@ double cloud_entropy(const ParticleCloud& c, double cell_m) {
       cell_m);
 }
 
-double weights_entropy(const ParticleCloud& c) {
+double weights_entropy(const ParticleCloud& c) { return weights_entropy(c.log_w); }
+
+double weights_entropy(std::span<const double> log_w) {
+  // Equal weights (a cloud drawn or resampled, and not reweighted since): ln N, no exp.
+  if (!log_w.empty() && std::all_of(log_w.begin(), log_w.end(), [&](double x) { return x == log_w[0]; }))
+    return std::log(static_cast<double>(log_w.size()));
   double h = 0.0;
-  for (double lw : c.log_w)
+  for (double lw : log_w)
     if (lw > kNegInf) h -= std::exp(lw) * lw;
   return h;
 }
@@ -200,7 +212,7 @@ double mixture_entropy(double r, double smc_weight, double smc_figure, double gm
 double label_entropy(double r, double H) { return r > 0.0 ? bernoulli_entropy(r) + r * H : 0.0; }
 
 double component_entropy(const LmbComponent& c, const EntropyParams& p) {
-  const double fig = c.smc_weight > 0.0 ? smc_part_figure(c.cloud, p) : 0.0;
+  const double fig = c.smc_weight > 0.0 && c.cloud ? smc_part_figure(*c.cloud, p) : 0.0;
   const double hg = c.gm.empty() ? 0.0 : gaussian_mixture_entropy(c.gm);
   return mixture_entropy(c.r, c.smc_weight, fig, hg, p);
 }

@@ -26,6 +26,7 @@
 // The filter's reported entropy and the planner's reward use these same functions.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "engine/belief/lmb.h"
@@ -47,8 +48,12 @@ double bernoulli_entropy(double r);
 double gaussian_entropy(const Mat2& cov_m2);
 /// Histogram estimator of the position entropy of a weighted particle cloud.
 double cloud_entropy(const ParticleCloud& c, double cell_m);
+/// The same over positions and normalised log-weights given apart.
+double cloud_entropy(std::span<const double> px, std::span<const double> py, std::span<const double> log_w,
+                     double cell_m);
 /// -w' ln w of a cloud's normalised weights.
 double weights_entropy(const ParticleCloud& c);
+double weights_entropy(std::span<const double> log_w);
 /// The SMC part's own figure: weights_entropy or cloud_entropy, as `p` says (before the
 /// paper's -ln r, which smc_part_entropy adds).
 double smc_part_figure(const ParticleCloud& c, const EntropyParams& p);

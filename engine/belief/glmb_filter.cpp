@@ -89,8 +89,7 @@ TrackTerms terms_of(const TrackDensity& d, const Scan& scan, const SensorModel& 
 
 /// Moment-matched conversion of a concentrated particle cloud into a Gaussian track.
 std::shared_ptr<TrackDensity> maybe_to_gaussian(ParticleCloud&& c, double threshold_m) {
-  const Gaussian g = c.moments();
-  if (std::sqrt(std::max(0.0, g.pos_cov().trace())) < threshold_m) return std::make_shared<TrackDensity>(g);
+  if (std::sqrt(std::max(0.0, c.position_spread2())) < threshold_m) return std::make_shared<TrackDensity>(c.moments());
   return std::make_shared<TrackDensity>(std::move(c));
 }
 

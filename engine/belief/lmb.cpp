@@ -9,14 +9,18 @@
 namespace unisat {
 
 LmbComponent LmbComponent::of(const Label& label, double r, const TrackDensity& d) {
+  return of(label, r, std::make_shared<const TrackDensity>(d));
+}
+
+LmbComponent LmbComponent::of(const Label& label, double r, const std::shared_ptr<const TrackDensity>& d) {
   LmbComponent c;
   c.label = label;
   c.r = r;
-  if (const auto* cl = std::get_if<ParticleCloud>(&d)) {
+  if (const auto* cl = std::get_if<ParticleCloud>(d.get())) {
     c.smc_weight = 1.0;
-    c.cloud = *cl;
+    c.cloud = std::shared_ptr<const ParticleCloud>(d, cl);  // aliasing: shares the track's density
   } else {
-    c.gm.push_back(GaussianPart{1.0, std::get<Gaussian>(d)});
+    c.gm.push_back(GaussianPart{1.0, std::get<Gaussian>(*d)});
   }
   return c;
 }
@@ -44,42 +48,69 @@ Gaussian moment_match(const std::vector<GaussianPart>& parts) {
 Gaussian LmbComponent::gm_moments() const { return moment_match(gm); }
 
 Gaussian LmbComponent::moments() const {
-  if (gm.empty()) return cloud.moments();
+  if (gm.empty()) return cloud ? cloud->moments() : Gaussian{};
   if (smc_weight <= 0.0) return gm.size() == 1 ? gm.front().g : moment_match(gm);
   std::vector<GaussianPart> parts = gm;
-  parts.push_back(GaussianPart{smc_weight, cloud.moments()});
+  parts.push_back(GaussianPart{smc_weight, cloud->moments()});
   return moment_match(parts);
 }
 
 namespace {
 
-/// Keeps the kMaxGaussianParts heaviest parts (sorted, heaviest first); each lighter one is
-/// merged into the kept part nearest to it (Mahalanobis distance of the position).
+/// Moment-matches `b` into `a`.
+void merge_into(GaussianPart& a, const GaussianPart& b) {
+  const double w = a.weight + b.weight;
+  a.g = moment_match({a, b});
+  a.weight = w;
+}
+
+/// Parts sorted heaviest first. A part whose mean lies within 0.1 standard deviation of a
+/// heavier kept part (Mahalanobis distance^2 < 0.01 in the kept part's position covariance) and
+/// whose covariance differs from it by less than 10% is merged into it: the histories of a
+/// found object that differ by one missed or one old measurement (their entropies agree to
+/// far better than the estimator's own error). Then the kMaxGaussianParts heaviest are kept
+/// and each lighter one is merged into the kept part nearest to it.
 void cap_parts(std::vector<GaussianPart>& parts) {
-  std::stable_sort(parts.begin(), parts.end(),
-                   [](const GaussianPart& a, const GaussianPart& b) { return a.weight > b.weight; });
-  if (parts.size() <= kMaxGaussianParts) return;
-  std::vector<GaussianPart> kept(parts.begin(), parts.begin() + kMaxGaussianParts);
+  auto heavier = [](const GaussianPart& a, const GaussianPart& b) { return a.weight > b.weight; };
+  std::stable_sort(parts.begin(), parts.end(), heavier);
+  std::vector<GaussianPart> kept;
   std::vector<Mat2> inv;
-  for (const auto& k : kept) inv.push_back(k.g.pos_cov().inverse());
-  for (std::size_t i = kMaxGaussianParts; i < parts.size(); ++i) {
-    std::size_t best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < kept.size(); ++k) {
-      const Vec2 e = parts[i].g.pos_mean() - kept[k].g.pos_mean();
-      const double d = e.dot(inv[k] * e);
-      if (d < best_d) {
-        best_d = d;
-        best = k;
-      }
+  for (const auto& p : parts) {
+    bool merged = false;
+    for (std::size_t k = 0; k < kept.size() && !merged; ++k) {
+      const Vec2 e = p.g.pos_mean() - kept[k].g.pos_mean();
+      if (e.dot(inv[k] * e) >= 0.01) continue;
+      if ((p.g.cov - kept[k].g.cov).norm() >= 0.1 * kept[k].g.cov.norm()) continue;
+      merge_into(kept[k], p);
+      merged = true;
     }
-    const double w = kept[best].weight + parts[i].weight;
-    kept[best].g = moment_match({kept[best], parts[i]});
-    kept[best].weight = w;
+    if (!merged) {
+      kept.push_back(p);
+      inv.push_back(p.g.pos_cov().inverse());
+    }
+  }
+  std::stable_sort(kept.begin(), kept.end(), heavier);
+  if (kept.size() > kMaxGaussianParts) {
+    std::vector<GaussianPart> top(kept.begin(), kept.begin() + kMaxGaussianParts);
+    inv.clear();
+    for (const auto& k : top) inv.push_back(k.g.pos_cov().inverse());
+    for (std::size_t i = kMaxGaussianParts; i < kept.size(); ++i) {
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < top.size(); ++k) {
+        const Vec2 e = kept[i].g.pos_mean() - top[k].g.pos_mean();
+        const double d = e.dot(inv[k] * e);
+        if (d < best_d) {
+          best_d = d;
+          best = k;
+        }
+      }
+      merge_into(top[best], kept[i]);
+    }
+    kept = std::move(top);
+    std::stable_sort(kept.begin(), kept.end(), heavier);
   }
   parts = std::move(kept);
-  std::stable_sort(parts.begin(), parts.end(),
-                   [](const GaussianPart& a, const GaussianPart& b) { return a.weight > b.weight; });
 }
 
 }  // namespace
@@ -114,8 +145,9 @@ Lmb to_lmb(const Glmb& g) {
       if (g.tracks[static_cast<std::size_t>(t)].kind() == TrackKind::Smc) smc_w += w;
     }
     if (ts.size() == 1) {
-      c = LmbComponent::of(label, c.r, *g.tracks[static_cast<std::size_t>(ts.front())].density);
+      c = LmbComponent::of(label, c.r, g.tracks[static_cast<std::size_t>(ts.front())].density);
     } else {
+      ParticleCloud pooled;
       // The SMC histories pooled into one cloud (weights pi_h w_i within the SMC part), the
       // GM histories as components.
       for (int t : ts) {
@@ -123,16 +155,19 @@ Lmb to_lmb(const Glmb& g) {
         const double w = track_w[static_cast<std::size_t>(t)];
         if (const auto* cl = tr.cloud()) {
           const double lpi = std::log(w / smc_w);
-          c.cloud.px.insert(c.cloud.px.end(), cl->px.begin(), cl->px.end());
-          c.cloud.py.insert(c.cloud.py.end(), cl->py.begin(), cl->py.end());
-          c.cloud.vx.insert(c.cloud.vx.end(), cl->vx.begin(), cl->vx.end());
-          c.cloud.vy.insert(c.cloud.vy.end(), cl->vy.begin(), cl->vy.end());
-          for (double lw : cl->log_w) c.cloud.log_w.push_back(lw + lpi);
+          pooled.px.insert(pooled.px.end(), cl->px.begin(), cl->px.end());
+          pooled.py.insert(pooled.py.end(), cl->py.begin(), cl->py.end());
+          pooled.vx.insert(pooled.vx.end(), cl->vx.begin(), cl->vx.end());
+          pooled.vy.insert(pooled.vy.end(), cl->vy.begin(), cl->vy.end());
+          for (double lw : cl->log_w) pooled.log_w.push_back(lw + lpi);
         } else {
           c.gm.push_back(GaussianPart{w / c.r, *tr.gaussian()});
         }
       }
-      if (smc_w > 0.0) c.cloud.normalise();
+      if (smc_w > 0.0) {
+        pooled.normalise();
+        c.cloud = std::make_shared<const ParticleCloud>(std::move(pooled));
+      }
       c.smc_weight = smc_w / c.r;
       cap_parts(c.gm);
     }

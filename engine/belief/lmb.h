@@ -8,11 +8,13 @@
 // Gaussian components. A label detected in some hypotheses (a GM track) and missed in others
 // (a particle cloud with a hole where the sensor looked) is both: one moment-matched
 // Gaussian of the two would be wide, centred where no object is, and pay the planner for
-// information the filter can never get. A label with more than kMaxGaussianParts Gaussian
-// histories keeps the heaviest as they are; each lighter one is merged (moment matching)
-// into the kept component nearest to it in Mahalanobis distance.
+// information the filter can never get. Gaussian histories that agree to 0.1 standard
+// deviation in mean and 10% in covariance are one part (moment matched); a label with more
+// than kMaxGaussianParts parts keeps the heaviest as they are, and each lighter one is merged
+// (moment matching) into the kept part nearest to it in Mahalanobis distance.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "engine/belief/factored_glmb.h"
@@ -30,11 +32,15 @@ struct LmbComponent {
   double r = 0.0;
   /// p_l = smc_weight * cloud + sum_k gm[k].weight * N(gm[k].g), smc_weight + sum_k gm[k].weight = 1.
   double smc_weight = 0.0;
-  ParticleCloud cloud;           ///< the SMC part (normalised); empty when smc_weight = 0
+  /// The SMC part (normalised); null when smc_weight = 0. A label with one SMC history shares
+  /// its track's cloud (no copy).
+  std::shared_ptr<const ParticleCloud> cloud;
   std::vector<GaussianPart> gm;  ///< the GM part, heaviest first
 
   /// A component with one density (a cloud or a Gaussian).
   static LmbComponent of(const Label& label, double r, const TrackDensity& d);
+  /// A component with one shared density.
+  static LmbComponent of(const Label& label, double r, const std::shared_ptr<const TrackDensity>& d);
   /// The larger part: SMC when smc_weight >= 1/2 (an object rather expected than found).
   TrackKind kind() const { return smc_weight >= 0.5 ? TrackKind::Smc : TrackKind::Gm; }
   /// Both an SMC and a GM part, or several GM parts.

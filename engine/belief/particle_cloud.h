@@ -25,6 +25,8 @@ struct ParticleCloud {
   double ess() const;
   /// Weighted mean and covariance of the 4-D state (moment matching).
   Gaussian moments() const;
+  /// trace of the weighted position covariance (m^2), without the rest of moments().
+  double position_spread2() const;
   /// Systematic resampling to n particles with uniform weights.
   void resample(std::size_t n, Rng& rng);
 };

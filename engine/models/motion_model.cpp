@@ -47,6 +47,26 @@ Gaussian MotionModel::predict(const Gaussian& g) const {
   return out;
 }
 
+MotionModel::Transition MotionModel::transition(int steps) const {
+  Transition t;
+  t.F.setIdentity();
+  t.Q.setZero();
+  for (int i = 0; i < steps; ++i) {
+    t.Q = F_ * t.Q * F_.transpose() + Q_;
+    t.F = F_ * t.F;
+  }
+  t.Q = 0.5 * (t.Q + t.Q.transpose());
+  return t;
+}
+
+Gaussian MotionModel::predict(const Gaussian& g, const Transition& tr) {
+  Gaussian out;
+  out.mean = tr.F * g.mean;
+  out.cov = tr.F * g.cov * tr.F.transpose() + tr.Q;
+  out.cov = 0.5 * (out.cov + out.cov.transpose());
+  return out;
+}
+
 void MotionModel::predict_particles(std::span<double> px, std::span<double> py,
                                     std::span<double> vx, std::span<double> vy, Rng& rng) const {
   assert(px.size() == py.size() && vx.size() == px.size() && vy.size() == px.size());

@@ -41,6 +41,13 @@ class MotionModel {
 
   /// Kalman prediction of a Gaussian by one step.
   Gaussian predict(const Gaussian& g) const;
+  /// The n-step transition: x_{k+n} = F_n x_k + v, v ~ N(0, Q_n), Q_n = sum_{i<n} F^i Q F^i'.
+  struct Transition {
+    Mat4 F, Q;
+  };
+  Transition transition(int steps) const;
+  /// Kalman prediction by a transition (several steps at once).
+  static Gaussian predict(const Gaussian& g, const Transition& tr);
   /// Samples one step of motion for every particle (structure-of-arrays, in place).
   void predict_particles(std::span<double> px, std::span<double> py, std::span<double> vx,
                          std::span<double> vy, Rng& rng) const;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/belief/measurement_update.h"
 #include "engine/core/log_math.h"
 
 namespace unisat {
@@ -34,10 +33,7 @@ BeliefRollout::BeliefRollout(const Lmb& lmb, const std::map<Label, Gaussian>& es
     k.label = c.label;
     k.r = c.r;
     k.smc_weight = c.smc_weight;
-    if (c.smc_weight > 0.0) {
-      k.cloud = std::make_shared<const ParticleCloud>(c.cloud);
-      k.smc_figure = smc_part_figure(c.cloud, entropy_);
-    }
+    if (c.smc_weight > 0.0 && c.cloud) set_cloud(k, c.cloud);
     k.gm = c.gm;
     const auto it = estimated.find(c.label);
     k.estimated = it != estimated.end();
@@ -46,6 +42,31 @@ BeliefRollout::BeliefRollout(const Lmb& lmb, const std::map<Label, Gaussian>& es
     refresh_h(k);
     comps_.push_back(std::move(k));
   }
+}
+
+void BeliefRollout::set_cloud(Component& c, std::shared_ptr<const ParticleCloud> cloud) const {
+  c.cloud = std::move(cloud);
+  c.log_w.reset();
+  c.smc_figure = smc_part_figure(*c.cloud, entropy_);
+  // The bounding box, so that a sensor disc that misses it costs nothing more.
+  const ParticleCloud& p = *c.cloud;
+  if (p.size() == 0) return;
+  c.box[0] = c.box[1] = p.px[0];
+  c.box[2] = c.box[3] = p.py[0];
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    c.box[0] = std::min(c.box[0], p.px[i]);
+    c.box[1] = std::max(c.box[1], p.px[i]);
+    c.box[2] = std::min(c.box[2], p.py[i]);
+    c.box[3] = std::max(c.box[3], p.py[i]);
+  }
+}
+
+ParticlesInView BeliefRollout::in_view(const Component& c, const Vec2& agent) const {
+  const double R = sensor_->params().r_out;
+  if (!c.cloud || agent.x() + R < c.box[0] || agent.x() - R > c.box[1] || agent.y() + R < c.box[2] ||
+      agent.y() - R > c.box[3])
+    return {};
+  return particles_in_view(*c.cloud, agent, *sensor_);
 }
 
 void BeliefRollout::refresh_gm(Component& c) const {
@@ -69,29 +90,41 @@ void BeliefRollout::refresh_h(Component& c) const {
   c.H = mixture_entropy(c.r, c.smc_weight, c.smc_figure, c.gm_entropy, entropy_);
 }
 
-double BeliefRollout::entropy() const {
+void BeliefRollout::fresh(Component& c) const {
+  if (!c.stale) return;
+  refresh_gm(c);
+  refresh_h(c);
+  c.stale = false;
+}
+
+double BeliefRollout::entropy() {
   double h = 0.0;
-  for (const auto& c : comps_) h += c.h();
+  for (auto& c : comps_) {
+    fresh(c);
+    h += c.h();
+  }
   return h;
+}
+
+const std::vector<BeliefRollout::Component>& BeliefRollout::components() {
+  for (auto& c : comps_) fresh(c);
+  return comps_;
 }
 
 void BeliefRollout::predict(int steps) {
   if (steps <= 0) return;
   const double ps_gm = std::pow(survival_gm_, steps), ps_smc = std::pow(survival_smc_, steps);
+  const MotionModel::Transition tr = motion_->transition(steps);
   for (auto& c : comps_) {
-    if (c.estimated) {
-      Gaussian e;
-      e.mean = c.est_state;
-      for (int s = 0; s < steps; ++s) e.mean = motion_->F() * e.mean;
-      c.est_state = e.mean;
-    }
+    if (c.estimated) c.est_state = tr.F * c.est_state;
     if (c.gm.empty()) {
-      c.r *= ps_smc;
-      refresh_h(c);
+      if (ps_smc != 1.0) {
+        c.r *= ps_smc;
+        c.stale = true;
+      }
       continue;
     }
-    for (auto& p : c.gm)
-      for (int s = 0; s < steps; ++s) p.g = motion_->predict(p.g);
+    for (auto& p : c.gm) p.g = MotionModel::predict(p.g, tr);
     // State-dependent survival of a mixture: r' = r sum_k pi_k P_S,k, pi_k' ~ pi_k P_S,k.
     const double surv = c.smc_weight * ps_smc + (1.0 - c.smc_weight) * ps_gm;
     c.r *= surv;
@@ -99,8 +132,9 @@ void BeliefRollout::predict(int steps) {
       c.smc_weight = c.smc_weight * ps_smc / surv;
       for (auto& p : c.gm) p.weight *= ps_gm / surv;
     }
-    refresh_gm(c);
-    refresh_h(c);
+    // The entropies wait until a point observes this label (most are out of view) or the
+    // entropy is asked for.
+    c.stale = true;
   }
 }
 
@@ -108,27 +142,36 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
   const SensorModel& s = *sensor_;
   double reduction = 0.0;
   for (auto& c : comps_) {
-    const double before = c.h();
     const Vec2 z = c.est_state.head<2>();
     const bool detect = c.estimated && s.p_d(agent, z.x(), z.y()) > 0.0;
-    ParticlesInView in_view;
-    if (c.cloud) in_view = particles_in_view(*c.cloud, agent, s);
+    const ParticlesInView seen = in_view(c, agent);
     bool gm_in_view = false;
     std::vector<double> gm_pd(c.gm.size());
     for (std::size_t k = 0; k < c.gm.size(); ++k) {
       gm_pd[k] = s.p_d(agent, c.gm[k].g.mean(0), c.gm[k].g.mean(1));
       gm_in_view = gm_in_view || gm_pd[k] > 0.0;
     }
-    if (in_view.empty() && !gm_in_view) continue;  // nothing under the sensor, nothing changes
+    if (seen.empty() && !gm_in_view) continue;  // nothing under the sensor, nothing changes
+    fresh(c);
+    const double before = c.h();
 
     if (detect) {
       // Every part's likelihood of the ideal measurement z; the parts updated with z.
       std::shared_ptr<const ParticleCloud> post_cloud;
       double log_ls = kNegInf;
-      if (c.cloud && !in_view.empty()) {
-        std::vector<double> log_pd(in_view.size());
-        for (std::size_t k = 0; k < in_view.size(); ++k) log_pd[k] = std::log(in_view.p_d[k]);
-        ParticleCloud post = detected_particles(*c.cloud, in_view, log_pd, z, s);
+      if (c.cloud && !seen.empty()) {
+        // The particles under the sensor reweighted by P_D(x) N(z; x, R), with the current weights.
+        const std::vector<double>& lw = c.weights();
+        ParticleCloud post;
+        post.resize(seen.size());
+        for (std::size_t k = 0; k < seen.size(); ++k) {
+          const auto i = static_cast<std::size_t>(seen.index[k]);
+          post.px[k] = c.cloud->px[i];
+          post.py[k] = c.cloud->py[i];
+          post.vx[k] = c.cloud->vx[i];
+          post.vy[k] = c.cloud->vy[i];
+          post.log_w[k] = lw[i] + std::log(seen.p_d[k]) + s.log_likelihood(z.x(), z.y(), post.px[k], post.py[k]);
+        }
         log_ls = post.normalise();  // log <P_D g(z | .), p_s>
         if (log_ls > kNegInf) post_cloud = std::make_shared<const ParticleCloud>(std::move(post));
       }
@@ -144,10 +187,10 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
       if (log_l == kNegInf) continue;  // no part could have produced z
       c.smc_weight = c.smc_weight > 0.0 && log_ls > kNegInf ? std::exp(std::log(c.smc_weight) + log_ls - log_l) : 0.0;
       if (c.smc_weight > 0.0) {
-        c.cloud = std::move(post_cloud);
-        c.smc_figure = smc_part_figure(*c.cloud, entropy_);
+        set_cloud(c, std::move(post_cloud));
       } else {
         c.cloud.reset();
+        c.log_w.reset();
         c.smc_figure = 0.0;
       }
       std::vector<GaussianPart> gm;
@@ -160,21 +203,30 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
     } else {
       // Negative observation of every part: eta_k = <1 - P_D, p_k>.
       double eta_s = 1.0;
-      std::shared_ptr<const ParticleCloud> post_cloud = c.cloud;
-      if (c.cloud && !in_view.empty()) {
-        ParticleCloud post = *c.cloud;
-        double detect_mass = 0.0;
-        for (std::size_t k = 0; k < in_view.size(); ++k) {
-          const auto i = static_cast<std::size_t>(in_view.index[k]);
-          detect_mass += std::exp(c.cloud->log_w[i]) * in_view.p_d[k];
-          post.log_w[i] += safe_log(1.0 - in_view.p_d[k]);
+      std::shared_ptr<const std::vector<double>> post_w;
+      double post_fig = c.smc_figure;
+      if (c.cloud && !seen.empty()) {
+        // w_i' = w_i (1 - P_D(x_i)) / eta_s: the weights change only under the sensor, and the
+        // paper's figure -w' ln w follows from theirs alone:
+        //   H' = (H + sum_in w P_D ln w - sum_in w f ln f) / eta_s + ln eta_s,  f = 1 - P_D.
+        const std::vector<double>& lw = c.weights();
+        double detect_mass = 0.0, in_terms = 0.0;
+        auto nw = std::make_shared<std::vector<double>>(lw);
+        for (std::size_t k = 0; k < seen.size(); ++k) {
+          const auto i = static_cast<std::size_t>(seen.index[k]);
+          const double w = std::exp(lw[i]), pd = seen.p_d[k], f = 1.0 - pd;
+          detect_mass += w * pd;
+          in_terms += w * pd * lw[i] - (f > 0.0 ? w * f * std::log(f) : 0.0);
+          (*nw)[i] += safe_log(f);
         }
         eta_s = std::max(0.0, 1.0 - detect_mass);
-        if (post.normalise() == kNegInf) {
-          eta_s = 0.0;  // every particle was certainly seen
-          post_cloud.reset();
-        } else {
-          post_cloud = std::make_shared<const ParticleCloud>(std::move(post));
+        if (eta_s > 0.0) {
+          const double l_eta = std::log(eta_s);
+          for (double& x : *nw) x -= l_eta;
+          post_w = std::move(nw);
+          post_fig = entropy_.smc == SmcEntropy::Weights
+                         ? (c.smc_figure + in_terms) / eta_s + l_eta
+                         : cloud_entropy(c.cloud->px, c.cloud->py, *post_w, entropy_.cell_m);
         }
       }
       double eta = c.smc_weight * eta_s;
@@ -185,14 +237,15 @@ double BeliefRollout::observe_ideal(const Vec2& agent) {
         continue;
       }
       c.smc_weight = c.smc_weight * eta_s / eta;
-      if (c.smc_weight > 0.0 && post_cloud) {
-        if (post_cloud != c.cloud) {
-          c.cloud = std::move(post_cloud);
-          c.smc_figure = smc_part_figure(*c.cloud, entropy_);
+      if (c.smc_weight > 0.0) {
+        if (post_w) {
+          c.log_w = std::move(post_w);
+          c.smc_figure = post_fig;
         }
       } else {
         c.smc_weight = 0.0;
         c.cloud.reset();
+        c.log_w.reset();
         c.smc_figure = 0.0;
       }
       std::vector<GaussianPart> gm;

@@ -26,6 +26,7 @@
 
 #include "engine/belief/entropy.h"
 #include "engine/belief/lmb.h"
+#include "engine/belief/measurement_update.h"
 #include "engine/models/motion_model.h"
 #include "engine/models/sensor_model.h"
 
@@ -39,7 +40,7 @@ class BeliefRollout {
                 const SensorModel& sensor, double survival_gm, double survival_smc, const EntropyParams& entropy);
 
   /// h(X) of the rolled-out LMB.
-  double entropy() const;
+  double entropy();
   /// Prediction by `steps` time steps.
   void predict(int steps);
   /// PIMS update for an agent at `agent_m`; returns the entropy reduction h(before) - h(after).
@@ -49,20 +50,31 @@ class BeliefRollout {
     Label label;
     double r = 0.0;
     double smc_weight = 0.0;
-    std::shared_ptr<const ParticleCloud> cloud;  ///< the SMC part; null when smc_weight = 0
-    double smc_figure = 0.0;                     ///< smc_part_figure of the cloud
+    /// The SMC part: positions shared by every candidate's rollout (and with the filter's LMB);
+    /// null when smc_weight = 0. Its current weights are `log_w` once a negative observation
+    /// changed them (they are the cloud's own while null).
+    std::shared_ptr<const ParticleCloud> cloud;
+    std::shared_ptr<const std::vector<double>> log_w;
+    double box[4] = {0, 0, 0, 0};                ///< the cloud's x0, x1, y0, y1 (metres)
+    double smc_figure = 0.0;                     ///< smc_part_figure of the SMC part
     std::vector<GaussianPart> gm;                ///< the GM parts (weights sum to 1 - smc_weight)
     double gm_entropy = 0.0;                     ///< entropy of the GM part (renormalised)
-    double H = 0.0;                              ///< H(p) of the label's density
+    double H = 0.0;                              ///< H(p) of the label's density (valid unless stale)
+    bool stale = false;                          ///< gm_entropy and H wait for a prediction's refresh
     bool estimated = false;
     Vec4 est_state = Vec4::Zero();               ///< the estimated state (PIMS detection at its position)
-    double h() const { return label_entropy(r, H); }
+    double h() const { return label_entropy(r, H); }  ///< requires !stale
+    const std::vector<double>& weights() const { return log_w ? *log_w : cloud->log_w; }
   };
-  const std::vector<Component>& components() const { return comps_; }
+  /// The components, each refreshed (entropies up to date).
+  const std::vector<Component>& components();
 
  private:
+  void set_cloud(Component& c, std::shared_ptr<const ParticleCloud> cloud) const;
+  ParticlesInView in_view(const Component& c, const Vec2& agent_m) const;
   void refresh_gm(Component& c) const;
   void refresh_h(Component& c) const;
+  void fresh(Component& c) const;  ///< recomputes a stale component's entropies
 
   std::vector<Component> comps_;
   const MotionModel* motion_;

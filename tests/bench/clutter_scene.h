@@ -6,6 +6,7 @@
 // same scans.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,7 +40,7 @@ inline Mission clutter_mission(double clutter_rate) {
   m.sensor.r_in = 1450.0;
   m.sensor.r_out = 1500.0;
   m.sensor.sigma = 5.0;
-  m.sensor.clutter_rate = clutter_rate;
+  m.sensor.clutter_rate = std::max(clutter_rate, 1e-6);  // the model needs kappa > 0; "0" draws none
   m.agent.start_m = Vec2(1000, 1000);
   return m;
 }
