@@ -56,6 +56,12 @@ bool Router::match(const Route& r, const std::vector<std::string>& segs, PathPar
 
 namespace {
 
+/// Trailing slashes and empty segments are not the same resource: only such paths match.
+bool exact_path(const std::string& path) {
+  return !path.empty() && path.front() == '/' && (path.size() == 1 || path.back() != '/') &&
+         path.find("//") == std::string::npos;
+}
+
 HttpResponse auth_problem(Role have, Role need) {
   if (have == Role::None) {
     HttpResponse r = problem(401, "a bearer token is required (Authorization: Bearer TOKEN)", "Authorization");
@@ -69,10 +75,8 @@ HttpResponse auth_problem(Role have, Role need) {
 }  // namespace
 
 void Router::dispatch(const HttpRequest& req, Responder respond) const {
-  // Trailing slashes and empty segments are not the same resource: only exact paths match.
   const auto segs = split(req.path);
-  const bool exact = !req.path.empty() && req.path.front() == '/' &&
-                     (req.path.size() == 1 || req.path.back() != '/') && req.path.find("//") == std::string::npos;
+  const bool exact = exact_path(req.path);
   std::string allow;
   bool ws_only = false;
   if (exact) {
@@ -114,12 +118,22 @@ WsUpgrade Router::upgrade(const HttpRequest& req) const {
 }
 
 std::string Router::route_of(const HttpRequest& req) const {
+  // The route dispatch() gives the request to: the first whose path and method both match
+  // (HEAD is GET's), as dispatch() picks it. Without one (a 405, or a plain GET of a
+  // WebSocket endpoint: 426) the first route whose path matches, the one that answered. A
+  // path alone is not enough: POST /api/v1/missions/import also matches GET
+  // /api/v1/missions/{id}, which comes first in the table.
+  if (!exact_path(req.path)) return "";  // dispatch() answers 404
   const auto segs = split(req.path);
+  const std::string method = req.method == "HEAD" ? "GET" : req.method;
+  const Route* by_path = nullptr;
   for (const auto& r : routes_) {
     PathParams params;
-    if (match(r, segs, params)) return r.info.pattern;
+    if (!match(r, segs, params)) continue;
+    if (r.info.method == method) return r.info.pattern;
+    if (!by_path) by_path = &r;
   }
-  return "";
+  return by_path ? by_path->info.pattern : "";
 }
 
 std::vector<RouteInfo> Router::routes() const {

@@ -36,7 +36,9 @@ class Router {
   /// otherwise the handler's answer. A WebSocket-only path asked over plain HTTP is 426.
   void dispatch(const HttpRequest& req, Responder respond) const;
   WsUpgrade upgrade(const HttpRequest& req) const;
-  /// The pattern of the route `req`'s path matches (any method), or "" (for metrics).
+  /// The pattern of the route that dispatch() answers `req` with, for metrics: the route
+  /// whose path and method match (HEAD as GET), else (405, 426) the first whose path
+  /// matches, else "" (404).
   std::string route_of(const HttpRequest& req) const;
 
   std::vector<RouteInfo> routes() const;

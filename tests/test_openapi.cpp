@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <variant>
@@ -343,7 +344,7 @@ TEST_CASE("openapi: redocly lint passes on the document the server serves withou
   CHECK(output.find("You have ") == std::string::npos);  // "You have N warnings."
 }
 
-TEST_CASE("openapi: every documented route of a real server answers a documented status and media type and schema") {
+TEST_CASE("openapi: every documented route of a real server answers a documented status and media type and schema, and /metrics labels it by its own route") {
   const json& doc = document();
   ServerProcess server(fresh_db("openapi_server.db"));
   HttpClient c(server.port());
@@ -470,6 +471,33 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
       }
       ws.close();
     }
+  }
+  // /metrics labels each of those requests by the route that served it: one line per
+  // operation walked, with its method and its own pattern (a plain GET of a WebSocket
+  // endpoint too: 426), and no line names a route with a method the table does not pair it
+  // with (POST /api/v1/missions/import was counted as /api/v1/missions/{id}).
+  const auto metrics = c.get("/metrics");
+  REQUIRE(metrics.status == 200);
+  std::set<Operation> labelled;
+  const std::regex line(R"re(^unisat_http_requests_total\{method="([A-Z]+)",route="([^"]*)",status="([0-9]+)"\} [0-9]+$)re");
+  std::istringstream lines(metrics.body);
+  for (std::string l; std::getline(lines, l);) {
+    std::smatch mm;
+    if (std::regex_match(l, mm, line)) labelled.insert({mm[1], mm[2]});
+  }
+  std::set<Operation> table;  // the router's own (method, pattern) pairs, WebSockets as GET
+  for (const auto& r : real_routes()) table.insert({r.method == "WS" ? "GET" : r.method, r.pattern});
+  for (const auto& o : plan) {
+    INFO("no /metrics line for " << o.first << " " << o.second << ":\n" << metrics.body.substr(0, 6000));
+    if (o == Operation{"GET", "/"})  // the web root's index.html, when the build has the app
+      CHECK(labelled.count(o) + labelled.count({"GET", "static"}) >= 1);
+    else
+      CHECK(labelled.count(o) == 1);
+  }
+  for (const auto& o : labelled) {
+    if (o.second == "static" || o.second == "unmatched" || o.second == "origin") continue;
+    INFO("/metrics labels " << o.first << " " << o.second << ", which is no route of the table");
+    CHECK(table.count(o) == 1);
   }
   CHECK(server.stop() == 0);
 }

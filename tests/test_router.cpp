@@ -91,3 +91,31 @@ TEST_CASE("the route table lists every route with its least role", "[router]") {
   CHECK(routes[1].role == Role::Operator);
   CHECK(std::string(role_name(Role::Admin)) == "admin");
 }
+
+TEST_CASE("route_of names the route dispatch answers with: the method counts, not the path alone", "[router]") {
+  // As the real table has it: GET /missions/{id} before POST /missions/import, whose path it
+  // also matches.
+  Router r;
+  auto ok = [](const HttpRequest&, const PathParams&, Responder done) { done(json_response(200, "{}")); };
+  r.add("GET", "/api/v1/missions/{id}", Role::Viewer, "one", ok);
+  r.add("DELETE", "/api/v1/missions/{id}", Role::Admin, "delete", ok);
+  r.add("POST", "/api/v1/missions/import", Role::Operator, "import", ok);
+  r.add_ws("/api/v1/missions/{id}/stream", Role::Viewer, "stream",
+           [](const HttpRequest&, const PathParams&) -> WsUpgrade { return WsHandlers{}; });
+  auto route = [&](const std::string& method, const std::string& path) {
+    HttpRequest req;
+    req.method = method;
+    req.path = path;
+    req.target = path;
+    return r.route_of(req);
+  };
+  CHECK(route("POST", "/api/v1/missions/import") == "/api/v1/missions/import");
+  CHECK(route("GET", "/api/v1/missions/import") == "/api/v1/missions/{id}");  // a mission named "import"
+  CHECK(route("HEAD", "/api/v1/missions/m-1") == "/api/v1/missions/{id}");
+  CHECK(route("DELETE", "/api/v1/missions/m-1") == "/api/v1/missions/{id}");
+  CHECK(route("PUT", "/api/v1/missions/m-1") == "/api/v1/missions/{id}");         // 405 from that path
+  CHECK(route("GET", "/api/v1/missions/m-1/stream") == "/api/v1/missions/{id}/stream");  // 426
+  CHECK(route("GET", "/api/v1/missions/m-1/") == "");  // 404: not an exact path
+  CHECK(route("GET", "/nothing") == "");
+  CHECK(call(r, "POST", "/api/v1/missions/import").status == 200);
+}
