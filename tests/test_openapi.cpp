@@ -502,6 +502,37 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
   CHECK(server.stop() == 0);
 }
 
+TEST_CASE("openapi: the statuses the transport answers to any request are documented on every operation, and a real server answers them") {
+  // The front answers these before any route runs, whatever the operation: 400 a malformed
+  // request, 413 a body over the limit, 414 a target over 8 KiB, 431 a header block over 16 KiB.
+  const json& doc = document();
+  for (const auto& [method, pattern] : documented_operations(doc)) {
+    const json& responses = doc.at("paths").at(pattern).at(lower(method)).at("responses");
+    for (const char* status : {"400", "413", "414", "431"}) {
+      INFO(method << " " << pattern << " does not document " << status);
+      CHECK(responses.contains(status));
+    }
+  }
+  ServerProcess server(fresh_db("openapi_limits.db"));
+  HttpClient c(server.port());
+  const std::string long_query(20000, 'q');
+  for (const auto& [method, pattern] : documented_operations(doc)) {
+    const std::string target = replace_id(pattern, "m-none");
+    INFO(method << " " << target);
+    const auto too_long = c.request(method, target + "?q=" + long_query, "", {});
+    CHECK(too_long.status == 414);
+    CHECK(too_long.header("content-type") == "application/problem+json");
+    const auto too_big = c.request(method, target, "", {{"X-Padding", std::string(17 << 10, 'h')}});
+    CHECK(too_big.status == 431);
+  }
+  // A target of 9 KiB whose header block fits 16 KiB is still too long.
+  CHECK(c.get("/api/v1/missions?q=" + std::string(9 << 10, 'q')).status == 414);
+  // A long header block with a short target is 431, as before.
+  CHECK(c.request("GET", "/healthz", "", {{"X-Padding", std::string(17 << 10, 'h')}}).status == 431);
+  CHECK(c.get("/healthz").status == 200);
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("openapi: every documented operation of a real server, asked with each role, admits exactly its least role and above") {
   const json& doc = document();
   const auto tokens = write_scratch("roles_tokens.json", R"({"tokens": [

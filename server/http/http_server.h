@@ -4,8 +4,9 @@
 // to the `upgrade` handler (both in api/ terms).
 //
 // Limits (answered by the server itself, before any handler runs, as problem+json):
-//  - header block over `max_header_bytes`: 431; body over `max_body_bytes` (or the request's
-//    own limit, `body_limit_for`): 413;
+//  - a request target (path and query) over 8 KiB: 414; a header block over
+//    `max_header_bytes` with a shorter target: 431; body over `max_body_bytes` (or the
+//    request's own limit, `body_limit_for`): 413;
 //  - a client that does not send a whole request within `read_timeout`: connection closed
 //    (slow uploads, idle keep-alive);
 //  - at most `max_connections` open connections; beyond that new ones are closed at once.

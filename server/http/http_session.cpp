@@ -9,6 +9,7 @@
 #include <cctype>
 #include <exception>
 #include <limits>
+#include <string_view>
 #include <utility>
 
 #include "api/base64.h"
@@ -25,6 +26,16 @@ using tcp = net::ip::tcp;
 // How long a closing connection goes on discarding what the client still sends, so that the
 // client reads our last answer instead of a reset.
 constexpr std::chrono::milliseconds kLinger{500};
+/// The longest request target (path and query) answered: longer is 414 (RFC 9110 15.5.15),
+/// whether or not the header block fits max_header_bytes (over that, with a short target: 431).
+constexpr std::size_t kMaxTargetBytes = 8u << 10;
+
+/// The length of the request line at the front of `data` (up to its CRLF), or data's length
+/// when no line end has arrived yet.
+std::size_t request_line_length(std::string_view data) {
+  const auto end = data.find("\r\n");
+  return end == std::string_view::npos ? data.size() : end;
+}
 
 bool is_token_char(unsigned char c) {
   return std::isalnum(c) != 0 ||
@@ -166,6 +177,7 @@ void HttpSession::do_read() {
 
 void HttpSession::on_header(beast::error_code ec) {
   if (ec || finished_ || draining_ || closing_) return on_read(ec);
+  if (parser_->get().target().size() > kMaxTargetBytes) return on_read(http::error::header_limit);
   body_limit_ = core_.options.max_body_bytes;
   if (core_.options.body_limit_for) {
     const auto& h = parser_->get();
@@ -229,9 +241,23 @@ void HttpSession::on_read_error(beast::error_code ec) {
     detail = "the request body is larger than ";
     detail.append(std::to_string(body_limit_)).append(" bytes");
   } else if (ec == http::error::header_limit) {
-    status = 431;
-    detail = "the request header block is larger than ";
-    detail.append(std::to_string(core_.options.max_header_bytes)).append(" bytes");
+    // Beast parses (and consumes) the request line as soon as it is whole, before the fields:
+    // then the target is the parser's; a request line that never ended is still at the front
+    // of the buffer.
+    const auto target = parser_ ? parser_->get().target() : beast::string_view();
+    const auto& data = buffer_.cdata();
+    const std::string_view pending(static_cast<const char*>(data.data()), data.size());
+    const bool long_target = !target.empty() ? target.size() > kMaxTargetBytes
+                                             : request_line_length(pending) > kMaxTargetBytes;
+    if (long_target) {
+      status = 414;
+      detail = "the request target (path and query) is longer than ";
+      detail.append(std::to_string(kMaxTargetBytes)).append(" bytes");
+    } else {
+      status = 431;
+      detail = "the request header block is larger than ";
+      detail.append(std::to_string(core_.options.max_header_bytes)).append(" bytes");
+    }
   } else if (ec.category() == http::make_error_code(http::error::bad_target).category() &&
              ec != http::error::partial_message) {
     status = 400;
