@@ -97,9 +97,8 @@ std::string xml_escape(const std::string& s) {
 
 namespace {
 
-std::optional<std::string> event(const EnuFrame& frame, const json& estimate,
-                                 const std::string& mission_id, std::int64_t now_ms,
-                                 double stale_s) {
+std::optional<std::string> event(const EnuFrame& frame, const json& estimate, const CotMission& mission,
+                                 std::int64_t now_ms, double stale_s) {
   assert(std::isfinite(stale_s) && stale_s >= 0.0);
   const json& mean = estimate.at("mean");
   const Vec2 xy(number(mean.at(0)), number(mean.at(1)));
@@ -111,7 +110,7 @@ std::optional<std::string> event(const EnuFrame& frame, const json& estimate,
   const double r = number(estimate.at("r"));
 
   std::string e = "<event version=\"2.0\" uid=\"";
-  e += xml_escape("unisat-" + mission_id + "-" + label);
+  e += xml_escape("unisat-" + mission.id + "-" + label);
   e += "\" type=\"a-u-G\" how=\"m-f\" time=\"" + now + "\" start=\"" + now + "\" stale=\"";
   e += iso8601_utc_ms(stale_ms);
   e += "\"><point lat=\"" + fixed(std::round(g.lat * 1e9) / 1e9);
@@ -121,7 +120,9 @@ std::optional<std::string> event(const EnuFrame& frame, const json& estimate,
   e += "\" ce=\"" + circular_error(estimate.at("cov"));
   e += "\" le=\"";
   e += kCotUnknown;
-  e += "\"/><detail><remarks>";
+  e += "\"/><detail><contact callsign=\"";
+  e += xml_escape(mission.name.empty() ? label : mission.name + " " + label);
+  e += "\"/><remarks>";
   e += xml_escape(label + " r=" + (std::isfinite(r) ? shortest(r) : "unknown"));
   e += "</remarks></detail></event>";
   return e;
@@ -129,18 +130,17 @@ std::optional<std::string> event(const EnuFrame& frame, const json& estimate,
 
 }  // namespace
 
-std::optional<std::string> cot_event(const GeoOrigin& origin, const json& estimate,
-                                     const std::string& mission_id, std::int64_t now_ms,
-                                     double stale_s) {
-  return event(EnuFrame(origin), estimate, mission_id, now_ms, stale_s);
+std::optional<std::string> cot_event(const GeoOrigin& origin, const json& estimate, const CotMission& mission,
+                                     std::int64_t time_ms, double stale_s) {
+  return event(EnuFrame(origin), estimate, mission, time_ms, stale_s);
 }
 
-std::string cot_events(const GeoOrigin& origin, const json& tick, const std::string& mission_id,
-                       std::int64_t now_ms, double stale_s) {
+std::string cot_events(const GeoOrigin& origin, const json& tick, const CotMission& mission, std::int64_t time_ms,
+                       double stale_s) {
   const EnuFrame frame(origin);
   std::string out;
   for (const json& est : tick.at("estimates")) {
-    if (auto e = event(frame, est, mission_id, now_ms, stale_s)) {
+    if (auto e = event(frame, est, mission, time_ms, stale_s)) {
       out += *e;
       out += '\n';
     }

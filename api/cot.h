@@ -5,12 +5,18 @@
 //   <event version="2.0" uid="unisat-<mission_id>-<label>" type="a-u-G" how="m-f"
 //          time="T" start="T" stale="T + stale_s">
 //     <point lat=".." lon=".." hae="9999999.0" ce=".." le="9999999.0"/>
-//     <detail><remarks><label> r=<r></remarks></detail></event>
+//     <detail><contact callsign="<mission name> <label>"/><remarks><label> r=<r></remarks></detail></event>
+//
+// The events of a tick, one per line, are not one XML document (there is no root element):
+// over HTTP they are kCotEventsMediaType, a stream of complete <event> documents, as TAK's
+// stream inputs read them.
 //
 // Conventions. uid is stable for a label over a mission, so a receiver moves the same marker
 // tick after tick. type a-u-G: an atom of unknown affiliation on the ground; how m-f: machine,
-// fused (a filter's estimate). Times are ISO 8601 UTC with milliseconds and a Z
-// ("2024-05-01T12:00:00.250Z"), time = start = now_ms, stale = start + stale_s. lat and lon are
+// fused (a filter's estimate). The contact's callsign, what TAK shows beside the marker, is the
+// mission's name and the label ("base c0:1"; the label alone without a name). Times are ISO 8601
+// UTC with milliseconds and a Z ("2024-05-01T12:00:00.250Z"), time = start = time_ms (the tick's
+// own time for a stored tick, api/geo_export.h), stale = start + stale_s. lat and lon are
 // the estimate's mean through the tangent plane at the origin (api/geodetic.h), WGS84 degrees to
 // 1e-9 degree. hae and le are unknown (the mission is planar): 9999999.0, CoT's "unknown".
 // ce (m) is the 1-sigma radius of the position covariance's larger eigenvalue, as the CoT
@@ -41,14 +47,23 @@ inline constexpr double kCotCeSigmas = 1.0;
 /// CoT's value for an unknown hae, ce or le.
 inline constexpr const char* kCotUnknown = "9999999.0";
 
-/// One event (no line break) for one estimate of a tick; nullopt when its mean is not finite.
-/// `stale_s` must be finite and >= 0.
+/// The media type of a body of events one per line (GET .../tracks?format=cot): a sequence of
+/// XML documents, not one, so not application/xml.
+inline constexpr const char* kCotEventsMediaType = "application/vnd.unisat.cot-events; charset=utf-8";
+
+/// Which mission the events are of: its id (in every uid) and its name (in the callsigns).
+struct CotMission {
+  std::string id;
+  std::string name;  ///< "" when the mission has none
+};
+
+/// One event (no line break) for one estimate of a tick at `time_ms`; nullopt when its mean is
+/// not finite. `stale_s` must be finite and >= 0.
 std::optional<std::string> cot_event(const GeoOrigin& origin, const nlohmann::json& estimate,
-                                     const std::string& mission_id, std::int64_t now_ms,
-                                     double stale_s);
+                                     const CotMission& mission, std::int64_t time_ms, double stale_s);
 /// The events of every estimate of `tick` with a finite mean, each followed by "\n".
-std::string cot_events(const GeoOrigin& origin, const nlohmann::json& tick,
-                       const std::string& mission_id, std::int64_t now_ms, double stale_s);
+std::string cot_events(const GeoOrigin& origin, const nlohmann::json& tick, const CotMission& mission,
+                       std::int64_t time_ms, double stale_s);
 
 /// `ms` (milliseconds since 1970-01-01T00:00:00Z, years 0..9999) as "YYYY-MM-DDThh:mm:ss.sssZ".
 std::string iso8601_utc_ms(std::int64_t ms);

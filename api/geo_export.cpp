@@ -1,9 +1,19 @@
 #include "api/geo_export.h"
 
+#include <cmath>
+
 #include "api/cot.h"
 #include "api/tracks_geojson.h"
 
 namespace unisat::api {
+
+std::optional<std::int64_t> tick_time_ms(const TickSnapshot& snap) {
+  if (!snap.start_ms || !snap.tick.is_object() || !snap.tick.contains("t")) return std::nullopt;
+  double dt_s = 1.0;
+  if (const auto m = snap.definition.find("motion"); m != snap.definition.end() && m->is_object())
+    dt_s = m->value("dt", 1.0);
+  return *snap.start_ms + static_cast<std::int64_t>(std::llround(snap.tick.at("t").get<double>() * dt_s * 1000.0));
+}
 
 HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
                         std::int64_t now_ms) {
@@ -18,8 +28,10 @@ HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView
                                                   : snap.tick;
   HttpResponse r;
   if (format == "cot") {
-    r.content_type = "application/xml; charset=utf-8";
-    r.body = cot_events(origin, tick, id, now_ms, kCotStaleSeconds);
+    r.content_type = kCotEventsMediaType;
+    const auto name = snap.definition.find("name");
+    const CotMission mission{id, name != snap.definition.end() && name->is_string() ? name->get<std::string>() : ""};
+    r.body = cot_events(origin, tick, mission, tick_time_ms(snap).value_or(now_ms), kCotStaleSeconds);
     return r;
   }
   r.content_type = "application/geo+json";

@@ -1,11 +1,12 @@
 // The geodetic exports of a mission's tick, as HTTP answers: GET .../tracks?format=geojson
 // (RFC 7946, application/geo+json: tracks with their 2-sigma ellipses, the search area and
 // the clusters; api/tracks_geojson.h), .../tracks?format=cot (Cursor on Target events, one
-// per line; api/cot.h) and .../plan?format=geojson (the chosen path and every candidate).
+// per line, kCotEventsMediaType; api/cot.h) and .../plan?format=geojson (the chosen path and every candidate).
 // They need the mission's geodetic origin ("origin" in its definition): 409 without one.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "api/http_message.h"
@@ -15,10 +16,17 @@ namespace unisat::api {
 
 enum class GeoView { Tracks, Plan };
 
-/// Seconds a CoT event stays valid after it is produced (its `stale`).
+/// Seconds a CoT event stays valid after its time (its `stale`).
 inline constexpr double kCotStaleSeconds = 5.0;
 
+/// The time of the snapshot's tick (ms since 1970, UTC): the mission's start plus t dt (dt is
+/// the definition's motion.dt), so that a stored tick exported later keeps its own time; unset
+/// without a tick.
+std::optional<std::int64_t> tick_time_ms(const TickSnapshot& snap);
+
 /// The answer for `format` ("geojson" or "cot"; cot only for Tracks) of mission `id`'s snapshot.
+/// CoT events carry the tick's time (tick_time_ms) and go stale kCotStaleSeconds after it; `now_ms`
+/// is used for a snapshot without that time.
 HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
                         std::int64_t now_ms);
 

@@ -46,6 +46,9 @@ enum class MissionView { Belief, Tracks, Plan };
 struct TickSnapshot {
   nlohmann::json definition;
   nlohmann::json tick;  ///< null when the mission has no tick yet
+  /// The mission's start (ms since 1970, UTC): the time its first stored tick was stored, less
+  /// that tick's t dt; the time of tick t is start + t dt. Unset when it has no tick.
+  std::optional<std::int64_t> start_ms;
 };
 
 /// GET /missions/{id}/replay: where to start, how fast, which way (api/replay_command.h has

@@ -140,7 +140,7 @@ TEST_CASE("ISO 8601 UTC times with milliseconds", "[cot]") {
 
 TEST_CASE("an event per estimate, with every attribute", "[cot]") {
   const json e = estimate("c0:1", 0.875, 120.5, -340.25, {{250, 150}, {150, 250}});
-  const auto xml = cot_event(kOrigin, e, "m42", kNow, 30);
+  const auto xml = cot_event(kOrigin, e, {"m42", "north search"}, kNow, 30);
   REQUIRE(xml);
   CHECK(xml->find('\n') == std::string::npos);
   const Element ev = parse(*xml);
@@ -165,14 +165,20 @@ TEST_CASE("an event per estimate, with every attribute", "[cot]") {
   // Eigenvalues 400 and 100: ce = sqrt(400) = 20 m (1 sigma).
   CHECK(std::strtod(pt.attrs.at("ce").c_str(), nullptr) == 20.0);
   const Element& detail = ev.child("detail");
-  REQUIRE(detail.children.size() == 1);
+  REQUIRE(detail.children.size() == 2);
   CHECK(detail.child("remarks").text == "c0:1 r=0.875");
+  // TAK shows the contact's callsign beside the marker: the mission's name and the label.
+  CHECK(detail.child("contact").attrs == std::map<std::string, std::string>{{"callsign", "north search c0:1"}});
+  // Without a name, the label alone.
+  const auto unnamed = cot_event(kOrigin, e, {"m42", ""}, kNow, 30);
+  REQUIRE(unnamed);
+  CHECK(parse(*unnamed).child("detail").child("contact").attrs.at("callsign") == "c0:1");
 }
 
 TEST_CASE("ce is sqrt(lambda_max), to the millimetre, and unknown without a covariance",
           "[cot]") {
   auto ce = [](json cov) {
-    const auto xml = cot_event(kOrigin, estimate("c0:1", 1, 0, 0, std::move(cov)), "m", kNow, 10);
+    const auto xml = cot_event(kOrigin, estimate("c0:1", 1, 0, 0, std::move(cov)), {"m", ""}, kNow, 10);
     REQUIRE(xml);
     return parse(*xml).child("point").attrs.at("ce");
   };
@@ -193,8 +199,8 @@ TEST_CASE("uids are stable across ticks, times ordered, one line per event", "[c
                               estimate("c0:1", 0.4, 11, 9, {{5, 0}, {0, 5}})}));
   json with_null = t1;
   with_null["estimates"][2]["mean"][1] = nullptr;  // a NaN mean: no event
-  const std::string doc1 = cot_events(kOrigin, with_null, "m7", kNow, 2.5);
-  const std::string doc2 = cot_events(kOrigin, t2, "m7", kNow + 1000, 2.5);
+  const std::string doc1 = cot_events(kOrigin, with_null, {"m7", ""}, kNow, 2.5);
+  const std::string doc2 = cot_events(kOrigin, t2, {"m7", ""}, kNow + 1000, 2.5);
   auto lines = [](const std::string& doc) {
     std::vector<Element> out;
     std::size_t at = 0;
@@ -222,15 +228,15 @@ TEST_CASE("uids are stable across ticks, times ordered, one line per event", "[c
   CHECK(a[0].attrs.at("stale") == "2024-05-01T12:00:02.750Z");
   CHECK(b[0].attrs.at("time") == "2024-05-01T12:00:01.250Z");
   CHECK(a[0].attrs.at("time") < b[0].attrs.at("time"));
-  CHECK(cot_events(kOrigin, tick(json::array()), "m7", kNow, 1).empty());
-  CHECK_FALSE(cot_event(kOrigin, with_null["estimates"][2], "m7", kNow, 1));
+  CHECK(cot_events(kOrigin, tick(json::array()), {"m7", ""}, kNow, 1).empty());
+  CHECK_FALSE(cot_event(kOrigin, with_null["estimates"][2], {"m7", ""}, kNow, 1));
 }
 
 TEST_CASE("hostile labels and mission ids are escaped", "[cot]") {
   const std::string label = "c0:1\"/><script>&amp;'\t\n\r\x01";
   const std::string mission = "m\"1 <x> & 'y'";
   const auto xml =
-      cot_event(kOrigin, estimate(label, 0.5, 0, 0, {{1, 0}, {0, 1}}), mission, kNow, 5);
+      cot_event(kOrigin, estimate(label, 0.5, 0, 0, {{1, 0}, {0, 1}}), {mission, mission}, kNow, 5);
   REQUIRE(xml);
   CHECK(xml->find('\n') == std::string::npos);
   CHECK(xml->find('\r') == std::string::npos);
@@ -240,6 +246,7 @@ TEST_CASE("hostile labels and mission ids are escaped", "[cot]") {
   const std::string kept = "c0:1\"/><script>&amp;'\t\n\r\xEF\xBF\xBD";  // U+FFFD for \x01
   CHECK(ev.attrs.at("uid") == "unisat-" + mission + "-" + kept);
   CHECK(ev.child("detail").child("remarks").text == kept + " r=0.5");
+  CHECK(ev.child("detail").child("contact").attrs.at("callsign") == mission + " " + kept);
   CHECK(xml_escape("a<b>&\"c'") == "a&lt;b&gt;&amp;&quot;c&apos;");
   CHECK(xml_escape("plain c0:1") == "plain c0:1");
   CHECK(xml_escape("caf\xC3\xA9") == "caf\xC3\xA9");  // UTF-8 passes through

@@ -3,11 +3,15 @@
 // GeoJSON; a mission without one is 409, bad formats 422, unknown ticks 404.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
+#include "api/cot.h"
 #include "cli_runner.h"
 #include "http_client.h"
 #include "mission_helpers.h"
@@ -86,7 +90,8 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
   CHECK(at10.at("type") == "FeatureCollection");
   const auto cot = c.get("/api/v1/missions/" + id + "/tracks?format=cot");
   REQUIRE(cot.status == 200);
-  CHECK(cot.header("content-type") == "application/xml; charset=utf-8");
+  // One <event> document per line, not one XML document: not application/xml.
+  CHECK(cot.header("content-type") == "application/vnd.unisat.cot-events; charset=utf-8");
   std::size_t events = 0;
   for (std::size_t at = 0; (at = cot.body.find("<event ", at)) != std::string::npos; ++at) ++events;
   CHECK(events == last.at("estimates").size());
@@ -94,6 +99,33 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
   CHECK(cot.body.find("how=\"m-f\"") != std::string::npos);
   CHECK(cot.body.find("uid=\"unisat-" + id + "-") != std::string::npos);
   CHECK(cot.body.find("hae=\"9999999.0\"") != std::string::npos);
+  CHECK(cot.body.find("<contact callsign=\"") != std::string::npos);
+
+  // A stored tick's events carry the tick's own time, not the time of the request: the
+  // mission's start (its first stored tick's time less that tick's t dt) plus t dt, and go
+  // stale 5 s after it.
+  const json bundle = c.get("/api/v1/missions/" + id + "/export").json();
+  const json stored_def = c.get("/api/v1/missions/" + id + "/definition").json();
+  const double dt_s = stored_def.at("motion").at("dt");
+  const json& first = bundle.at("ticks").at(0);
+  const std::int64_t start_ms =
+      first.at("at_ms").get<std::int64_t>() - std::llround(first.at("t").get<double>() * dt_s * 1000.0);
+  const auto cot10 = c.get("/api/v1/missions/" + id + "/tracks?format=cot&t=10");
+  REQUIRE(cot10.status == 200);
+  const std::int64_t t10_ms = start_ms + std::llround(10 * dt_s * 1000.0);
+  const std::string time10 = unisat::api::iso8601_utc_ms(t10_ms);
+  const std::string stale10 = unisat::api::iso8601_utc_ms(t10_ms + 5000);
+  std::size_t events10 = 0;
+  std::istringstream lines10(cot10.body);
+  for (std::string line; std::getline(lines10, line);) {
+    INFO(line);
+    ++events10;
+    CHECK(line.find(" time=\"" + time10 + "\" start=\"" + time10 + "\" stale=\"" + stale10 + "\"") != std::string::npos);
+    CHECK(line.find("<contact callsign=\"" + stored_def.at("name").get<std::string>() + " ") != std::string::npos);
+  }
+  CHECK(events10 > 0);
+  // Asked again later, the same tick's events are the same bytes.
+  CHECK(c.get("/api/v1/missions/" + id + "/tracks?format=cot&t=10").body == cot10.body);
 
   const auto plan = c.get("/api/v1/missions/" + id + "/plan?format=geojson&t=10");
   REQUIRE(plan.status == 200);

@@ -200,7 +200,11 @@ int run_serve(const std::vector<std::string>& argv) {
     cot = std::get<std::unique_ptr<server::CotPush>>(std::move(made));
     mopts.limits.on_tick = [push = cot.get()](const std::string& id, const api::MissionRequest& req,
                                               const nlohmann::json& tick) {
-      if (req.origin) push->send(api::cot_events(*req.origin, tick, id, server::now_ms(), api::kCotStaleSeconds));
+      // A live feed: the events carry the time they are sent (the tick was just stored), where
+      // an export of a stored tick carries the tick's own time (api/geo_export.h).
+      if (req.origin)
+        push->send(api::cot_events(*req.origin, tick, {id, req.scenario.mission.name}, server::now_ms(),
+                                   api::kCotStaleSeconds));
     };
   }
   server::MissionManager missions(*store, metrics, mopts);

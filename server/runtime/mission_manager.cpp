@@ -10,6 +10,7 @@
 #include <boost/asio/post.hpp>
 #include <charconv>
 #include <climits>
+#include <cmath>
 #include <condition_variable>
 #include <random>
 #include <thread>
@@ -545,14 +546,21 @@ api::Result<std::string> MissionManager::definition(const std::string& id) {
 api::Result<api::TickSnapshot> MissionManager::snapshot(const std::string& id, std::optional<int> t) {
   auto row = store_.mission(id);
   if (!row) return not_found(id);
-  api::TickSnapshot snap{json::parse(row->definition_json), json()};
-  if (!t) {
-    if (const auto range = store_.tick_range(id)) t = range->second;
-  }
+  api::TickSnapshot snap{json::parse(row->definition_json), json(), std::nullopt};
+  const auto range = store_.tick_range(id);
+  if (!t && range) t = range->second;
   if (t) {
     const auto tick = store_.tick(id, *t);
     if (!tick) return ApiError{404, "mission '" + id + "' has no stored tick " + std::to_string(*t), "?t"};
     snap.tick = json::parse(tick->json);
+    // The mission's start: its first stored tick's time less that tick's t dt.
+    const auto first = !range || range->first == *t ? tick : store_.tick(id, range->first);
+    if (first) {
+      double dt_s = 1.0;
+      if (const auto m = snap.definition.find("motion"); m != snap.definition.end() && m->is_object())
+        dt_s = m->value("dt", 1.0);
+      snap.start_ms = first->at_ms - static_cast<std::int64_t>(std::llround(first->t * dt_s * 1000.0));
+    }
   }
   return snap;
 }
