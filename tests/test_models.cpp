@@ -96,14 +96,16 @@ TEST_CASE("the agent has 13 actions and stays inside the workspace", "[agent]") 
   AgentModel a(AgentParams{}, ws, 1.0);
   CHECK(a.num_actions() == 13);
   CHECK(a.step(Vec2(600, 600), 0) == Vec2(600, 600));
-  const Vec2 e = a.step(Vec2(600, 600), 1);  // heading 0 = east
+  const Vec2 e = a.step(Vec2(600, 600), 1);  // angle 0 = east: compass heading 90
   CHECK_THAT(e.x(), WithinAbs(610, 1e-12));
   CHECK_THAT(e.y(), WithinAbs(600, 1e-12));
-  const Vec2 n = a.step(Vec2(600, 600), 4);  // heading 90 = north
+  CHECK(a.action_name(1) == "heading 90");
+  const Vec2 n = a.step(Vec2(600, 600), 4);  // angle 90 = north: compass heading 0
   CHECK_THAT(n.x(), WithinAbs(600, 1e-9));
   CHECK_THAT(n.y(), WithinAbs(610, 1e-12));
-  CHECK(a.action_name(4) == "heading 90");
-  const auto traj = a.trajectory(Vec2(5, 5), 7, 3);  // heading 180 = west, clipped at x = 0
+  CHECK(a.action_name(4) == "heading 0");
+  CHECK(a.action_name(0) == "stay");
+  const auto traj = a.trajectory(Vec2(5, 5), 7, 3);  // angle 180 = west (heading 270), clipped at x = 0
   REQUIRE(traj.size() == 3);
   CHECK(traj.back().x() == 0.0);
   AgentParams out;
@@ -134,4 +136,27 @@ TEST_CASE("the simulated sensor detects with P_D and draws clutter in the disc",
   CHECK_THAT(det[1] / double(n), WithinAbs(0.8825 * 30 / 40, 0.01));
   CHECK(det[2] == 0);
   CHECK_THAT(clutter / double(n), WithinAbs(2.0, 0.05));
+}
+
+TEST_CASE("every action's name and compass heading are the bearing it flies, from north, clockwise", "[agent]") {
+  // C2 tools read "heading" as a compass bearing (0 = north, 90 = east): the name a client
+  // reads must be the direction the step goes, for any number of headings.
+  Workspace ws;
+  for (int headings : {1, 4, 7, 12, 36}) {
+    AgentParams p;
+    p.headings = headings;
+    AgentModel a(p, ws, 1.0);
+    for (Action k = 1; k < a.num_actions(); ++k) {
+      const Vec2 d = a.step(Vec2(600, 600), k) - Vec2(600, 600);
+      double bearing = std::atan2(d.x(), d.y()) * 180.0 / std::acos(-1.0);  // from north, clockwise
+      if (bearing < 0) bearing += 360.0;
+      if (bearing > 360.0 - 1e-9) bearing -= 360.0;
+      INFO(headings << " headings, action " << k << ": " << a.action_name(k) << ", flies " << bearing);
+      CHECK_THAT(a.compass_heading_deg(k), WithinAbs(bearing, 1e-9));
+      CHECK(a.compass_heading_deg(k) >= 0.0);
+      CHECK(a.compass_heading_deg(k) < 360.0);
+      CHECK_THAT(std::stod(a.action_name(k).substr(8)), WithinAbs(bearing, 1e-3));
+      CHECK(a.action_name(k).rfind("heading ", 0) == 0);
+    }
+  }
 }

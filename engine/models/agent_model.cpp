@@ -26,11 +26,21 @@ double AgentModel::heading_rad(Action a) const {
   return 2.0 * std::numbers::pi * (a - 1) / p_.headings;
 }
 
+double AgentModel::compass_heading_deg(Action a) const {
+  assert(a > 0 && a < num_actions());
+  // The plane's angle is from east (x), counter-clockwise; a compass heading is from north
+  // (y), clockwise: 90 - angle, in [0, 360). Computed from the action's index in whole
+  // multiples of 360 / headings, so that 12 headings give exactly 0, 30, ..., 330.
+  double deg = 90.0 - 360.0 * (a - 1) / p_.headings;
+  while (deg < 0.0) deg += 360.0;
+  while (deg >= 360.0) deg -= 360.0;
+  return deg;
+}
+
 std::string AgentModel::action_name(Action a) const {
   if (a == 0) return "stay";
-  const double deg = 360.0 * (a - 1) / p_.headings;
   char buf[32];
-  std::snprintf(buf, sizeof buf, "heading %g", deg);
+  std::snprintf(buf, sizeof buf, "heading %g", compass_heading_deg(a));
   return buf;
 }
 
