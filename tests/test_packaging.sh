@@ -145,10 +145,13 @@ for d in glob.glob(os.path.join(build, "**", "*.o.d"), recursive=True):
     if os.path.relpath(d, build).split(os.sep)[0] == "tests":
         continue
     text = open(d).read().replace("\\\n", " ")
+    # A relative path is relative to the compile's working directory, the folder above
+    # CMakeFiles/ (ccache's base_dir makes the paths under the clone relative).
+    cwd = d[:d.rindex(os.sep + "CMakeFiles" + os.sep)] if (os.sep + "CMakeFiles" + os.sep) in d else os.path.dirname(d)
     for dep in text.split(":", 1)[1].split():
         if dep.startswith("/usr/"):  # system headers: the build stage's packages
             continue
-        dep = os.path.realpath(os.path.join(os.path.dirname(d), dep))
+        dep = os.path.realpath(os.path.join(cwd, dep))
         if dep.startswith(real_src + os.sep) and not dep.startswith(real_build + os.sep):
             read.add(os.path.relpath(dep, real_src))
 if not read: fail(f"{build}: no compiler dependency files (*.o.d) of a built tree")
