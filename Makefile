@@ -4,7 +4,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
-.PHONY: setup configure build run test asan bench fuzz clean
+.PHONY: setup configure build run test asan bench fuzz image clean
 
 setup:
 	@bash scripts/setup.sh
@@ -57,6 +57,11 @@ FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 600
 fuzz: setup
 	FUZZ_BUILD=$(FUZZ_BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/fuzz.sh
+
+# The container image of docker/Dockerfile, built without a Docker daemon (Debian's buildah,
+# base images from debootstrap when absent) and smoke-tested (scripts/image.sh; needs root).
+image:
+	bash scripts/image.sh
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

@@ -1,6 +1,7 @@
 # syntax=docker/dockerfile:1
 # The UniSaT Mission Server image. Build from the repository root:
 #   docker build -f docker/Dockerfile -t unisat:0.1.0 .
+# or, without a Docker daemon, `make image` (scripts/image.sh: buildah, then a smoke test)
 # or `docker compose -f docker/compose.yaml up --build`. The build stage runs
 # scripts/build-release.sh, the same script CI runs without Docker (tests/test_packaging.sh
 # checks that this file builds only through it and that the runtime packages exist).
@@ -17,8 +18,14 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # The npm packages first, as locked: this layer is rebuilt only when the lock file changes.
+# Behind a TLS-intercepting (corporate) proxy, pass its CA bundle as the build secret
+# `extra-ca` (`docker build --secret id=extra-ca,src=/path/ca.pem ...`, `buildah bud --secret
+# ...` in scripts/image.sh): npm then trusts it for this step only, and the file is in no
+# layer. Without the secret (or with an empty one) npm uses its own CAs.
 COPY web/package.json web/package-lock.json web/
-RUN cd web && npm ci --no-audit --no-fund --loglevel=error
+RUN --mount=type=secret,id=extra-ca \
+    if [ -s /run/secrets/extra-ca ]; then export NODE_EXTRA_CA_CERTS=/run/secrets/extra-ca; fi \
+ && cd web && npm ci --no-audit --no-fund --loglevel=error
 # Only what the build reads (no build trees or node_modules of the host, without needing a
 # .dockerignore).
 COPY CMakeLists.txt ./
