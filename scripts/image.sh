@@ -51,9 +51,18 @@ if [ "${1:-}" = --smoke-inside ]; then
   health="$(buildah inspect --type image --format '{{index .Docker.Config.Healthcheck.Test 1}}' "$tag" 2>/dev/null || true)"
   log "start command: ${argv[*]}"
   ctr="$(buildah from --pull=never "$tag")"
+  # The image's VOLUME would be an anonymous buildah volume mounted over the folder given with
+  # -v (it did, some of the time): the working container drops it, so /var/lib/unisat is the
+  # folder. The image itself keeps its VOLUME.
+  buildah config --volume /var/lib/unisat- "$ctr"
   server_pid=""
   cleanup_inside() {
-    if [ -n "$server_pid" ]; then kill -KILL "$server_pid" 2>/dev/null || true; fi
+    if [ -n "$server_pid" ]; then
+      local p
+      p="$(unisat_pid 2>/dev/null || true)"
+      [ -z "$p" ] || kill -KILL "$p" 2>/dev/null || true  # a killed buildah run leaves its child
+      kill -KILL "$server_pid" 2>/dev/null || true
+    fi
     buildah rm "$ctr" >/dev/null 2>&1 || true
   }
   trap cleanup_inside EXIT
@@ -88,8 +97,10 @@ if [ "${1:-}" = --smoke-inside ]; then
     done
     return 1
   }
-  mission_state() {  # $1: id
-    curl -fsS -m 5 "${auth[@]}" "$base/api/v1/missions/$1" | python3 -c 'import json,sys; m=json.load(sys.stdin); print(m["state"], m["ticks"])'
+  mission_state() {  # $1: id; "unreachable 0" when the server does not answer in 20 s
+    curl -fsS -m 20 "${auth[@]}" "$base/api/v1/missions/$1" 2>/dev/null |
+      python3 -c 'import json,sys; m=json.load(sys.stdin); print(m["state"], m["ticks"])' 2>/dev/null ||
+      echo "unreachable 0"
   }
 
   start_server "$work/serve-1.log"
@@ -97,10 +108,16 @@ if [ "${1:-}" = --smoke-inside ]; then
   [ "$(ps -o uid= -p "$pid" | tr -d ' ')" = "$image_uid" ] || die "the server does not run as uid $image_uid"
   log "ok: the server runs as uid $image_uid (pid $pid)"
   [ "$(curl -s -m 5 -o /dev/null -w '%{http_code}' "$base/healthz")" = 200 ] || die "/healthz is not 200"
-  if [ -n "$health" ]; then
-    buildah run --isolation chroot "$ctr" -- sh -c "$health" || die "the image's HEALTHCHECK fails: $health"
-    log "ok: /healthz answers, and the image's HEALTHCHECK ($health) passes inside the image"
-  fi
+  [ -n "$health" ] || die "the image has no HEALTHCHECK (built without --format docker?)"
+  # In a second container of the image: a second `buildah run` of the server's own container
+  # undoes its mounts when it ends (the server's database then went elsewhere than the volume).
+  probe="$(buildah from --pull=never "$tag")"
+  buildah run --isolation chroot "$probe" -- sh -c "$health" || die "the image's HEALTHCHECK fails: $health"
+  log "ok: /healthz answers, and the image's HEALTHCHECK ($health) passes inside the image"
+  # The build secret (the proxy's CA) is in no layer of the image.
+  buildah run --isolation chroot "$probe" -- sh -c 'test ! -e /run/secrets/extra-ca' ||
+    die "the build secret extra-ca is in the image"
+  buildah rm "$probe" >/dev/null
   curl -fsS -m 5 "$base/" | grep -q '<main id="app">' || die "GET / does not serve the browser app"
   log "ok: the browser app is served at /"
   [ "$(curl -s -m 5 -o /dev/null -w '%{http_code}' "$base/api/v1/missions")" = 401 ] || die "the API answers without a token"
@@ -114,7 +131,7 @@ if [ "${1:-}" = --smoke-inside ]; then
   curl -fsS -m 10 "${auth[@]}" -X POST "$base/api/v1/missions/$done_id/start" >/dev/null
   for _ in $(seq 300); do
     read -r state ticks < <(mission_state "$done_id")
-    [ "$state" = running ] || break
+    [ "$state" = running ] || [ "$state" = unreachable ] || break
     sleep 0.2
   done
   [ "$state" = finished ] || die "mission $done_id ended $state"
@@ -215,7 +232,8 @@ if [ "${IMAGE_SKIP_BUILD:-0}" != 1 ]; then
   fi
   log "building $tag from docker/Dockerfile (buildah bud --isolation chroot)"
   t0=$SECONDS
-  (cd "$root" && buildah bud --isolation chroot --pull=never --layers \
+  # --format docker: the OCI image format has no HEALTHCHECK (buildah drops it with a warning).
+  (cd "$root" && buildah bud --isolation chroot --pull=never --layers --format docker \
      --ulimit nofile=1024:1024 --ulimit nproc=1024:1024 \
      --secret "id=extra-ca,src=$secret" \
      -f docker/Dockerfile -t "$tag" .)
@@ -227,3 +245,4 @@ fi
 t0=$SECONDS
 unshare --net --fork -- env IMAGE_TAG="$tag" bash "$root/scripts/image.sh" --smoke-inside "$work"
 log "smoke test passed in $((SECONDS - t0)) s"
+[ -n "${IMAGE_WORK:-}" ] || rm -rf "$work"  # kept when it fails: the servers' logs are in it
