@@ -152,6 +152,8 @@ for d in glob.glob(os.path.join(build, "**", "*.o.d"), recursive=True):
         if dep.startswith("/usr/"):  # system headers: the build stage's packages
             continue
         dep = os.path.realpath(os.path.join(cwd, dep))
+        if not os.path.exists(dep):  # a stale dependency file of a source moved since
+            continue
         if dep.startswith(real_src + os.sep) and not dep.startswith(real_build + os.sep):
             read.add(os.path.relpath(dep, real_src))
 if not read: fail(f"{build}: no compiler dependency files (*.o.d) of a built tree")
