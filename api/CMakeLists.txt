@@ -78,9 +78,11 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
      CONTENT "@UNISAT_OPENAPI_SOURCE@" @ONLY)
 
 add_library(unisat_api
+  areas_csv.cpp
   base64.cpp
   belief_json.cpp
   cot.cpp
+  csv_fields.cpp
   geo_export.cpp
   geodetic.cpp
   http_message.cpp
@@ -88,6 +90,7 @@ add_library(unisat_api
   mission_json.cpp
   simulation_json.cpp
   scenario_json.cpp
+  search_json.cpp
   mission_bundle.cpp
   mission_request.cpp
   mission_routes.cpp

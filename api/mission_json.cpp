@@ -149,7 +149,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
   const Object o(j, "",
                  {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor",
-                  "birth", "agent", "filter", "duration"},
+                  "birth", "agent", "filter", "duration", "stop"},
                  extra);
   o.opt("name", m.name, json_reader::name);
   m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
@@ -217,6 +217,14 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return r;
   });
   o.opt("duration", m.duration_steps, integer);
+  o.opt("stop", m.stop, [](const json& v, const std::string& p) {
+    Object s(v, p, {"p_all_found", "expected_remaining"});
+    StopRule r;
+    if (s.find("p_all_found")) r.p_all_found = s.req("p_all_found", num);
+    if (s.find("expected_remaining")) r.expected_remaining = s.req("expected_remaining", num);
+    if (r.empty()) throw Bad{{p, "must hold p_all_found or expected_remaining (or both)"}};
+    return r;
+  });
   // Mission::validate() reports pointers with the JSON key names used above ("/agent/start",
   // "/filter/gm_threshold", "/birth/sigma", "/duration"), so no renaming is needed here.
   if (auto e = m.validate()) throw Bad{*e};
@@ -298,7 +306,7 @@ json mission_to_json(const Mission& m) {
   const auto& mo = m.motion;
   const auto& s = m.sensor;
   const auto& f = m.filter;
-  return {
+  json j{
       {"name", m.name},
       {"workspace", workspace_json(m.workspace)},
       {"clusters", std::move(clusters)},
@@ -331,6 +339,13 @@ json mission_to_json(const Mission& m) {
         {"entropy_cell", f.entropy_cell_m},
         {"gate", f.gate}}},
       {"duration", m.duration_steps}};
+  if (!m.stop.empty()) {
+    json stop = json::object();
+    if (m.stop.p_all_found) stop["p_all_found"] = *m.stop.p_all_found;
+    if (m.stop.expected_remaining) stop["expected_remaining"] = *m.stop.expected_remaining;
+    j["stop"] = std::move(stop);
+  }
+  return j;
 }
 
 std::variant<Scan, ParamError> scan_from_json(const json& j) {

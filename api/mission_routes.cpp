@@ -401,6 +401,19 @@ void add_mission_routes(Router& router, MissionService& svc) {
                resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-tracks.csv\"");
                respond(std::move(resp));
              });
+  router.add("GET", base + "/missions/{id}/areas.csv", Role::Viewer,
+             "the search readout (POA, POD, POS per area, P(all found)) of every stored tick as CSV",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               if (!known_params(req, {}, err)) return respond(std::move(err));
+               auto r = s->areas_csv(p.at("id"));
+               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+               HttpResponse resp;
+               resp.content_type = "text/csv; charset=utf-8; header=present";
+               resp.body = std::get<std::string>(std::move(r));
+               resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-areas.csv\"");
+               respond(std::move(resp));
+             });
   router.add("GET", base + "/missions/{id}/definition", Role::Viewer,
              "the mission's stored definition, every default filled in",
              [s](const HttpRequest& req, const PathParams& p, Responder respond) {

@@ -103,6 +103,8 @@ class MissionService {
   virtual JsonResult import_bundle(const MissionBundle& bundle) = 0;
   /// Every estimate of every stored tick as CSV (api/tracks_csv.h).
   virtual Result<std::string> tracks_csv(const std::string& id) = 0;
+  /// The search readout of every stored tick as CSV (api/areas_csv.h).
+  virtual Result<std::string> areas_csv(const std::string& id) = 0;
   /// The mission's stored definition (every default filled in), JSON text.
   virtual Result<std::string> definition(const std::string& id) = 0;
   /// The stored definition and stored tick `t` (the latest when absent; null before the

@@ -59,6 +59,8 @@ nlohmann::json run_result_json(const RunResult& r) {
           {"truth", r.truth},
           {"plans", r.plans},
           {"stay_fraction", r.stay_fraction},
+          {"t_all_found_90", r.t_all_found_90},
+          {"t_all_found_95", r.t_all_found_95},
           {"seconds", r.seconds},
           {"ospa2_curve", r.ospa2_curve}};
 }
@@ -76,6 +78,9 @@ std::variant<RunResult, ParamError> run_result_from_json(const nlohmann::json& j
     r.ospa2_found_final = j.at("ospa2_found_final").get<double>();
     r.plans = j.at("plans").get<int>();
     r.stay_fraction = j.at("stay_fraction").get<double>();
+    // Shards written before the search readout existed never reached it.
+    r.t_all_found_90 = j.value("t_all_found_90", -1);
+    r.t_all_found_95 = j.value("t_all_found_95", -1);
     r.found = j.at("found").get<int>();
     r.truth = j.at("truth").get<int>();
     r.seconds = j.at("seconds").get<double>();
@@ -99,6 +104,10 @@ nlohmann::json aggregate_json(const Aggregate& a) {
           {"found_mean", a.found_mean},
           {"truth_mean", a.truth_mean},
           {"stay_fraction_mean", a.stay_fraction_mean},
+          {"t_all_found_90_mean", a.reached_90 > 0 ? nlohmann::json(a.t_all_found_90_mean) : nlohmann::json()},
+          {"reached_all_found_90", a.reached_90},
+          {"t_all_found_95_mean", a.reached_95 > 0 ? nlohmann::json(a.t_all_found_95_mean) : nlohmann::json()},
+          {"reached_all_found_95", a.reached_95},
           {"ospa2_curve_mean", a.ospa2_curve_mean},
           {"ospa2_curve_ci95", a.ospa2_curve_ci95}};
 }

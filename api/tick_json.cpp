@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "api/belief_json.h"
+#include "api/search_json.h"
 
 namespace unisat::api {
 namespace {
@@ -15,7 +16,8 @@ static_assert(std::endian::native == std::endian::little, "particle blobs are li
 
 json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
 
-json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, const Vec2& from) {
+json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, const Vec2& from,
+               const std::optional<PlanOutlook>& outlook) {
   json cands = json::array();
   json waypoints = json::array();
   for (const auto& c : plan.candidates) {
@@ -32,12 +34,14 @@ json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, c
       for (const auto& p : c.path) waypoints.push_back(point(p));
     }
   }
-  return {{"planned_at", planned_at},
-          {"from", point(from)},
-          {"best", plan.best},
-          {"action_name", ctx.agent.action_name(plan.best)},
-          {"waypoints", std::move(waypoints)},
-          {"candidates", std::move(cands)}};
+  json j{{"planned_at", planned_at},
+         {"from", point(from)},
+         {"best", plan.best},
+         {"action_name", ctx.agent.action_name(plan.best)},
+         {"waypoints", std::move(waypoints)},
+         {"candidates", std::move(cands)}};
+  if (outlook) j["outlook"] = outlook_json(*outlook);
+  return j;
 }
 
 void put_float(std::string& blob, double v) {
@@ -76,8 +80,12 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan,
          {"lmb", std::move(lmb)},
          {"cardinality", step.cardinality},
          {"entropy", step.entropy},
-         {"hypotheses", step.hypotheses}};
-  if (!step.plan.candidates.empty()) j["plan"] = plan_json(ctx, step.plan, step.planned_at, step.planned_from);
+         {"hypotheses", step.hypotheses},
+         {"areas", areas_json(step.search)},
+         {"mission", mission_summary_json(step.search)}};
+  if (step.stop) j["stop"] = *step.stop;
+  if (!step.plan.candidates.empty())
+    j["plan"] = plan_json(ctx, step.plan, step.planned_at, step.planned_from, step.outlook);
   if (truth) {
     json tj = json::array();
     for (const auto& o : *truth) tj.push_back({{"id", o.id}, {"x", o.pos().x()}, {"y", o.pos().y()}});
@@ -168,11 +176,15 @@ json particles_json(int t, const std::vector<ParticleSample>& labels) {
 }
 
 json belief_view(const json& tick) {
-  return {{"t", tick.at("t")},
+  json b{{"t", tick.at("t")},
           {"cardinality", tick.at("cardinality")},
           {"entropy", tick.at("entropy")},
           {"hypotheses", tick.at("hypotheses")},
           {"lmb", tick.at("lmb")}};
+  // Ticks stored before the search readout have none.
+  if (tick.contains("areas")) b["areas"] = tick.at("areas");
+  if (tick.contains("mission")) b["mission"] = tick.at("mission");
+  return b;
 }
 
 json tracks_view(const json& tick) { return {{"t", tick.at("t")}, {"tracks", tick.at("estimates")}}; }

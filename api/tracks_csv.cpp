@@ -1,45 +1,15 @@
 #include "api/tracks_csv.h"
 
-#include <charconv>
 #include <cstdint>
 
+#include "api/csv_fields.h"
+
 namespace unisat::api {
-namespace {
 
 using json = nlohmann::json;
-
-/// The shortest text that reads back as `x` exactly ("0.1", "1e-09", "1200").
-void append_number(std::string& out, double x) {
-  char buf[32];  // the longest shortest form of a double is 24 characters
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  out.append(buf, r.ptr);
-}
-
-/// A number of the message: a JSON number as the double it holds, null (a NaN) as "".
-void append_value(std::string& out, const json& v) {
-  if (v.is_null()) return;
-  if (v.is_number_integer()) {
-    out += v.dump();  // an integer exactly, even beyond 2^53
-    return;
-  }
-  append_number(out, v.get<double>());
-}
-
-/// A text field, quoted (with quotes doubled) only when RFC 4180 needs it.
-void append_text(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) {
-    out += s;
-    return;
-  }
-  out += '"';
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  out += '"';
-}
-
-}  // namespace
+using csv::append_number;
+using csv::append_text;
+using csv::append_value;
 
 std::string tracks_csv_header() { return "t,time_s,label,kind,r,x,y,var_x,cov_xy,var_y\r\n"; }
 

@@ -12,6 +12,7 @@ add_library(unisat_engine
   belief/measurement_update.cpp
   belief/murty.cpp
   belief/particle_cloud.cpp
+  belief/search_areas.cpp
   belief/track.cpp
   core/assignment.cpp
   core/log_math.cpp
@@ -25,11 +26,13 @@ add_library(unisat_engine
   models/population_prior.cpp
   models/sensor_model.cpp
   models/spatial_density.cpp
+  models/stop_rule.cpp
   models/workspace.cpp
   planning/belief_rollout.cpp
   planning/coverage_path.cpp
   planning/multiobjective_planner.cpp
   planning/occupancy_grid.cpp
+  planning/plan_outlook.cpp
   planning/planner.cpp
   planning/simple_planners.cpp
   planning/unisat_planner.cpp

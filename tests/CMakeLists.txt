@@ -80,6 +80,7 @@ foreach(t
     test_replay_command
     test_router
     test_scenario_json
+    test_search_areas
     test_serve_config
     test_server
     test_simulation

@@ -22,14 +22,29 @@ Glmb empty_belief() {
 
 MissionEngine::MissionEngine(const Mission& mission, const std::string& planner, const PlannerParams& params,
                              std::uint64_t seed)
-    : mission_(mission) {
+    : mission_(mission), params_(params) {
   assert(!mission.validate());
-  if (planner == "multiobjective" || planner == "multiobjective-informed")
+  if (planner == "multiobjective" || planner == "multiobjective-informed") {
     filter_ = std::make_unique<GlmbFilter>(mission_, empty_belief(), filter_seed(seed));
-  else
+    assessment_ = std::make_unique<GlmbFilter>(mission_, Rng(seed).split(6).next_u64());
+  } else
     filter_ = std::make_unique<GlmbFilter>(mission_, filter_seed(seed));
   planner_ = make_planner(planner, mission_, params, Rng(seed).split(3).next_u64());
   assert(planner_);
+}
+
+std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req) const {
+  const auto& path = plan_.candidates.empty() ? std::vector<Vec2>{}
+                                              : plan_.candidates[static_cast<std::size_t>(plan_.best)].path;
+  if (path.empty()) return std::nullopt;
+  if (!assessment_) return plan_outlook(req, path, mission_, params_);
+  // The baselines: the same path over the assessment belief.
+  const Lmb lmb = to_lmb(assessment_->belief());
+  const std::vector<Estimate> est = estimate(assessment_->belief(), lmb);
+  PlanRequest a = req;
+  a.lmb = &lmb;
+  a.estimates = &est;
+  return plan_outlook(a, path, mission_, params_);
 }
 
 Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
@@ -39,6 +54,7 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   };
   const auto f0 = Clock::now();
   if (auto e = filter_->step(scan)) return e;
+  if (assessment_) (void)assessment_->step(scan);  // the same scan: valid for both
   last_t_ = scan.t;
   planner_->observe(scan);
   out = EngineStep{};
@@ -49,6 +65,10 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   out.cardinality = filter_->belief().cardinality();
   out.entropy = lmb_entropy(out.lmb, EntropyParams::of(mission_.filter));
   out.hypotheses = filter_->belief().hypotheses();
+  const GlmbFilter& readout = assessment_ ? *assessment_ : *filter_;
+  out.search = search_status(readout.belief(), mission_.prior);
+  if (auto r = stop_reason(mission_.stop, out.search)) out.stop = *r + " at tick " + std::to_string(scan.t);
+  stop_ = out.stop;
   out.filter_seconds = seconds_since(f0);
   bool cancelled = false;
   if (scan.t % planner_->replan_interval() == 0) {
@@ -67,12 +87,14 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
       planned_at_ = scan.t;
       planned_from_ = scan.agent_m;
       out.replanned = true;
+      outlook_ = outlook_of(req);
     }
   }
   out.action = action_;
   out.plan = plan_;
   out.planned_at = planned_at_;
   out.planned_from = planned_from_;
+  out.outlook = outlook_;
   if (cancelled) out.plan.status = PlanStatus::Cancelled;
   return std::nullopt;
 }

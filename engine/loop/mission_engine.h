@@ -4,17 +4,21 @@
 // missions feed it scans posted through the API. The engine does not know which.
 //
 // Random streams come from the mission seed as in Simulation: the filter draws from
-// Rng(seed).split(2), the planner from Rng(seed).split(3).
+// Rng(seed).split(2), the planner from Rng(seed).split(3), the baselines' assessment belief
+// from Rng(seed).split(6).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/belief/glmb_filter.h"
 #include "engine/belief/lmb.h"
+#include "engine/belief/search_areas.h"
+#include "engine/planning/plan_outlook.h"
 #include "engine/planning/planner.h"
 
 namespace unisat {
@@ -37,6 +41,15 @@ struct EngineStep {
   std::vector<double> cardinality;
   double entropy = 0.0;
   int hypotheses = 0;
+  /// The search readout (POA, POD per prior cluster, P(all found)). For the multi-objective
+  /// baselines, whose tracker knows nothing of the prior, it is read from an assessment
+  /// belief: the UniSaT filter with the prior, fed the same scans (its own random stream).
+  SearchStatus search;
+  /// The plan in force's predicted effect on the readout (made when it was planned); none
+  /// before the first plan or when its path is empty.
+  std::optional<PlanOutlook> outlook;
+  /// Set when the mission's stop rule fires on this step's readout: why.
+  std::optional<std::string> stop;
   /// Wall time of this step's filter update (with the estimate, cardinality and entropy) and
   /// of its plan (0 when it did not plan), in seconds: for metrics, never in the tick.
   double filter_seconds = 0.0;
@@ -59,12 +72,21 @@ class MissionEngine {
   const GlmbFilter& filter() const { return *filter_; }
   const Planner& planner() const { return *planner_; }
   const Mission& mission() const { return mission_; }
+  /// The stop rule's reason when it fired on the last step.
+  const std::optional<std::string>& stopped() const { return stop_; }
   /// Time step of the last scan, -1 before the first.
   int last_t() const { return last_t_; }
 
  private:
+  /// The outlook of the plan just made (plan_) from the belief `req` planned on.
+  std::optional<PlanOutlook> outlook_of(const PlanRequest& req) const;
+
   Mission mission_;
+  PlannerParams params_;
   std::unique_ptr<GlmbFilter> filter_;
+  std::unique_ptr<GlmbFilter> assessment_;  ///< the baselines' readout belief (null otherwise)
+  std::optional<PlanOutlook> outlook_;
+  std::optional<std::string> stop_;
   std::unique_ptr<Planner> planner_;
   Action action_ = 0;
   PlanResult plan_;

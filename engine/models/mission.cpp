@@ -17,6 +17,7 @@ Validation Mission::validate() const {
   if (auto e = filter.validate()) return e->prefixed("/filter");
   if (duration_steps < 1 || duration_steps > 1000000)
     return ParamError{"/duration", "must be an integer in 1..1000000"};
+  if (auto e = stop.validate()) return e->prefixed("/stop");
   return std::nullopt;
 }
 

@@ -12,6 +12,7 @@
 #include "engine/core/param_error.h"
 #include "engine/models/population_prior.h"
 #include "engine/models/sensor_model.h"
+#include "engine/models/stop_rule.h"
 #include "engine/models/workspace.h"
 
 namespace unisat {
@@ -32,6 +33,7 @@ struct Mission {
   AgentParams agent;
   FilterParams filter;
   int duration_steps = 500;  ///< T
+  StopRule stop;             ///< none by default: the mission runs to T
 
   Validation validate() const;
 };

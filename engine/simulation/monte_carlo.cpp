@@ -55,7 +55,7 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
     a.scenario = runs[i].scenario;
     a.planner = runs[i].planner;
     a.runs = static_cast<int>(j - i);
-    std::vector<double> finals, all, found_t, found, truth, stay;
+    std::vector<double> finals, all, found_t, found, truth, stay, t90, t95;
     std::size_t T = 0;
     for (std::size_t k = i; k < j; ++k) {
       finals.push_back(runs[k].ospa2_final);
@@ -64,6 +64,8 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
       found.push_back(runs[k].found);
       truth.push_back(runs[k].truth);
       stay.push_back(runs[k].stay_fraction);
+      if (runs[k].t_all_found_90 >= 0) t90.push_back(runs[k].t_all_found_90);
+      if (runs[k].t_all_found_95 >= 0) t95.push_back(runs[k].t_all_found_95);
       T = std::max(T, runs[k].ospa2_curve.size());
     }
     mean_ci(finals, a.ospa2_final_mean, a.ospa2_final_ci95);
@@ -73,6 +75,10 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
     mean_ci(found, a.found_mean, unused);
     mean_ci(truth, a.truth_mean, unused);
     mean_ci(stay, a.stay_fraction_mean, unused);
+    a.reached_90 = static_cast<int>(t90.size());
+    a.reached_95 = static_cast<int>(t95.size());
+    if (!t90.empty()) mean_ci(t90, a.t_all_found_90_mean, unused);
+    if (!t95.empty()) mean_ci(t95, a.t_all_found_95_mean, unused);
     for (std::size_t t = 0; t < T; ++t) {
       std::vector<double> col;
       for (std::size_t k = i; k < j; ++k)

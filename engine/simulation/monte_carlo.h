@@ -23,6 +23,8 @@ struct RunResult {
   int truth = 0;
   int plans = 0;
   double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
+  int t_all_found_90 = -1;         ///< first t with P(all found) >= 0.9; -1 never
+  int t_all_found_95 = -1;         ///< the same for 0.95
   double seconds = 0.0;  ///< wall time of the run (not part of the aggregates)
   std::vector<double> ospa2_curve;
 };
@@ -38,6 +40,10 @@ struct Aggregate {
   double found_mean = 0.0;          ///< objects tracked at the end
   double truth_mean = 0.0;
   double stay_fraction_mean = 0.0;
+  /// Time until P(all found) first reached 0.9 (0.95): the mean over the runs that reached
+  /// it, and how many did (the others never did within T).
+  double t_all_found_90_mean = 0.0, t_all_found_95_mean = 0.0;
+  int reached_90 = 0, reached_95 = 0;
   std::vector<double> ospa2_curve_mean;
   std::vector<double> ospa2_curve_ci95;
 };

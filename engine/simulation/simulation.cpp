@@ -73,6 +73,10 @@ const StepRecord& Simulation::step() {
   rec.action = action_;
   rec.plan = engine_step_.plan;
   rec.truth = objects_;
+  rec.search = engine_step_.search;
+  if (t90_ < 0 && rec.search.p_all_found >= 0.9) t90_ = t_;
+  if (t95_ < 0 && rec.search.p_all_found >= 0.95) t95_ = t_;
+  if (engine_step_.stop) stop_ = *engine_step_.stop;
 
   if (rec.replanned) {
     ++plans_;
@@ -110,6 +114,9 @@ SimulationSummary Simulation::summary() const {
   s.ospa2_all_final = setup_.ospa_tracks == OspaTracks::All ? s.ospa2_final : other;
   s.ospa2_found_final = setup_.ospa_tracks == OspaTracks::Found ? s.ospa2_final : other;
   s.plans = plans_;
+  s.t_all_found_90 = t90_;
+  s.t_all_found_95 = t95_;
+  s.stop = stop_;
   s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / plans_ : 0.0;
   for (const auto& e : last_.estimates) s.found += e.kind == TrackKind::Gm ? 1 : 0;
   s.truth = static_cast<int>(objects_.size());

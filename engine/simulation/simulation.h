@@ -53,6 +53,7 @@ struct StepRecord {
   double entropy = 0.0;
   double ospa2 = 0.0;
   int hypotheses = 0;
+  SearchStatus search;
 };
 
 struct SimulationSummary {
@@ -62,6 +63,10 @@ struct SimulationSummary {
   double ospa2_found_final = 0.0;  ///< final OSPA(2) on the found (GM) tracks only
   int plans = 0;                   ///< planning steps
   double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
+  /// First time step at which P(all found) (the search readout) reached 0.9 and 0.95; -1
+  /// when it never did.
+  int t_all_found_90 = -1, t_all_found_95 = -1;
+  std::string stop;  ///< the stop rule's reason when it ended the run before T
   int found = 0;   ///< GM estimates at the end
   int truth = 0;   ///< true objects
   int steps = 0;
@@ -73,8 +78,11 @@ class Simulation {
   /// The setup must be valid (validate() returns nothing).
   explicit Simulation(const SimulationSetup& setup);
 
-  bool done() const { return t_ >= duration_; }
+  /// At T, or when the mission's stop rule fired on the last step.
+  bool done() const { return t_ >= duration_ || !stop_.empty(); }
   int t() const { return t_; }
+  /// Why the stop rule ended the run ("" when it has not).
+  const std::string& stop_reason() const { return stop_; }
   /// Runs time step t() and returns what happened.
   const StepRecord& step();
   SimulationSummary summary() const;
@@ -104,6 +112,8 @@ class Simulation {
   Ospa2Accumulator ospa_;
   Ospa2Accumulator ospa_other_;  // the other OspaTracks, for the summary
   int plans_ = 0, stays_ = 0;
+  int t90_ = -1, t95_ = -1;
+  std::string stop_;
   StepRecord last_;
   std::vector<double> curve_;
 };

@@ -83,14 +83,23 @@ nlohmann::json results_json(const std::vector<Aggregate>& aggs, const std::vecto
   return {{"results", std::move(r)}, {"runs", std::move(d)}, {"config", config}};
 }
 
+/// "t (n)" of a P(all found) threshold: the mean first time over the n runs that reached it.
+std::string reached(double mean, int n) {
+  if (n == 0) return "not reached";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.0f (%d)", mean, n);
+  return b;
+}
+
 void print_table(const std::vector<Aggregate>& aggs) {
-  std::printf("%-16s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s\n", "scenario", "planner", "runs", "final OSPA(2) (m)",
-              "all tracks", "found tracks", "found", "truth", "stay");
+  std::printf("%-16s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s  %-14s %-14s\n", "scenario", "planner", "runs",
+              "final OSPA(2) (m)", "all tracks", "found tracks", "found", "truth", "stay", "P(all)>=.9 t", "P(all)>=.95 t");
   for (const auto& a : aggs)
-    std::printf("%-16s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f\n", a.scenario.c_str(),
-                a.planner.c_str(), a.runs, a.ospa2_final_mean, a.ospa2_final_ci95, a.ospa2_all_final_mean,
-                a.ospa2_all_final_ci95, a.ospa2_found_final_mean, a.ospa2_found_final_ci95, a.found_mean, a.truth_mean,
-                a.stay_fraction_mean);
+    std::printf("%-16s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f  %-14s %-14s\n",
+                a.scenario.c_str(), a.planner.c_str(), a.runs, a.ospa2_final_mean, a.ospa2_final_ci95,
+                a.ospa2_all_final_mean, a.ospa2_all_final_ci95, a.ospa2_found_final_mean, a.ospa2_found_final_ci95,
+                a.found_mean, a.truth_mean, a.stay_fraction_mean, reached(a.t_all_found_90_mean, a.reached_90).c_str(),
+                reached(a.t_all_found_95_mean, a.reached_95).c_str());
   std::fflush(stdout);
 }
 
@@ -301,6 +310,8 @@ int run_bench(const std::vector<std::string>& argv) {
       rr.ospa2_found_final = sm.ospa2_found_final;
       rr.plans = sm.plans;
       rr.stay_fraction = sm.stay_fraction;
+      rr.t_all_found_90 = sm.t_all_found_90;
+      rr.t_all_found_95 = sm.t_all_found_95;
       rr.found = sm.found;
       rr.truth = sm.truth;
       rr.ospa2_curve = sm.ospa2_curve;

@@ -2,6 +2,7 @@
 
 #include "api/mission_bundle.h"
 #include "api/tracks_csv.h"
+#include "api/areas_csv.h"
 
 #include <spdlog/spdlog.h>
 
@@ -521,6 +522,19 @@ api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
   auto s = find(row.id, ferr);
   if (!s) return ferr;
   return s->resource();
+}
+
+api::Result<std::string> MissionManager::areas_csv(const std::string& id) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  const double dt = s->request().scenario.mission.motion.dt;
+  std::string out = api::areas_csv_header();
+  store_.for_each_tick(id, 0, INT_MAX, [&](const db::TickRow& r) {
+    api::append_areas_csv(out, json::parse(r.json), dt);
+    return true;
+  });
+  return out;
 }
 
 api::Result<std::string> MissionManager::tracks_csv(const std::string& id) {

@@ -67,6 +67,7 @@ class MissionManager : public api::MissionService {
   api::Result<std::string> export_bundle(const std::string& id) override;
   api::JsonResult import_bundle(const api::MissionBundle& bundle) override;
   api::Result<std::string> tracks_csv(const std::string& id) override;
+  api::Result<std::string> areas_csv(const std::string& id) override;
   api::Result<std::string> definition(const std::string& id) override;
   api::Result<api::TickSnapshot> snapshot(const std::string& id, std::optional<int> t) override;
   std::size_t max_stream_particles() const override { return options_.limits.stored_particles; }

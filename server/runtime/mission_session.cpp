@@ -228,7 +228,13 @@ bool MissionSession::ensure_engine(std::string& error) {
 
 bool MissionSession::engine_done() const {
   if (sim_) return sim_->done();
-  return live_ && live_->last_t() >= req_.scenario.mission.duration_steps - 1;
+  return live_ && (live_->last_t() >= req_.scenario.mission.duration_steps - 1 || live_->stopped());
+}
+
+std::string MissionSession::done_reason() const {
+  if (sim_ && !sim_->stop_reason().empty()) return sim_->stop_reason();
+  if (live_ && live_->stopped()) return *live_->stopped();
+  return "reached the mission's duration";
 }
 
 // The engine is deterministic: fed the same inputs in the same order, it gives back the same
@@ -336,7 +342,7 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
           if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
           reason = "resumed after a restart: " + std::to_string(self->ticks()) + " stored ticks replayed";
           if (self->engine_done()) {
-            self->set_state("finished", "reached the mission's duration");
+            self->set_state("finished", self->done_reason());
             return done(self->resource());
           }
         }
@@ -352,8 +358,9 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         if (st == "interrupted") {
           if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
           if (self->engine_done()) {
-            self->set_state("finished", "reached the mission's duration");
-            return done(conflict("the mission has reached its duration: nothing is left to step"));
+            const std::string why = self->done_reason();
+            self->set_state("finished", why);
+            return done(conflict("the mission has finished (" + why + "): nothing is left to step"));
           }
           self->set_state("paused", "step after a restart: " + std::to_string(self->ticks()) + " stored ticks replayed");
         }
@@ -430,10 +437,10 @@ bool MissionSession::tick_simulated() {
 }
 
 void MissionSession::finish_if_done(int t) {
-  const bool done = sim_ ? sim_->done() : t >= req_.scenario.mission.duration_steps - 1;
+  const bool done = sim_ ? sim_->done() : t >= req_.scenario.mission.duration_steps - 1 || (live_ && live_->stopped());
   if (!done) return;
   ++pacing_epoch_;
-  set_state("finished", "reached the mission's duration");
+  set_state("finished", done_reason());
   sim_.reset();
   live_.reset();
 }

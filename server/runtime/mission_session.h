@@ -107,6 +107,8 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   bool rebuild_engine(std::string& error);
   /// True when the engine has run the mission's whole duration.
   bool engine_done() const;
+  /// Why the engine is done: the stop rule that fired (and at which tick), or the duration.
+  std::string done_reason() const;
   void run_ticks();  ///< starts a running simulated mission's pacing
   void pace(std::uint64_t epoch);
   /// One simulated tick; false when the mission can no longer tick (failed or finished).

@@ -14,6 +14,7 @@ import { priorShapes, sceneLayers, trackData } from '../view/layers.js';
 import { createLineChart } from '../view/line_chart.js';
 import { createBarChart } from '../view/bar_chart.js';
 import { createTrackList } from '../view/track_list.js';
+import { createAreaTable } from '../view/area_table.js';
 import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
 import { cssColor, labelColor } from '../view/colors.js';
@@ -57,12 +58,17 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   const cardCanvas = el('canvas', { class: 'chart chart-bars', 'aria-label': 'Cardinality distribution' });
   const entCanvas = el('canvas', { class: 'chart chart-line', 'aria-label': 'Entropy over time' });
   const ospaCanvas = el('canvas', { class: 'chart chart-line', 'aria-label': 'OSPA(2) over time' });
+  const pallCanvas = el('canvas', { class: 'chart chart-line', 'aria-label': 'P(all found) over time' });
+  const pallInfo = el('span', { class: 'muted' });
+  const areasPanel = el('section', { class: 'panel panel-areas', 'data-testid': 'areas-panel' }, el('h3', {}, 'Search areas'));
   const cardInfo = el('span', { class: 'muted' });
   const entInfo = el('span', { class: 'muted' });
   const ospaInfo = el('span', { class: 'muted' });
   const ospaPanel = el('section', { class: 'panel', 'data-testid': 'ospa-panel' }, el('h3', {}, 'OSPA(2) over time (s) ', ospaInfo), ospaCanvas);
   const tracksPanel = el('section', { class: 'panel panel-tracks' });
   const side = el('aside', { class: 'mv-side' },
+    areasPanel,
+    el('section', { class: 'panel', 'data-testid': 'p-all-found-panel' }, el('h3', {}, 'P(all found) over time (s) ', pallInfo), pallCanvas),
     el('section', { class: 'panel', 'data-testid': 'cardinality-panel' }, el('h3', {}, 'Cardinality ', cardInfo), cardCanvas),
     el('section', { class: 'panel', 'data-testid': 'entropy-panel' }, el('h3', {}, 'Entropy over time (s) ', entInfo), entCanvas),
     ospaPanel, tracksPanel);
@@ -104,12 +110,15 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   const pick = replay ? (time) => replayControls?.seekTime(time) : null;
   const entChart = createLineChart(entCanvas, { color: '#1f6feb', onPick: pick });
   const ospaChart = createLineChart(ospaCanvas, { color: '#2e7d32', onPick: pick });
-  cleanups.push(() => entChart.destroy(), () => ospaChart.destroy());
+  const pallChart = createLineChart(pallCanvas, { color: '#8a3ffc', onPick: pick });
+  cleanups.push(() => entChart.destroy(), () => ospaChart.destroy(), () => pallChart.destroy());
+  const areaTable = createAreaTable(areasPanel);
   const trackList = createTrackList(tracksPanel, { onHover: (label) => setHover(label ? { label, from: 'list' } : null) });
   const sideResize = new ResizeObserver(() => {
     cardChart.redraw();
     entChart.redraw();
     ospaChart.redraw();
+    pallChart.redraw();
   });
   sideResize.observe(side);
   cleanups.push(() => sideResize.disconnect());
@@ -373,6 +382,10 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       ospaChart.set({ xs: toTime(o.xs), ys: o.ys, xMin, xMax, mark: t === null ? null : t * dt });
       ospaInfo.textContent = tick && Number.isFinite(tick.ospa2) ? `now ${tick.ospa2.toFixed(2)} m` : '';
     }
+    const pall = history.series('p_all_found');
+    pallChart.set({ xs: toTime(pall.xs), ys: pall.ys, xMin, xMax, mark: t === null ? null : t * dt });
+    pallInfo.textContent = tick?.mission ? `now ${(100 * tick.mission.p_all_found).toFixed(1)}%` : '';
+    areaTable.set(tick?.areas ?? [], tick?.mission ?? null);
     trackList.set(tick?.estimates ?? [], hovered?.label ?? null);
   }
 

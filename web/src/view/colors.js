@@ -58,6 +58,7 @@ export const COLORS = {
   grid: [120, 130, 145, 50],
   prior: [90, 100, 120, 110],
   priorFill: [90, 100, 120, 14],
+  poa: [138, 63, 252],  // areas shaded by POA (alpha by value): the P(all found) chart's colour
   agent: [220, 30, 60, 255],
   trail: [220, 30, 60, 150],
   ringIn: [220, 30, 60, 160],

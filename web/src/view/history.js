@@ -1,5 +1,5 @@
 // What the view remembers of a mission's ticks: per tick the agent position, entropy,
-// OSPA(2) and hypotheses (for the trail and the charts over time), and per track label the
+// OSPA(2), hypotheses and P(all found) (for the trail and the charts over time), and per track label the
 // mean and r over the ticks (for the hovered track's history). Ticks come in order most of
 // the time (the stream), sometimes not (loaded pages, a replay seek).
 import { get, request } from '../api.js';
@@ -46,7 +46,7 @@ class Columns {
 
 export class MissionHistory {
   constructor() {
-    this.ticks = new Columns(['x', 'y', 'entropy', 'ospa2', 'hypotheses']);
+    this.ticks = new Columns(['x', 'y', 'entropy', 'ospa2', 'hypotheses', 'p_all_found']);
     this.tracks = new Map(); // label -> Columns(x, y, r, kind)
     this.tracksFromCsv = false;
   }
@@ -58,6 +58,7 @@ export class MissionHistory {
       entropy: tick.entropy,
       ospa2: tick.ospa2,
       hypotheses: tick.hypotheses,
+      p_all_found: tick.mission?.p_all_found,
     });
     if (estimates) for (const e of tick.estimates ?? []) this.addEstimate(tick.t, e.label, e.mean[0], e.mean[1], e.r, e.kind);
   }

@@ -28,25 +28,31 @@ const EMPTY = [];
 // outline, grids as their bounding box; mixtures by component.
 export function priorShapes(clusters) {
   const shapes = [];
-  const walk = (spatial, name) => {
+  const walk = (spatial, name, cluster) => {
     if (!spatial) return;
-    if (spatial.type === 'gaussian') shapes.push({ name, ring: covEllipse(spatial.mean, spatial.cov, 2), at: spatial.mean });
+    if (spatial.type === 'gaussian') shapes.push({ name, cluster, ring: covEllipse(spatial.mean, spatial.cov, 2), at: spatial.mean });
     else if (spatial.type === 'uniform_polygon') {
       const v = spatial.vertices;
       const at = [v.reduce((s, p) => s + p[0], 0) / v.length, v.reduce((s, p) => s + p[1], 0) / v.length];
-      shapes.push({ name, ring: [...v, v[0]], at });
+      shapes.push({ name, cluster, ring: [...v, v[0]], at });
     } else if (spatial.type === 'grid') {
       const [ox, oy] = spatial.origin ?? [0, 0];
       const c = spatial.cell ?? 10;
       const w = (spatial.weights?.[0]?.length ?? 0) * c;
       const h = (spatial.weights?.length ?? 0) * c;
-      shapes.push({ name, ring: [[ox, oy], [ox + w, oy], [ox + w, oy + h], [ox, oy + h], [ox, oy]], at: [ox + w / 2, oy + h / 2] });
+      shapes.push({ name, cluster, ring: [[ox, oy], [ox + w, oy], [ox + w, oy + h], [ox, oy + h], [ox, oy]], at: [ox + w / 2, oy + h / 2] });
     } else if (spatial.type === 'mixture') {
-      for (const comp of spatial.components ?? []) walk(comp.spatial, name);
+      for (const comp of spatial.components ?? []) walk(comp.spatial, name, cluster);
     }
   };
-  (clusters ?? []).forEach((c, i) => walk(c.spatial, c.name ?? `cluster${i}`));
+  (clusters ?? []).forEach((c, i) => walk(c.spatial, c.name ?? `cluster${i}`, i));
   return shapes;
+}
+
+// The fill of an area with POA p: the prior's colour, alpha from 10 (p = 0) to 120 (p = 1).
+export function poaFill(p) {
+  const [r, g, b] = COLORS.poa;
+  return [r, g, b, Math.round(10 + 110 * Math.min(1, Math.max(0, p)))];
 }
 
 const fixed = (r) => (Number.isFinite(r) ? r.toFixed(2) : '?');
@@ -114,10 +120,15 @@ export function sceneLayers(scene) {
   const at = agent ? [agent.x, agent.y] : null;
 
   if (visible.prior) {
+    // Each area shaded by its POA now (the tick's search readout): the darker, the likelier
+    // an unfound object is there; without a readout the plain prior fill.
+    const areas = tick?.areas ?? [];
     for (const s of shapes) {
-      fills.push({ polygon: s.ring, color: COLORS.priorFill });
+      const poa = areas[s.cluster]?.poa;
+      const color = Number.isFinite(poa) ? poaFill(poa) : COLORS.priorFill;
+      fills.push({ polygon: s.ring, color, area: s.cluster });
       paths.push({ path: s.ring, color: COLORS.prior, width: 1.5 });
-      names.push({ at: s.at, text: s.name });
+      names.push({ at: s.at, text: Number.isFinite(poa) ? `${s.name} POA ${(100 * poa).toFixed(0)}%` : s.name });
     }
   }
   if (visible.tracks) {
