@@ -91,6 +91,7 @@ add_library(unisat_api
   mission_bundle.cpp
   mission_request.cpp
   mission_routes.cpp
+  plan_files.cpp
   replay_command.cpp
   router.cpp
   tick_json.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "api/cot.h"
+#include "api/plan_files.h"
 #include "api/tracks_geojson.h"
 
 namespace unisat::api {
@@ -15,15 +16,55 @@ std::optional<std::int64_t> tick_time_ms(const TickSnapshot& snap) {
   return *snap.start_ms + static_cast<std::int64_t>(std::llround(snap.tick.at("t").get<double>() * dt_s * 1000.0));
 }
 
-HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
-                        std::int64_t now_ms) {
+namespace {
+
+/// The definition's origin, or the answer to give instead (409 without one).
+std::variant<GeoOrigin, HttpResponse> stored_origin(const TickSnapshot& snap, const std::string& id) {
   const auto it = snap.definition.find("origin");
   if (it == snap.definition.end())
     return problem(409, "mission '" + id + "' has no geodetic origin: give \"origin\": {\"lat\", \"lon\", \"alt\"} in its "
-                   "definition for GeoJSON and CoT exports", "?format");
+                   "definition for GeoJSON, CoT and plan exports", "?format");
   auto parsed = geo_origin_from_json(*it, "/origin");
   if (auto* e = std::get_if<ParamError>(&parsed)) return problem(500, "the stored origin is invalid: " + e->reason);
-  const GeoOrigin origin = std::get<GeoOrigin>(parsed);
+  return std::get<GeoOrigin>(parsed);
+}
+
+}  // namespace
+
+HttpResponse plan_file_export(const TickSnapshot& snap, const std::string& id, const std::string& format,
+                              std::optional<double> alt_m) {
+  auto found = stored_origin(snap, id);
+  if (auto* r = std::get_if<HttpResponse>(&found)) return std::move(*r);
+  const GeoOrigin origin = std::get<GeoOrigin>(found);
+  const double alt = alt_m.value_or(origin.alt);
+  if (!(alt > 0.0 && alt <= kMaxPlanAltM))
+    return problem(422, "the flight altitude must be in (0, 10000] m above home: give ?alt=METRES (the mission's "
+                   "origin.alt, the default, is " + std::to_string(origin.alt) + ")", "?alt");
+  if (snap.tick.is_null() || !snap.tick.contains("plan") || snap.tick.at("plan").is_null())
+    return problem(409, "mission '" + id + "' has no plan yet: it has not made its first tick", "?format");
+  const nlohmann::json& plan = snap.tick.at("plan");
+  HttpResponse r;
+  std::string file = id;
+  if (format == "qgc") {
+    double speed = 1.0;
+    if (const auto a = snap.definition.find("agent"); a != snap.definition.end() && a->is_object())
+      speed = a->value("speed", 1.0);
+    r.body = qgc_plan(origin, plan, alt, speed).dump(2);
+    file += ".plan";
+  } else {
+    r.content_type = "text/plain; charset=utf-8";
+    r.body = wpl_plan(origin, plan, alt);
+    file += ".waypoints";
+  }
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + file + "\"");
+  return r;
+}
+
+HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
+                        std::int64_t now_ms) {
+  auto found = stored_origin(snap, id);
+  if (auto* r = std::get_if<HttpResponse>(&found)) return std::move(*r);
+  const GeoOrigin origin = std::get<GeoOrigin>(found);
   const nlohmann::json tick = snap.tick.is_null() ? nlohmann::json{{"estimates", nlohmann::json::array()}, {"plan", nullptr}}
                                                   : snap.tick;
   HttpResponse r;

@@ -2,6 +2,7 @@
 // (RFC 7946, application/geo+json: tracks with their 2-sigma ellipses, the search area and
 // the clusters; api/tracks_geojson.h), .../tracks?format=cot (Cursor on Target events, one
 // per line, kCotEventsMediaType; api/cot.h) and .../plan?format=geojson (the chosen path and every candidate).
+// .../plan?format=qgc|wpl gives the plan in force as a file an autopilot loads (api/plan_files.h).
 // They need the mission's geodetic origin ("origin" in its definition): 409 without one.
 #pragma once
 
@@ -29,5 +30,15 @@ std::optional<std::int64_t> tick_time_ms(const TickSnapshot& snap);
 /// is used for a snapshot without that time.
 HttpResponse geo_export(const TickSnapshot& snap, const std::string& id, GeoView view, const std::string& format,
                         std::int64_t now_ms);
+
+/// Highest flight altitude of a plan file (m above home).
+inline constexpr double kMaxPlanAltM = 10000.0;
+
+/// The answer for `format` "qgc" (a QGroundControl .plan, application/json) or "wpl" (QGC WPL
+/// 110 text) of mission `id`'s snapshot, as an attachment named after the mission. `alt_m`:
+/// metres above home; absent, the origin's alt. 409 without an origin or without a plan yet,
+/// 422 (?alt) when the altitude so found is not above 0.
+HttpResponse plan_file_export(const TickSnapshot& snap, const std::string& id, const std::string& format,
+                              std::optional<double> alt_m);
 
 }  // namespace unisat::api

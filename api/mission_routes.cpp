@@ -107,15 +107,22 @@ bool known_params(const HttpRequest& req, std::initializer_list<const char*> nam
 void geo_view(MissionService& s, const HttpRequest& req, const std::string& id, MissionView v,
               const std::string& format, const Responder& respond) {
   const bool tracks = v == MissionView::Tracks;
-  if (format != "geojson" && !(tracks && format == "cot"))
+  const bool plan_file = !tracks && (format == "qgc" || format == "wpl");
+  if (format != "geojson" && !(tracks && format == "cot") && !plan_file)
     return respond(problem(422, std::string("query parameter format must be ") +
-                                    (tracks ? "json, geojson or cot" : "json or geojson") + ", got '" + format + "'",
+                                    (tracks ? "json, geojson or cot" : "json, geojson, qgc or wpl") + ", got '" + format + "'",
                            "?format"));
   HttpResponse err;
   int t = -1;
+  std::optional<double> alt;
   if (!int_param(req, "t", 0, 1000000000, -1, t, err)) return respond(std::move(err));
+  if (req.param("alt") && !plan_file)
+    return respond(problem(422, "query parameter alt is only for format=qgc or format=wpl", "?alt"));
+  if (!num_param(req, "alt", 0.001, kMaxPlanAltM, "(0, 10000] (metres above home)", alt, err))
+    return respond(std::move(err));
   auto snap = s.snapshot(id, t >= 0 ? std::optional<int>(t) : std::nullopt);
   if (const auto* e = std::get_if<ApiError>(&snap)) return respond(from_error(*e));
+  if (plan_file) return respond(plan_file_export(std::get<TickSnapshot>(snap), id, format, alt));
   const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                           std::chrono::system_clock::now().time_since_epoch()).count();
   respond(geo_export(std::get<TickSnapshot>(snap), id, tracks ? GeoView::Tracks : GeoView::Plan, format, now_ms));
@@ -281,12 +288,16 @@ void add_mission_routes(Router& router, MissionService& svc) {
     router.add("GET", base + "/missions/{id}/" + name, Role::Viewer, std::string("the mission's ") + name,
                [s, v](const HttpRequest& req, const PathParams& p, Responder respond) {
                  HttpResponse err;
-                 if (v == MissionView::Belief ? !known_params(req, {}, err) : !known_params(req, {"format", "t"}, err))
+                 if (v == MissionView::Belief   ? !known_params(req, {}, err)
+                     : v == MissionView::Tracks ? !known_params(req, {"format", "t"}, err)
+                                                : !known_params(req, {"format", "t", "alt"}, err))
                    return respond(std::move(err));
                  const std::string* format = req.param("format");
                  if (format && *format != "json") return geo_view(*s, req, p.at("id"), v, *format, respond);
                  if (req.param("t"))
-                   return respond(problem(422, "query parameter t is only for format=geojson or format=cot", "?t"));
+                   return respond(problem(422, "query parameter t is only for format=geojson, cot, qgc or wpl", "?t"));
+                 if (req.param("alt"))
+                   return respond(problem(422, "query parameter alt is only for format=qgc or format=wpl", "?alt"));
                  answer_text(respond, s->view(p.at("id"), v));
                });
   }

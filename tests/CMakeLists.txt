@@ -74,6 +74,7 @@ foreach(t
     test_models
     test_murty
     test_openapi
+    test_plan_files
     test_planner
     test_polygon
     test_ospa2

@@ -16,6 +16,7 @@ import { createBarChart } from '../view/bar_chart.js';
 import { createTrackList } from '../view/track_list.js';
 import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
+import { createPlanDownload } from '../view/plan_download.js';
 import { cssColor, labelColor } from '../view/colors.js';
 import '../view/view.css';
 
@@ -117,6 +118,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   // ---- controls
   let liveControls = null;
   let replayControls = null;
+  let planDownload = null;
   if (replay) {
     // the timeline is made once the definition (its step length dt) is known
     cleanups.push(() => replayControls?.destroy());
@@ -130,6 +132,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
         if (t) onTick(t);
       },
     });
+    planDownload = createPlanDownload(links, { id, onError: showError });
     links.append(
       el('a', { href: `#/missions/${enc}/replay`, 'data-testid': 'replay-link', class: 'button-link' }, 'Replay'),
     );
@@ -406,6 +409,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       setMission(m);
       def = await loadDefinition(id, m);
       if (!alive) return;
+      planDownload?.setOrigin(def.origin);
       shapes = priorShapes(def.clusters);
       map.setWorkspace(def.workspace);
       schedule({ charts: true });

@@ -32,6 +32,7 @@ export function normalise(def) {
     },
     dt: +def?.motion?.dt > 0 ? +def.motion.dt : DEFAULTS.dt,
     agentStart: def?.agent?.start ?? null,
+    origin: Number.isFinite(def?.origin?.lat) && Number.isFinite(def?.origin?.lon) ? def.origin : null,
   };
 }
 
