@@ -79,6 +79,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 
 add_library(unisat_api
   base64.cpp
+  basemap_routes.cpp
   belief_json.cpp
   cot.cpp
   geo_export.cpp

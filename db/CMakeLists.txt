@@ -3,6 +3,7 @@
 find_package(SQLite3 REQUIRED)
 
 add_library(unisat_db
+  mbtiles.cpp
   migrations.cpp
   store.cpp
 )

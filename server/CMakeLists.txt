@@ -19,6 +19,7 @@ add_library(unisat_cli
   http/front.cpp
   http/origin_policy.cpp
   http/static_files.cpp
+  runtime/basemap_set.cpp
   runtime/cot_push.cpp
   runtime/mission_manager.cpp
   runtime/mission_session.cpp

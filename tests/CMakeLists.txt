@@ -68,6 +68,7 @@ foreach(t
     test_hostile_input
     test_http_server
     test_lmb
+    test_mbtiles
     test_mission_bundle
     test_mission_json
     test_mission_request

@@ -23,12 +23,14 @@
 #include <variant>
 #include <vector>
 
+#include "api/basemap_routes.h"
 #include "api/mission_routes.h"
 #include "api/router.h"
 #include "cli_runner.h"
 #include "db/store.h"
 #include "http_client.h"
 #include "server/telemetry/metrics.h"
+#include "server/runtime/basemap_set.h"
 #include "server/runtime/mission_manager.h"
 #include "server_process.h"
 
@@ -76,6 +78,7 @@ std::vector<unisat::api::RouteInfo> real_routes() {
   unisat::server::MissionManager manager(*store, metrics, {});
   unisat::api::Router router;
   unisat::api::add_mission_routes(router, manager);
+  unisat::api::add_basemap_routes(router, std::make_shared<unisat::server::BasemapSet>());
   return router.routes();
 }
 
@@ -427,7 +430,8 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
     if (r.status == 404) {
       const std::string detail = r.json().value("detail", "");
       CHECK(detail.rfind("no such resource", 0) == std::string::npos);
-      CHECK((detail.find("mission") != std::string::npos || detail.find("tick") != std::string::npos));
+      CHECK((detail.find("mission") != std::string::npos || detail.find("tick") != std::string::npos ||
+             detail.find("tile") != std::string::npos));
     }
     const json& resp = resolve(doc, responses.at(std::to_string(r.status)));
     if (resp.contains("content")) {

@@ -10,10 +10,12 @@
 
 #include "api/cot.h"
 #include "api/geo_export.h"
+#include "api/basemap_routes.h"
 #include "api/mission_routes.h"
 #include "api/router.h"
 #include "db/store.h"
 #include "server/http/auth.h"
+#include "server/runtime/basemap_set.h"
 #include "server/runtime/cot_push.h"
 #include "server/cli/cli_args.h"
 #include "server/http/front.h"
@@ -163,6 +165,18 @@ int run_serve(const std::vector<std::string>& argv) {
     origins = std::move(*parsed);
   }
 
+  std::shared_ptr<server::BasemapSet> basemaps = std::make_shared<server::BasemapSet>();
+  if (auto list = args->get("--basemap")) {
+    const auto files = server::split_basemap_list(*list);
+    if (files.empty()) return fail("--basemap must name at least one MBTiles file" + from("--basemap"));
+    auto opened = server::BasemapSet::open(files);
+    if (auto* e = std::get_if<std::string>(&opened)) return fail("--basemap " + *e + from("--basemap"));
+    basemaps = std::get<std::shared_ptr<server::BasemapSet>>(std::move(opened));
+    for (const auto& b : basemaps->basemaps())
+      spdlog::info("basemap '{}': {} ({} tiles, zoom {}..{}, bounds {},{},{},{})", b.id, b.name, b.format, b.minzoom,
+                   b.maxzoom, b.bounds[0], b.bounds[1], b.bounds[2], b.bounds[3]);
+  }
+
   // SIGINT and SIGTERM are taken by this thread with sigwait; every thread started below
   // inherits the mask, so none of them is interrupted by the signal.
   sigset_t signals;
@@ -211,6 +225,7 @@ int run_serve(const std::vector<std::string>& argv) {
 
   api::Router router;
   api::add_mission_routes(router, missions);
+  api::add_basemap_routes(router, basemaps);
 
   const server::Front front{tokens, origins, web ? &*web : nullptr, router, metrics};
   server::HttpServer http(

@@ -68,6 +68,10 @@ constexpr std::array kOptions = {
     ServeOption{"--cot-push", "URL", "none", false, true, true,
                 "`udp://HOST:PORT` or `tcp://HOST:PORT`: after every tick of a mission with an "
                 "`origin`, its tracks as Cursor on Target events to that receiver"},
+    ServeOption{"--basemap", "FILES", "none", false, true, true,
+                "comma-separated MBTiles files (png, jpg or webp tiles), validated at start: the offline map "
+                "under the browser app's missions with an `origin`, served at `/tiles/{z}/{x}/{y}` and listed "
+                "at `/api/v1/basemaps`"},
     ServeOption{"--demo", "", "off", false, true, true,
                 "create and start a simulated Base Config mission at start"},
     ServeOption{"--log-level", "L", "info", true, true, true,

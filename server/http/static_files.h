@@ -24,7 +24,7 @@ class StaticFiles {
   std::string usable() const;
   const std::filesystem::path& root() const { return root_; }
 
-  /// True for requests this serves: GET/HEAD of a path outside the API.
+  /// True for requests this serves: GET/HEAD of a path outside the API and /tiles/.
   static bool handles(const api::HttpRequest& req);
   /// The file's answer (200), or a 404 problem.
   api::HttpResponse serve(const api::HttpRequest& req) const;
