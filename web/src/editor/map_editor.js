@@ -9,9 +9,12 @@
 //       select(index|null), changed(kind, index), clustersEditable() -> bool}
 import { el } from '../dom.js';
 import { s } from './svg.js';
-import { createView, toLocal, toWorld, zoomAt, fitBox, resize } from './view.js';
-import { axesFromCov, boxOf, describeArea, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
+import { createView, toLocal, toWorld, zoomAt, fitBox, resize, MIN_K, MAX_K } from './view.js';
+import { axesFromCov, boxOf, clamp, describeArea, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
 import { DEFAULTS, freshName, newGaussian, newPolygon, setAxes } from './model.js';
+import { enuFrame } from '../geo/enu.js';
+import { createTileSet } from '../view/tile_set.js';
+import { formatLatLon } from '../geo/lat_lon.js';
 
 export const TOOLS = [
   { id: 'select', key: 'v', label: 'Select', title: 'Select / move (V): click a cluster to select it, drag it or its handles; drag empty ground to pan' },
@@ -302,7 +305,7 @@ export function createMapEditor(ctx) {
     const sel = ctx.selected();
     // A cluster selected (here or in the panel) or no search area: the area is not selected.
     if (sel !== null || !boundary()) areaSelected = false;
-    const nodes = [s('rect', { x: 0, y: 0, width: view.w, height: view.h, class: 'ground' }), workspaceLayer(), gridLayer(), areaLayer()];
+    const nodes = [s('rect', { x: 0, y: 0, width: view.w, height: view.h, class: 'ground' }), basemapLayer(), workspaceLayer(), gridLayer(), areaLayer()];
     const ghosts = s('g', { class: 'ghosts' });
     ctx.inactive().forEach((c, i) => ghosts.append(clusterShape(c, i, { active: false, truth: !truthLayer, selected: false })));
     const active = s('g', { class: 'clusters' });
@@ -313,6 +316,45 @@ export function createMapEditor(ctx) {
     nodes.push(draftLayer(), scaleBar());
     svg.replaceChildren(...nodes);
     svg.dataset.world = JSON.stringify({ k: view.k, x0: view.x0, y0: view.y0 });
+  }
+
+  // The server's basemap under everything once the mission has an origin (and the server a
+  // basemap; ctx.basemap() is its entry of /api/v1/basemaps or null): each tile an SVG image
+  // placed by the affine map of three of its corners in local metres (tile_set.js).
+  let tiles = null; // {key, set}
+  let basemapOn = true;
+  const basemapButton = el('button', { type: 'button', class: 'tool', hidden: true, 'aria-pressed': 'true', 'data-testid': 'editor-basemap',
+    title: 'Show the basemap (the offline map of the ground) under the mission, or only the metric grid',
+    onclick: () => { basemapOn = !basemapOn; basemapButton.setAttribute('aria-pressed', String(basemapOn)); render(); } }, 'Basemap');
+  toolbar.insertBefore(basemapButton, hint);
+  function basemapLayer() {
+    const g = s('g', { class: 'basemap' });
+    const o = ctx.model.def.origin;
+    const info = ctx.basemap?.() ?? null;
+    basemapButton.hidden = !(o && info);
+    if (!o || !info) {
+      svg.classList.remove('has-basemap');
+      tiles?.set.destroy();
+      tiles = null;
+      return g;
+    }
+    const key = `${info.id}|${o.lat},${o.lon},${o.alt ?? 0}`;
+    if (tiles?.key !== key) {
+      tiles?.set.destroy();
+      tiles = { key, set: createTileSet({ basemap: info, origin: o, onLoad: () => render() }) };
+    }
+    svg.classList.remove('has-basemap');
+    if (!basemapOn) return g;
+    const [wx0, wy1] = toWorld(view, [0, 0]);
+    const [wx1, wy0] = toWorld(view, [view.w, view.h]);
+    for (const e of tiles.set.visible([wx0, wy0, wx1, wy1], view.k)) {
+      const [bl, tl, tr] = e.corners.map((p) => toLocal(view, p));
+      const m = [tr[0] - tl[0], tr[1] - tl[1], bl[0] - tl[0], bl[1] - tl[1], tl[0], tl[1]];
+      g.append(s('image', { href: e.url, x: 0, y: 0, width: 1, height: 1, preserveAspectRatio: 'none', transform: `matrix(${m.join(' ')})` }));
+    }
+    g.dataset.tiles = String(g.childElementCount);
+    svg.classList.toggle('has-basemap', g.childElementCount > 0);
+    return g;
   }
 
   // ---- gestures -----------------------------------------------------------------------
@@ -550,12 +592,15 @@ export function createMapEditor(ctx) {
     render();
   }
 
+  let geo = null; // the origin's frame, for the lat/lon readout
   function onPointerMove(e) {
     const local = localOf(e);
     const p = toWorld(view, local);
     hover = p;
     readout.hidden = false;
-    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m`;
+    const o = ctx.model.def.origin;
+    if (o && (!geo || geo.key !== `${o.lat},${o.lon},${o.alt}`)) geo = { key: `${o.lat},${o.lon},${o.alt}`, frame: enuFrame(o) };
+    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m${o ? ` \u00b7 ${formatLatLon(geo.frame.fromPlane(p))}` : ''}`;
     if (drag) onDragMove(p, local);
     else if (draft) render();
   }
@@ -675,6 +720,50 @@ export function createMapEditor(ctx) {
     }
   }
 
+  // Touch: one finger is the mouse's left button (tap to place, drag handles, drag empty
+  // ground to pan with the select tool); a second finger turns the gesture into a pinch that
+  // zooms about the fingers' midpoint and pans with it. These listeners come first and stop
+  // the others while two fingers are down.
+  const touches = new Map(); // pointerId -> local [x, y]
+  let pinch = null; // {d0, mid0 (world), k0}
+  const pair = () => {
+    const [a, b] = [...touches.values()];
+    return { d: Math.hypot(a[0] - b[0], a[1] - b[1]) || 1, mid: [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2] };
+  };
+  svg.addEventListener('pointerdown', (e) => {
+    if (e.pointerType !== 'touch') return;
+    touches.set(e.pointerId, localOf(e));
+    if (touches.size !== 2) return;
+    e.stopImmediatePropagation();
+    e.preventDefault();
+    svg.setPointerCapture(e.pointerId);
+    drag = null; // the first finger's drag gives way to the pinch
+    svg.classList.remove('panning');
+    const { d, mid } = pair();
+    pinch = { d0: d, k0: view.k, world: toWorld(view, mid) };
+  });
+  svg.addEventListener('pointermove', (e) => {
+    if (e.pointerType !== 'touch' || !touches.has(e.pointerId)) return;
+    touches.set(e.pointerId, localOf(e));
+    if (!pinch || touches.size < 2) return;
+    e.stopImmediatePropagation();
+    const { d, mid } = pair();
+    view.k = clamp(pinch.k0 * (d / pinch.d0), MIN_K, MAX_K);
+    view.x0 = pinch.world[0] - mid[0] / view.k;
+    view.y0 = pinch.world[1] + mid[1] / view.k;
+    render();
+  });
+  const touchEnd = (e) => {
+    if (e.pointerType !== 'touch') return;
+    touches.delete(e.pointerId);
+    if (pinch) {
+      e.stopImmediatePropagation();
+      if (touches.size < 2) pinch = null;
+    }
+  };
+  svg.addEventListener('pointerup', touchEnd);
+  svg.addEventListener('pointercancel', touchEnd);
+
   svg.setAttribute('tabindex', '0');
   svg.addEventListener('pointerdown', onPointerDown);
   svg.addEventListener('pointermove', onPointerMove);
@@ -721,6 +810,7 @@ export function createMapEditor(ctx) {
       return toWorld(view, [cx - r.left, cy - r.top]);
     },
     destroy() {
+      tiles?.set.destroy();
       observer.disconnect();
       clearTimeout(toastTimer);
       window.removeEventListener('keydown', onKeyDown);

@@ -17,6 +17,7 @@ import { createTrackList } from '../view/track_list.js';
 import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
 import { createPlanDownload } from '../view/plan_download.js';
+import { pickBasemap } from '../view/basemap.js';
 import { cssColor, labelColor } from '../view/colors.js';
 import '../view/view.css';
 
@@ -98,6 +99,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     onToggle: (key, on) => {
       visible = { ...visible, [key]: on };
       if (key === 'grid') map.setGridVisible(on);
+      if (key === 'basemap') map.setBasemapVisible(on);
       schedule();
     },
   });
@@ -410,6 +412,15 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       def = await loadDefinition(id, m);
       if (!alive) return;
       planDownload?.setOrigin(def.origin);
+      if (def.origin) {
+        // the basemap under everything, in place of the metric grid (the legend switches them)
+        const info = await pickBasemap(get, def.origin);
+        if (!alive) return;
+        map.setGeo(def.origin, info);
+        legend.setBasemap(info);
+        if (info) legend.set('grid', false);
+        view.dataset.basemap = info?.id ?? '';
+      }
       shapes = priorShapes(def.clusters);
       map.setWorkspace(def.workspace);
       schedule({ charts: true });
@@ -486,6 +497,9 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     base: () => map.baseCounts(),
     workspace: () => def.workspace,
     toScreen: (p) => map.toScreen(p),
+    origin: () => def.origin,
+    basemap: () => view.dataset.basemap || null,
+    setVisible: (key, on) => legend.set(key, on),
   };
   window.__unisatView = hooks;
 

@@ -9,7 +9,8 @@
 // toWorld([clientX, clientY]) -> [x, y], clusters() and truthClusters() (as sent to the API),
 // definition() (the body of POST /missions), select(index, layer), boundary() (the search
 // area's vertices or null), workspace() ({width, height}), setTool(id), load(definition)
-// (fills the editor as a scenario's Load does, e.g. with a stored mission's definition)}.
+// (fills the editor as a scenario's Load does, e.g. with a stored mission's definition),
+// origin() (the geodetic origin or null), importFile(File) (as a dropped file)}.
 import { el } from '../dom.js';
 import { ApiError, get, post } from '../api.js';
 import { createModel, definition, hasRandomClusters, isLive, loadDefinition, toApi, fromApi } from '../editor/model.js';
@@ -17,6 +18,7 @@ import { createMapEditor } from '../editor/map_editor.js';
 import { createClusterPanel } from '../editor/cluster_panel.js';
 import { createParamsForm } from '../editor/params_form.js';
 import { createFieldErrors } from '../editor/field_errors.js';
+import { applyImport, describeImport, planImport, readGeoFile } from '../editor/geo_file.js';
 import '../editor/editor.css';
 
 export function mountNewMission(root, { query = {} } = {}) {
@@ -42,6 +44,11 @@ export function mountNewMission(root, { query = {} } = {}) {
   const loadBtn = el('button', { type: 'button', 'data-testid': 'scenario-load', title: 'Fill the whole editor from the scenario (clusters, truth, parameters)', onclick: () => loadScenario(scenarioSelect.value) }, 'Load');
   const startAsIsBtn = el('button', { type: 'button', 'data-testid': 'scenario-start', title: 'Create and start {scenario: NAME} with the planner, seed and speed of the form', onclick: () => startScenario(scenarioSelect.value) }, 'Start as is');
   const scenarioNote = el('div', { class: 'muted scenario-note' });
+  const geoInput = el('input', { type: 'file', accept: '.geojson,.json,.kml,.gpx', hidden: true, 'data-testid': 'geo-file' });
+  const geoBtn = el('button', { type: 'button', 'data-testid': 'geo-open', title: 'Open a GeoJSON, KML or GPX file (or drop it on this screen): its polygons become the search area or clusters, its points Gaussian clusters', onclick: () => geoInput.click() }, 'Open file\u2026');
+  const geoMode = el('select', { 'data-testid': 'geo-polygons', 'aria-label': 'What the file\u2019s polygons become' },
+    el('option', { value: 'area' }, 'first polygon = search area'), el('option', { value: 'clusters' }, 'polygons = uniform clusters'));
+  const geoNote = el('div', { class: 'muted scenario-note', 'data-testid': 'geo-origin' });
   const draftBtn = el('button', { type: 'button', 'data-testid': 'create-draft', onclick: () => submit(false), title: 'POST /missions: the mission stays a draft' }, 'Create draft');
   const startBtn = el('button', { type: 'button', class: 'primary', 'data-testid': 'create-start', onclick: () => submit(true), title: 'Create the mission and start it' }, 'Create and start');
 
@@ -82,8 +89,11 @@ export function mountNewMission(root, { query = {} } = {}) {
     placeErrors();
   }
 
+  let basemaps = []; // GET /api/v1/basemaps
+  const basemapFor = (o) => basemaps.find((b) => o.lon >= b.bounds[0] && o.lon <= b.bounds[2] && o.lat >= b.bounds[1] && o.lat <= b.bounds[3]) ?? basemaps[0] ?? null;
   map = createMapEditor({
     model,
+    basemap: () => (model.def.origin ? basemapFor(model.def.origin) : null),
     layer: () => layer,
     // The placeholder cluster of random_clusters is not drawn: the clusters come per run.
     clusters: () => (hasRandomClusters(model) ? [] : clusters()),
@@ -171,6 +181,10 @@ export function mountNewMission(root, { query = {} } = {}) {
         el('h3', {}, 'Built-in scenario'),
         el('div', { class: 'row' }, scenarioSelect, loadBtn, startAsIsBtn),
         scenarioNote),
+      el('section', { class: 'nm-section geo-import' },
+        el('h3', {}, 'Areas from a file'),
+        el('div', { class: 'row' }, geoBtn, geoMode, geoInput),
+        geoNote),
       el('section', { class: 'nm-section' }, el('h3', {}, 'Clusters'), panel.element),
       el('section', { class: 'nm-section' }, el('h3', {}, 'Parameters'), form.element)),
     el('div', { class: 'nm-actions' }, status, el('div', { class: 'row' }, draftBtn, startBtn)));
@@ -265,6 +279,35 @@ export function mountNewMission(root, { query = {} } = {}) {
     }
   }
 
+  function showOrigin() {
+    const o = model.def.origin;
+    geoNote.textContent = o ? `Origin ${(+o.lat).toFixed(6)}, ${(+o.lon).toFixed(6)} (the workspace's south-west corner); GeoJSON, KML and GPX (.geojson, .kml, .gpx) open or drop here.`
+      : 'No geodetic origin: a GeoJSON, KML or GPX file (open it or drop it here) sets it.';
+  }
+
+  // A dropped or opened file: everything is checked before anything changes.
+  async function importGeoFile(file) {
+    if (!file || busy) return;
+    try {
+      const fc = await readGeoFile(file);
+      const plan = planImport(file.name, fc, model, geoMode.value);
+      applyImport(plan, model);
+      layer = 'prior';
+      selected = null;
+      errors.clear();
+      banner.hidden = true;
+      form.refresh();
+      panel.render();
+      map.fit();
+      placeErrors();
+      showOrigin();
+      status.textContent = describeImport(file.name, plan);
+      screen.dataset.imported = file.name;
+    } catch (e) {
+      showBanner(e.message);
+    }
+  }
+
   function describeScenario(name) {
     const sc = scenarios.find((x) => x.name === name);
     if (!sc) return '';
@@ -281,6 +324,7 @@ export function mountNewMission(root, { query = {} } = {}) {
       return;
     }
     load(sc.definition, sc.name);
+    showOrigin();
     screen.dataset.scenario = sc.name;
     status.textContent = `Loaded scenario ${sc.name}.`;
   }
@@ -298,7 +342,36 @@ export function mountNewMission(root, { query = {} } = {}) {
     placeErrors();
   }
 
+  geoInput.addEventListener('change', () => {
+    const f = geoInput.files?.[0];
+    geoInput.value = '';
+    importGeoFile(f);
+  });
+  screen.addEventListener('dragover', (e) => {
+    if ([...(e.dataTransfer?.types ?? [])].includes('Files')) {
+      e.preventDefault();
+      screen.classList.add('is-drop-target');
+    }
+  });
+  screen.addEventListener('dragleave', (e) => {
+    if (e.target === screen || !screen.contains(e.relatedTarget)) screen.classList.remove('is-drop-target');
+  });
+  screen.addEventListener('drop', (e) => {
+    const f = e.dataTransfer?.files?.[0];
+    if (!f) return;
+    e.preventDefault();
+    screen.classList.remove('is-drop-target');
+    importGeoFile(f);
+  });
+  showOrigin();
+
   scenarioSelect.addEventListener('change', () => { scenarioNote.textContent = describeScenario(scenarioSelect.value); });
+
+  get('/basemaps').then((b) => {
+    if (!mounted) return;
+    basemaps = b.basemaps ?? [];
+    map.render();
+  }).catch(() => { /* no basemaps: the metric map */ });
 
   (async () => {
     try {
@@ -332,7 +405,12 @@ export function mountNewMission(root, { query = {} } = {}) {
     boundary: () => (model.def.workspace?.boundary ? structuredClone(model.def.workspace.boundary) : null),
     workspace: () => ({ width: model.def.workspace?.width, height: model.def.workspace?.height }),
     setTool: (id) => map.setTool(id),
-    load: (def) => load(def),
+    load: (def) => {
+      load(def);
+      showOrigin();
+    },
+    origin: () => (model.def.origin ? { ...model.def.origin } : null),
+    importFile: (file) => importGeoFile(file),
   };
 
   return () => {

@@ -1,7 +1,11 @@
 // The map's legend: what each mark means, with a checkbox per layer group
-// (`data-layer="prior|particles|plan|agent|tracks|detections|truth|grid"`).
+// (`data-layer="prior|particles|plan|agent|tracks|detections|truth|grid"`). Open at tablet
+// width and up; collapsed below it (a phone), where the open legend would cover most of the map.
 import { el } from '../dom.js';
 import { COLORS, RAMP_CSS, cssColor } from './colors.js';
+
+// Below this width (CSS pixels) the legend starts collapsed: 768 is a tablet in portrait.
+export const TABLET_MIN_WIDTH = 768;
 
 const GROUPS = [
   { key: 'tracks', label: 'Tracks (2σ): GM ●, SMC ○', swatch: 'tracks' },
@@ -12,6 +16,7 @@ const GROUPS = [
   { key: 'truth', label: 'Ground truth ×', swatch: 'truth' },
   { key: 'prior', label: 'Prior clusters (2σ)', swatch: 'prior' },
   { key: 'grid', label: 'Grid', swatch: 'grid' },
+  { key: 'basemap', label: 'Basemap', swatch: 'basemap' },
 ];
 
 function swatch(kind) {
@@ -32,7 +37,8 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
     if (g.key === 'plan') row.append(range);
     return row;
   });
-  const node = el('details', { class: 'map-legend', open: true, 'data-testid': 'legend' }, el('summary', {}, 'Legend'), rows,
+  const wide = typeof matchMedia !== 'function' || matchMedia(`(min-width: ${TABLET_MIN_WIDTH}px)`).matches;
+  const node = el('details', { class: 'map-legend', open: wide, 'data-testid': 'legend' }, el('summary', {}, 'Legend'), rows,
     el('div', { class: 'legend-row legend-note muted' }, el('span', { class: 'swatch swatch-best', 'aria-hidden': 'true' }), 'chosen plan and waypoints'));
   container.append(node);
   node.addEventListener('toggle', () => onResize?.());
@@ -40,6 +46,20 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
     // The pixels the legend covers at the map's left edge.
     insets() {
       return { left: node.offsetLeft + node.offsetWidth + 8 };
+    },
+    // Shows the basemap row (with the tile set's name and attribution) or hides it.
+    setBasemap(info) {
+      const row = node.querySelector('[data-group=basemap]');
+      if (!row) return;
+      row.hidden = !info;
+      if (info) row.lastChild.textContent = `Basemap: ${info.name}${info.attribution ? ` (${info.attribution})` : ''}`;
+    },
+    // Checks or unchecks a group's box (and tells onToggle).
+    set(key, on) {
+      const box = node.querySelector(`input[data-layer=${key}]`);
+      if (!box || box.checked === on) return;
+      box.checked = on;
+      onToggle(key, on);
     },
     setTruthAvailable(on) {
       const row = node.querySelector('[data-group=truth]');
@@ -53,6 +73,7 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
     },
   };
   api.setTruthAvailable(hasTruth);
+  api.setBasemap(null);
   return api;
 }
 

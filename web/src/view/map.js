@@ -3,7 +3,9 @@
 // zoom, a scale bar and a Fit button. The caller hands it layer lists (setLayers) only when
 // its data changes; between changes nothing runs (see idle_frames.js). The workspace (its
 // rectangle, and the search-area polygon when it has one) is the base layer, made again only
-// when the workspace or the grid step changes.
+// when the workspace or the grid step changes. For a mission with a geodetic origin (setGeo)
+// the server's basemap is drawn under everything (basemap.js) and the cursor's and the map
+// centre's latitude and longitude are shown.
 import { Deck, OrthographicView } from '@deck.gl/core';
 import { SolidPolygonLayer } from '@deck.gl/layers';
 import { SegmentLayer, segmentData } from './segment_layer.js';
@@ -11,6 +13,9 @@ import { el } from '../dom.js';
 import { COLORS } from './colors.js';
 import { formatMetres, niceBelow, niceStep } from './geometry.js';
 import { idleFrames } from './idle_frames.js';
+import { createBasemap } from './basemap.js';
+import { formatLatLon } from '../geo/lat_lon.js';
+import { enuFrame } from '../geo/enu.js';
 
 const MIN_ZOOM = -6;
 const MAX_ZOOM = 7;
@@ -21,7 +26,11 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   const host = el('div', { class: 'map-canvas' });
   const scale = el('div', { class: 'map-scale', 'aria-hidden': 'true' }, el('span', { class: 'bar' }), el('span', { class: 'text' }));
   const fitButton = el('button', { type: 'button', class: 'map-fit', title: 'Fit the workspace in view', 'data-action': 'fit' }, 'Fit');
-  container.append(host, scale, fitButton);
+  const readout = el('div', { class: 'map-readout', 'data-testid': 'latlon-readout', hidden: true });
+  container.append(host, scale, fitButton, readout);
+  let frame = null; // the origin's local frame (enu.js), with setGeo
+  let basemap = null;
+  let basemapVisible = true;
 
   let workspace = { width: 1000, height: 1000, boundary: null };
   let viewState = { target: [500, 500, 0], zoom: 0, minZoom: MIN_ZOOM, maxZoom: MAX_ZOOM };
@@ -84,7 +93,7 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
       gridStep = step;
       baseLayers = makeBase();
       push();
-    }
+    } else if (basemap) push();
     if (zoomed) onZoom?.(viewState.zoom);
   }
 
@@ -97,8 +106,34 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     const pxPerM = 2 ** viewState.zoom;
     const metres = niceBelow(120 / pxPerM);
     scale.querySelector('.bar').style.width = `${Math.round(metres * pxPerM)}px`;
-    scale.querySelector('.text').textContent = formatMetres(metres);
+    const centre = frame ? ` · ${formatLatLon(frame.fromPlane(viewState.target))}` : '';
+    scale.querySelector('.text').textContent = formatMetres(metres) + centre;
   }
+
+  // The view in metres: [xmin, ymin, xmax, ymax].
+  function viewBox() {
+    const { w, h } = size();
+    const s = 2 ** viewState.zoom;
+    const [cx, cy] = viewState.target;
+    return [cx - w / 2 / s, cy - h / 2 / s, cx + w / 2 / s, cy + h / 2 / s];
+  }
+
+  function showLatLon(e, pinned) {
+    if (!frame) return;
+    const r = host.getBoundingClientRect();
+    const vp = deck.getViewports?.()[0];
+    if (!vp) return;
+    const [x, y] = vp.unproject([e.clientX - r.left, e.clientY - r.top]);
+    const g = frame.fromPlane([x, y]);
+    readout.hidden = false;
+    readout.textContent = formatLatLon(g);
+    readout.dataset.lat = String(g.lat);
+    readout.dataset.lon = String(g.lon);
+    readout.classList.toggle('pinned', pinned);
+  }
+  host.addEventListener('pointermove', (e) => { if (!readout.classList.contains('pinned') || e.buttons) showLatLon(e, false); }, { passive: true });
+  host.addEventListener('click', (e) => showLatLon(e, true));
+  host.addEventListener('pointerleave', () => { if (!readout.classList.contains('pinned')) readout.hidden = true; });
 
   // The grid (when shown), the workspace's border and the search area's outline: one segment
   // layer; with a search area the border is faint and the rectangle outside it shaded.
@@ -128,7 +163,8 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   }
 
   function push() {
-    deck.setProps({ layers: [...baseLayers, ...dataLayers] });
+    const under = basemap && basemapVisible ? basemap.layers(viewBox(), 2 ** viewState.zoom) : [];
+    deck.setProps({ layers: [...under, ...baseLayers, ...dataLayers] });
     frames.wake();
   }
 
@@ -175,6 +211,19 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
       if (!userFitted) fit();
       push();
     },
+    // origin: {lat, lon, alt}; info: an entry of /api/v1/basemaps, or null for none.
+    setGeo(origin, info) {
+      frame = enuFrame(origin);
+      basemap?.destroy();
+      basemap = info ? createBasemap({ basemap: info, origin, onLoad: () => push() }) : null;
+      updateScale();
+      push();
+    },
+    setBasemapVisible(on) {
+      basemapVisible = on;
+      push();
+    },
+    hasBasemap: () => !!basemap,
     setGridVisible(on) {
       if (gridVisible === on) return;
       gridVisible = on;
@@ -215,10 +264,12 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
       resize.disconnect();
       for (const e of wakeEvents) host.removeEventListener(e, wake, { capture: true });
       frames.detach();
+      basemap?.destroy();
       deck.finalize();
       host.remove();
       scale.remove();
       fitButton.remove();
+      readout.remove();
     },
   };
 }
