@@ -155,6 +155,7 @@ test('the editor draws the basemap once a file sets the origin, and reads out la
   const box = await page.locator('[data-testid=editor-map]').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   assert.match(await page.textContent('[data-testid=cursor-readout]'), /m · 47\.\d{6}° N, 8\.\d{6}° E$/);
+  assert.match(await page.textContent('[data-testid=scale-latlon]'), /^47\.\d{6}° N, 8\.\d{6}° E$/);
   await shot(page, 'new-mission-basemap');
   await page.click('[data-testid=editor-basemap]');
   assert.equal(await page.locator('[data-testid=editor-map] .basemap image').count(), 0, 'switched off');

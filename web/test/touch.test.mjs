@@ -101,6 +101,11 @@ test('the editor by touch: tap vertices and clusters, drag a handle, pan and pin
   assert.ok(Math.abs(ratio - 2.5) < 0.1, `pinched 120 -> 300 px: zoomed by ${ratio.toFixed(3)}`);
   assert.ok(near(await screenOf(page, centre), mid, 3), 'the midpoint stays put');
   assert.equal((await page.evaluate(() => window.__unisatEditor.clusters())).length, 2, 'the gestures changed no cluster');
+
+  // A pinch with the Gaussian tool creates no cluster: the first finger's one is taken back.
+  await t.tap(await page.locator('button[data-tool=gaussian]').boundingBox().then((b) => [b.x + b.width / 2, b.y + b.height / 2]));
+  await t.gesture([[[mid[0] - 80, mid[1] + 20], [mid[0] - 40, mid[1] + 20]], [[mid[0] + 80, mid[1] + 20], [mid[0] + 40, mid[1] + 20]]]);
+  assert.equal((await page.evaluate(() => window.__unisatEditor.clusters())).length, 2, 'no cluster from a pinch');
   assert.deepEqual(t.errors, []);
   await t.context.close();
 });

@@ -102,6 +102,13 @@ export function createMapEditor(ctx) {
   }
   const worldOf = (e) => toWorld(view, localOf(e));
   const snapped = ([x, y]) => [snap(x, view.k), snap(y, view.k)];
+  // The origin's local frame (enu.js), for the latitude and longitude read out.
+  let geo = null;
+  const geoFrame = (o) => {
+    const key = `${o.lat},${o.lon},${o.alt ?? 0}`;
+    if (geo?.key !== key) geo = { key, frame: enuFrame(o) };
+    return geo.frame;
+  };
   // The workspace is anchored at the origin ([0, width] x [0, height]), so a search-area
   // vertex west or south of it is moved onto the axis.
   const nonNegative = ([x, y]) => [Math.max(x, 0), Math.max(y, 0)];
@@ -159,10 +166,14 @@ export function createMapEditor(ctx) {
     const px = len * view.k;
     const x = 12;
     const y = view.h - 12;
+    // with an origin, the latitude and longitude of the map's centre beside the bar
+    const o = ctx.model.def.origin;
+    const centre = o ? formatLatLon(geoFrame(o).fromPlane(toWorld(view, [view.w / 2, view.h / 2]))) : null;
     return s('g', { class: 'scalebar', 'data-testid': 'scale-bar' },
-      s('rect', { x: x - 4, y: y - 18, width: px + 8, height: 24, class: 'scalebar-bg' }),
+      s('rect', { x: x - 4, y: y - 18, width: px + 8 + (centre ? 8 + 6.6 * centre.length : 0), height: 24, class: 'scalebar-bg' }),
       s('path', { d: `M${x} ${y - 6} V${y} H${x + px} V${y - 6}` }),
-      s('text', { x: x + px / 2, y: y - 8, 'text-anchor': 'middle' }, formatMetres(len)));
+      s('text', { x: x + px / 2, y: y - 8, 'text-anchor': 'middle' }, formatMetres(len)),
+      centre ? s('text', { x: x + px + 8, y: y - 2, class: 'scalebar-geo', 'data-testid': 'scale-latlon' }, centre) : null);
   }
 
   function workspaceLayer() {
@@ -517,6 +528,7 @@ export function createMapEditor(ctx) {
       render();
     } else if (tool === 'polygon' || tool === 'area') {
       if (tool === 'polygon' && !editable) return message('This mission draws its clusters per run: there are no clusters to edit.');
+      placed = { pointerId: e.pointerId, draft: draft ? draft.length : null };
       clickVertex(tool, local, p, count);
       render();
       return;
@@ -592,15 +604,13 @@ export function createMapEditor(ctx) {
     render();
   }
 
-  let geo = null; // the origin's frame, for the lat/lon readout
   function onPointerMove(e) {
     const local = localOf(e);
     const p = toWorld(view, local);
     hover = p;
     readout.hidden = false;
     const o = ctx.model.def.origin;
-    if (o && (!geo || geo.key !== `${o.lat},${o.lon},${o.alt}`)) geo = { key: `${o.lat},${o.lon},${o.alt}`, frame: enuFrame(o) };
-    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m${o ? ` \u00b7 ${formatLatLon(geo.frame.fromPlane(p))}` : ''}`;
+    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m${o ? ` \u00b7 ${formatLatLon(geoFrame(o).fromPlane(p))}` : ''}`;
     if (drag) onDragMove(p, local);
     else if (draft) render();
   }
@@ -725,6 +735,7 @@ export function createMapEditor(ctx) {
   // zooms about the fingers' midpoint and pans with it. These listeners come first and stop
   // the others while two fingers are down.
   const touches = new Map(); // pointerId -> local [x, y]
+  let placed = null; // the last polygon vertex tap: {pointerId, draft (its length before, or null)}
   let pinch = null; // {d0, mid0 (world), k0}
   const pair = () => {
     const [a, b] = [...touches.values()];
@@ -737,7 +748,19 @@ export function createMapEditor(ctx) {
     e.stopImmediatePropagation();
     e.preventDefault();
     svg.setPointerCapture(e.pointerId);
-    drag = null; // the first finger's drag gives way to the pinch
+    // the first finger's gesture gives way to the pinch: a Gaussian it was creating and a
+    // vertex it placed are taken back
+    if (drag?.kind === 'create') {
+      ctx.clusters().splice(drag.i, 1);
+      ctx.select(null);
+      ctx.changed('remove', drag.i);
+    }
+    if (placed && touches.has(placed.pointerId)) {
+      if (placed.draft === null) draft = null;
+      else if (draft) draft.length = placed.draft;
+    }
+    placed = null;
+    drag = null;
     svg.classList.remove('panning');
     const { d, mid } = pair();
     pinch = { d0: d, k0: view.k, world: toWorld(view, mid) };
