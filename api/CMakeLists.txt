@@ -80,6 +80,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 add_library(unisat_api
   areas_csv.cpp
   base64.cpp
+  basemap_routes.cpp
   belief_json.cpp
   cot.cpp
   csv_fields.cpp
@@ -94,6 +95,7 @@ add_library(unisat_api
   mission_bundle.cpp
   mission_request.cpp
   mission_routes.cpp
+  plan_files.cpp
   replay_command.cpp
   router.cpp
   tick_json.cpp

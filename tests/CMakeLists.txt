@@ -68,12 +68,14 @@ foreach(t
     test_hostile_input
     test_http_server
     test_lmb
+    test_mbtiles
     test_mission_bundle
     test_mission_json
     test_mission_request
     test_models
     test_murty
     test_openapi
+    test_plan_files
     test_planner
     test_polygon
     test_ospa2

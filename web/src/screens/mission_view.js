@@ -17,6 +17,8 @@ import { createTrackList } from '../view/track_list.js';
 import { createAreaTable } from '../view/area_table.js';
 import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
+import { createPlanDownload } from '../view/plan_download.js';
+import { pickBasemap } from '../view/basemap.js';
 import { cssColor, labelColor } from '../view/colors.js';
 import '../view/view.css';
 
@@ -103,6 +105,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     onToggle: (key, on) => {
       visible = { ...visible, [key]: on };
       if (key === 'grid') map.setGridVisible(on);
+      if (key === 'basemap') map.setBasemapVisible(on);
       schedule();
     },
   });
@@ -126,6 +129,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   // ---- controls
   let liveControls = null;
   let replayControls = null;
+  let planDownload = null;
   if (replay) {
     // the timeline is made once the definition (its step length dt) is known
     cleanups.push(() => replayControls?.destroy());
@@ -139,6 +143,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
         if (t) onTick(t);
       },
     });
+    planDownload = createPlanDownload(links, { id, onError: showError });
     links.append(
       el('a', { href: `#/missions/${enc}/replay`, 'data-testid': 'replay-link', class: 'button-link' }, 'Replay'),
     );
@@ -419,6 +424,16 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       setMission(m);
       def = await loadDefinition(id, m);
       if (!alive) return;
+      planDownload?.setOrigin(def.origin);
+      if (def.origin) {
+        // the basemap under everything, in place of the metric grid (the legend switches them)
+        const info = await pickBasemap(get, def.origin);
+        if (!alive) return;
+        map.setGeo(def.origin, info);
+        legend.setBasemap(info);
+        if (info) legend.set('grid', false);
+        view.dataset.basemap = info?.id ?? '';
+      }
       shapes = priorShapes(def.clusters);
       map.setWorkspace(def.workspace);
       schedule({ charts: true });
@@ -495,6 +510,9 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     base: () => map.baseCounts(),
     workspace: () => def.workspace,
     toScreen: (p) => map.toScreen(p),
+    origin: () => def.origin,
+    basemap: () => view.dataset.basemap || null,
+    setVisible: (key, on) => legend.set(key, on),
   };
   window.__unisatView = hooks;
 
