@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "engine/belief/entropy.h"
+#include "engine/core/cancel.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
 #include "engine/belief/lmb.h"
@@ -269,6 +271,54 @@ TEST_CASE("the same seed gives the same output bit for bit", "[filter][scene]") 
     }
   }
   CHECK(ra.entropies != rc.entropies);  // another seed, other particles
+}
+
+TEST_CASE("a cancelled step throws and leaves the filter as it was, and an unset flag changes nothing", "[filter][scene][cancel]") {
+  // Filter a steps with a flag that is never set, and at every fifth scan first with a set
+  // flag (which must throw Cancelled and change nothing); filter b never sees a flag. Both
+  // must give the same beliefs bit for bit.
+  GlmbFilter a(scene_mission(), 21), b(scene_mission(), 21);
+  Rng rng(8);
+  SensorModel sensor(a.mission().sensor);
+  std::vector<Vec2> truth{{590, 585}, {630, 610}, {570, 640}};
+  std::atomic<bool> never{false}, set{true};
+  int cancelled = 0;
+  for (int t = 0; t < 25; ++t) {
+    for (auto& x : truth) x += Vec2(rng.normal(), rng.normal());
+    const Vec2 agent = t < 10 ? Vec2(400 + 20.0 * t, 600) : Vec2(600, 610);
+    const SimulatedScan sc = simulate_scan(t, agent, truth, sensor, rng);
+    if (t % 5 == 0) {
+      const auto pmf = a.belief().cardinality();
+      const int updates = a.updates();
+      try {
+        (void)a.step(sc.scan, nullptr, &set);
+      } catch (const Cancelled&) {
+        ++cancelled;
+      }
+      CHECK(a.belief().cardinality() == pmf);
+      CHECK(a.updates() == updates);
+    }
+    REQUIRE(a.step(sc.scan, nullptr, &never) == std::nullopt);
+    REQUIRE(b.step(sc.scan) == std::nullopt);
+    CHECK(a.belief().cardinality() == b.belief().cardinality());
+  }
+  CHECK(cancelled == 5);
+  REQUIRE(a.belief().factors.size() == b.belief().factors.size());
+  for (std::size_t k = 0; k < a.belief().factors.size(); ++k) {
+    const Glmb &fa = a.belief().factors[k], &fb = b.belief().factors[k];
+    REQUIRE(fa.hyps.size() == fb.hyps.size());
+    for (std::size_t i = 0; i < fa.hyps.size(); ++i) {
+      CHECK(fa.hyps[i].log_w == fb.hyps[i].log_w);
+      CHECK(fa.hyps[i].tracks == fb.hyps[i].tracks);
+    }
+    REQUIRE(fa.tracks.size() == fb.tracks.size());
+    for (std::size_t i = 0; i < fa.tracks.size(); ++i)
+      if (const auto* ca = fa.tracks[i].cloud()) {
+        REQUIRE(fb.tracks[i].cloud());
+        CHECK(ca->px == fb.tracks[i].cloud()->px);
+        CHECK(ca->log_w == fb.tracks[i].cloud()->log_w);
+      }
+  }
 }
 
 TEST_CASE("Murty and Gibbs association agree on the scene's cardinality", "[filter][scene]") {

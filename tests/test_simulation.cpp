@@ -2,6 +2,9 @@
 // to every planner; the metric and bookkeeping hold together.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+
+#include "engine/core/cancel.h"
 #include "engine/simulation/simulation.h"
 #include "test_support.h"
 
@@ -73,4 +76,28 @@ TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
   CHECK(sum.steps == 40);
   CHECK(sum.ospa2_curve.size() == 40);
   CHECK(sum.ospa2_final == sum.ospa2_curve.back());
+}
+
+TEST_CASE("a cancel flag that is never set gives the same run bit for bit, and a set one throws", "[simulation][cancel]") {
+  for (const std::string planner : {"unisat", "multiobjective"}) {
+    const auto plain = run(setup(planner, 9, 30));
+    Simulation sim(setup(planner, 9, 30));
+    std::atomic<bool> never{false};
+    std::vector<StepRecord> flagged;
+    while (!sim.done()) flagged.push_back(sim.step(&never));
+    REQUIRE(flagged.size() == plain.size());
+    for (std::size_t t = 0; t < plain.size(); ++t) {
+      CHECK(flagged[t].agent_m == plain[t].agent_m);
+      CHECK(flagged[t].action == plain[t].action);
+      CHECK(flagged[t].entropy == plain[t].entropy);
+      CHECK(flagged[t].cardinality == plain[t].cardinality);
+      CHECK(flagged[t].ospa2 == plain[t].ospa2);
+      REQUIRE(flagged[t].plan.candidates.size() == plain[t].plan.candidates.size());
+      for (std::size_t k = 0; k < plain[t].plan.candidates.size(); ++k)
+        CHECK(flagged[t].plan.candidates[k].value == plain[t].plan.candidates[k].value);
+    }
+  }
+  Simulation sim(setup("unisat", 9, 30));
+  std::atomic<bool> set{true};
+  CHECK_THROWS_AS(sim.step(&set), Cancelled);
 }

@@ -9,6 +9,7 @@
 
 #include "engine/belief/association.h"
 #include "engine/belief/measurement_update.h"
+#include "engine/core/cancel.h"
 #include "engine/core/log_math.h"
 
 namespace unisat {
@@ -212,7 +213,7 @@ FactoredGlmb one_factor(Glmb g) {
 GlmbFilter::GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed)
     : GlmbFilter(mission, one_factor(std::move(belief)), seed) {}
 
-Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
+Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::atomic<bool>* cancel) {
   if (auto e = scan.validate()) return e;
   if (scan.t < glmb_.t || (updates_ > 0 && scan.t == glmb_.t))
     return ParamError{"/t", "scan time " + std::to_string(scan.t) + " is not after the belief time " +
@@ -226,8 +227,17 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
   // that is rejected below leaves the belief as it was. Rows: the factors' tracks, factor by
   // factor, then the birth candidates.
   const Rng rng_before = rng_;
+  // Nothing of the filter's own changes before the new belief is assembled but the random
+  // stream, so a cancelled step puts that back and leaves the filter as it was.
+  const auto check_cancel = [&] {
+    if (is_cancelled(cancel)) {
+      rng_ = rng_before;
+      throw Cancelled();
+    }
+  };
   auto predicted = [&](const std::shared_ptr<TrackDensity>& d) -> std::shared_ptr<TrackDensity> {
     if (steps == 0) return d;
+    check_cancel();
     auto out = std::make_shared<TrackDensity>(*d);
     if (auto* c = std::get_if<ParticleCloud>(out.get())) {
       for (int s = 0; s < steps; ++s) motion_.predict_particles(c->px, c->py, c->vx, c->vy, rng_);
@@ -267,6 +277,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
   std::vector<double> lexist(static_cast<std::size_t>(R)), lnot(static_cast<std::size_t>(R));
   for (int r = 0; r < R; ++r) {
     const auto ur = static_cast<std::size_t>(r);
+    if ((r & 63) == 0) check_cancel();
     terms.push_back(terms_of(*pred[ur], scan, sensor_, gate_d2));
     if (r < birth_row0) {
       const double ps = std::holds_alternative<ParticleCloud>(*pred[ur]) ? ps_smc : ps_gm;
@@ -363,6 +374,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     AssociationMaps maps;
     std::vector<std::int64_t> keys;
     for (const auto& h : parents->hyps) {
+      check_cancel();
       rows.assign(h.tracks.begin(), h.tracks.end());
       for (int b = T; b < L; ++b) rows.push_back(b);
       prob.rows = static_cast<int>(rows.size());
@@ -435,6 +447,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary) {
     out.t = scan.t;
     out.tracks.reserve(used.size());
     for (std::int64_t key : used) {
+      check_cancel();
       const int local = static_cast<int>(key / stride);
       const int g = static_cast<int>(key % stride);
       const auto src = static_cast<std::size_t>(row_of[static_cast<std::size_t>(local)]);

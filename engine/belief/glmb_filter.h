@@ -32,6 +32,7 @@
 // labeled multi-Bernoulli filter"; Reuter et al. (2014) "The labeled multi-Bernoulli filter".
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -79,8 +80,11 @@ class GlmbFilter {
 
   /// Joint prediction (from belief().t to scan.t) and update with the scan. The scan time
   /// must be >= the belief time, and strictly greater after the first update; otherwise
-  /// nothing changes and the error says why.
-  Validation step(const Scan& scan, StepSummary* summary = nullptr);
+  /// nothing changes and the error says why. `cancel`, when set from another thread during
+  /// the step, makes it throw Cancelled (engine/core/cancel.h) at its next check (per track
+  /// predicted, per parent hypothesis, per track materialised); the filter is then exactly as
+  /// before the step (belief, births and random stream), so it can be stepped again.
+  Validation step(const Scan& scan, StepSummary* summary = nullptr, const std::atomic<bool>* cancel = nullptr);
 
   const FactoredGlmb& belief() const { return glmb_; }
   const BeliefInit& init_info() const { return init_; }

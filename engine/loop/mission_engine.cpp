@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "engine/belief/entropy.h"
+#include "engine/core/cancel.h"
 #include "engine/belief/estimator.h"
 
 namespace unisat {
@@ -38,7 +39,7 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
   const auto f0 = Clock::now();
-  if (auto e = filter_->step(scan)) return e;
+  if (auto e = filter_->step(scan, nullptr, cancel)) return e;
   last_t_ = scan.t;
   planner_->observe(scan);
   out = EngineStep{};
@@ -50,7 +51,6 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   out.entropy = lmb_entropy(out.lmb, EntropyParams::of(mission_.filter));
   out.hypotheses = filter_->belief().hypotheses();
   out.filter_seconds = seconds_since(f0);
-  bool cancelled = false;
   if (scan.t % planner_->replan_interval() == 0) {
     PlanRequest req;
     req.t = scan.t;
@@ -60,20 +60,17 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
     const auto p0 = Clock::now();
     PlanResult p = planner_->plan(req, cancel);
     out.plan_seconds = seconds_since(p0);
-    cancelled = p.status == PlanStatus::Cancelled;
-    if (!cancelled) {
-      plan_ = std::move(p);
-      action_ = plan_.best;
-      planned_at_ = scan.t;
-      planned_from_ = scan.agent_m;
-      out.replanned = true;
-    }
+    if (p.status == PlanStatus::Cancelled) throw Cancelled();
+    plan_ = std::move(p);
+    action_ = plan_.best;
+    planned_at_ = scan.t;
+    planned_from_ = scan.agent_m;
+    out.replanned = true;
   }
   out.action = action_;
   out.plan = plan_;
   out.planned_at = planned_at_;
   out.planned_from = planned_from_;
-  if (cancelled) out.plan.status = PlanStatus::Cancelled;
   return std::nullopt;
 }
 

@@ -52,8 +52,11 @@ class MissionEngine {
 
   /// Runs the filter on `scan` (its t must be after the belief's), then plans when
   /// scan.t is a multiple of the replan interval. An invalid scan changes nothing and its
-  /// error is returned (field pointer into the scan JSON). `cancel` stops a plan early (the
-  /// step then keeps the previous action and reports PlanStatus::Cancelled).
+  /// error is returned (field pointer into the scan JSON). `cancel` set from another thread
+  /// stops the step at the filter's or the planner's next check and throws Cancelled
+  /// (engine/core/cancel.h); the engine is then part-way through the step and must be
+  /// discarded (a server rebuilds it from the stored inputs). Unset, it changes nothing: the
+  /// same scans give the same steps bit for bit with or without a flag.
   Validation step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel = nullptr);
 
   const GlmbFilter& filter() const { return *filter_; }

@@ -52,7 +52,7 @@ Simulation::Simulation(const SimulationSetup& setup)
   objects_ = draw_truth(truth_prior_, motion_, mission_.workspace, truth_rng_);
 }
 
-const StepRecord& Simulation::step() {
+const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
   assert(!done());
   StepRecord rec;
   rec.t = t_;
@@ -62,7 +62,7 @@ const StepRecord& Simulation::step() {
   }
   rec.agent_m = agent_pos_;
   rec.scan = simulate_scan(t_, agent_pos_, positions(objects_), sensor_, sensor_rng_).scan;
-  [[maybe_unused]] const auto err = engine_->step(rec.scan, engine_step_);
+  [[maybe_unused]] const auto err = engine_->step(rec.scan, engine_step_, cancel);
   assert(!err);
   rec.estimates = engine_step_.estimates;
   rec.cardinality = engine_step_.cardinality;

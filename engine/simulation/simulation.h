@@ -7,6 +7,7 @@
 // streams 0 truth, 1 sensor, 2 filter, 3 planner, 4 agent start, 5 random clusters.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,8 +76,9 @@ class Simulation {
 
   bool done() const { return t_ >= duration_; }
   int t() const { return t_; }
-  /// Runs time step t() and returns what happened.
-  const StepRecord& step();
+  /// Runs time step t() and returns what happened. `cancel` set from another thread makes it
+  /// throw Cancelled (engine/core/cancel.h); the simulation must then be discarded.
+  const StepRecord& step(const std::atomic<bool>* cancel = nullptr);
   SimulationSummary summary() const;
 
   const Mission& mission() const { return mission_; }
