@@ -17,6 +17,7 @@ add_library(unisat_engine
   core/log_math.cpp
   core/rng.cpp
   loop/mission_engine.cpp
+  loop/mission_cost.cpp
   models/agent_model.cpp
   models/filter_params.cpp
   models/mission.cpp

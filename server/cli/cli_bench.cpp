@@ -15,6 +15,7 @@
 #include "api/mission_request.h"
 #include "api/scenario_json.h"
 #include "api/simulation_json.h"
+#include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 #include "server/cli/svg_plot.h"
 
@@ -35,7 +36,9 @@ constexpr const char* kUsage =
     "  (default; SMC tracks of expected objects included) or on the found (GM) tracks only; the\n"
     "  table and the results give both metrics' final values either way. --smc-entropy sets every\n"
     "  scenario's filter.smc_entropy (the SMC entropy estimator of UniSaT's belief and reward);\n"
-    "  --planner-params '{\"horizon\": 80}' sets planner parameters as a mission's planner_params.";
+    "  --planner-params '{\"horizon\": 80}' sets planner parameters as a mission's planner_params.\n"
+    "  Every scenario and planner is checked against the cost budget first, as the server checks\n"
+    "  a mission: [--max-particles N] [--max-hypotheses N] [--max-plan-work N] [--max-tick-kb N].";
 
 int fail(const std::string& msg) { return usage_error("bench", kUsage, msg); }
 
@@ -44,6 +47,7 @@ struct Config {
   std::vector<std::string> planners;
   int runs = 0;
   std::uint64_t seed = 0;
+  CostBudget budget;
   int jobs = 0;
   int shard_i = 0, shard_n = 1;
   int steps = 0;  // 0: the scenario's duration
@@ -223,6 +227,10 @@ int run_bench(const std::vector<std::string>& argv) {
       if (auto* e = std::get_if<ParamError>(&pp)) return fail("--planner-params: " + e->field + ": " + e->reason);
       cfg.planner_params = std::get<PlannerParams>(pp);
       cfg.planner_params_json = j;
+    } else if (budget_flags().count(f)) {
+      Args one;
+      one.values[f] = v;
+      if (auto e = read_budget(one, cfg.budget)) return fail(*e);
     } else if (f == "--out") {
       cfg.out = v;
     } else if (f == "--svg") {
@@ -270,6 +278,11 @@ int run_bench(const std::vector<std::string>& argv) {
     su.planner = cfg.planners.front();
     su.planner_params = cfg.planner_params;
     if (auto e = su.validate()) return fail(scenario_names[s] + ": " + e->field + ": " + e->reason);
+    for (const auto& p : cfg.planners) {
+      const MissionCost cost = mission_cost(su.scenario, p, su.planner_params, 0);
+      if (auto e = check_cost(cost, su.scenario, su.planner_params, cfg.budget))
+        return fail(scenario_names[s] + " (" + p + "): " + e->field + ": " + e->reason);
+    }
   }
 
   std::vector<RunResult> results(tasks.size());

@@ -14,6 +14,7 @@
 #include "engine/belief/glmb_filter.h"
 #include "engine/belief/lmb.h"
 #include "engine/loop/mission_engine.h"
+#include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 
 namespace unisat::cli {
@@ -23,7 +24,8 @@ constexpr const char* kUsage =
     "usage: unisat filter --mission MISSION.json --scans SCANS.jsonl [--seed N] [--format json|summary]\n"
     "  Runs the UniSaT GLMB filter over recorded scans and writes one JSON line per scan\n"
     "  to stdout (--format summary: one human-readable line per scan instead). The filter\n"
-    "  draws from the same stream as a server mission with seed N (default 1).";
+    "  draws from the same stream as a server mission with seed N (default 1). A mission over the\n"
+    "  cost budget is refused (exit 2): [--max-particles N] [--max-hypotheses N] [--max-tick-kb N].";
 
 int fail(const std::string& msg) { return usage_error("filter", kUsage, msg); }
 
@@ -44,7 +46,9 @@ std::string summary_line(const FactoredGlmb& g, const std::vector<Estimate>& est
 
 int run_filter(const std::vector<std::string>& argv) {
   std::string err;
-  auto args = parse_args(argv, {"--mission", "--scans", "--seed", "--format"}, {"--help"}, err);
+  std::set<std::string> with_value{"--mission", "--scans", "--seed", "--format"};
+  with_value.insert(budget_flags().begin(), budget_flags().end());
+  auto args = parse_args(argv, with_value, {"--help"}, err);
   if (!args) return fail(err);
   if (args->has("--help")) {
     std::fprintf(stdout, "%s\n", kUsage);
@@ -71,6 +75,16 @@ int run_filter(const std::vector<std::string>& argv) {
   if (auto* e = std::get_if<ParamError>(&parsed))
     return fail(*mission_path + ": " + (e->field.empty() ? "/" : e->field) + ": " + e->reason);
   const Mission& mission = std::get<Mission>(parsed);
+  CostBudget budget;
+  if (auto e = read_budget(*args, budget)) return fail(*e);
+  {
+    // The filter alone: particles, hypotheses and the tick's bytes count, no plan.
+    Scenario sc;
+    sc.mission = mission;
+    PlannerParams pp;
+    if (auto e = check_cost(mission_cost(sc, "lawnmower", pp, 0), sc, pp, budget))
+      return fail(*mission_path + ": " + e->field + ": " + e->reason);
+  }
 
   std::ifstream sf(*scans_path);
   if (!sf) return fail("cannot open scans file '" + *scans_path + "'");

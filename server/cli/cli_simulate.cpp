@@ -6,6 +6,7 @@
 
 #include "api/scenario_json.h"
 #include "api/simulation_json.h"
+#include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 
 namespace unisat::cli {
@@ -16,7 +17,9 @@ constexpr const char* kUsage =
     "                       [--steps T] [--ospa-tracks found|all]\n"
     "  Simulates one mission: one JSON line per step (agent, action, candidates with values,\n"
     "  estimates, OSPA(2)), then {\"summary\": {...}}. NAME is one of the built-in scenarios:\n"
-    "  base, bimodal, high-variance, overestimate, underestimate, random.";
+    "  base, bimodal, high-variance, overestimate, underestimate, random.\n"
+    "  A definition over the cost budget is refused (exit 2) as the server refuses it:\n"
+    "  [--max-particles N] [--max-hypotheses N] [--max-plan-work N] [--max-tick-kb N] (docs/operations.md)";
 
 int fail(const std::string& msg) { return usage_error("simulate", kUsage, msg); }
 
@@ -30,7 +33,9 @@ void print_line(const nlohmann::json& j) {
 
 int run_simulate(const std::vector<std::string>& argv) {
   std::string err;
-  auto args = parse_args(argv, {"--scenario", "--planner", "--seed", "--steps", "--ospa-tracks"}, {"--help"}, err);
+  std::set<std::string> with_value{"--scenario", "--planner", "--seed", "--steps", "--ospa-tracks"};
+  with_value.insert(budget_flags().begin(), budget_flags().end());
+  auto args = parse_args(argv, with_value, {"--help"}, err);
   if (!args) return fail(err);
   if (args->has("--help")) {
     std::printf("%s\n", kUsage);
@@ -57,6 +62,11 @@ int run_simulate(const std::vector<std::string>& argv) {
     setup.scenario.mission.duration_steps = static_cast<int>(*v);
   }
   if (auto e = setup.validate()) return fail(*scen + ": " + e->field + ": " + e->reason);
+  CostBudget budget;
+  if (auto e = read_budget(*args, budget)) return fail(*e);
+  const MissionCost cost = mission_cost(setup.scenario, setup.planner, setup.planner_params, 0);
+  if (auto e = check_cost(cost, setup.scenario, setup.planner_params, budget))
+    return fail(*scen + ": " + e->field + ": " + e->reason);
 
   Simulation sim(setup);
   spdlog::info("simulate: scenario '{}', planner {}, seed {}, {} steps, {} true objects", setup.scenario.name,
