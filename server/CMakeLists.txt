@@ -7,6 +7,7 @@
 #   cli/        main.cpp, the subcommands (cli_*.cpp), `serve`'s configuration, the study's SVG
 find_package(Boost 1.74 REQUIRED)
 add_library(unisat_cli
+  cli/budget_flags.cpp
   cli/cli_args.cpp
   cli/cli_bench.cpp
   cli/cli_filter.cpp
@@ -20,6 +21,7 @@ add_library(unisat_cli
   http/origin_policy.cpp
   http/static_files.cpp
   runtime/cot_push.cpp
+  runtime/tick_watchdog.cpp
   runtime/mission_manager.cpp
   runtime/mission_session.cpp
   runtime/replay_session.cpp

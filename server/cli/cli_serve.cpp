@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "db/store.h"
 #include "server/http/auth.h"
 #include "server/runtime/cot_push.h"
+#include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 #include "server/http/front.h"
 #include "server/http/http_server.h"
@@ -106,6 +108,19 @@ int run_serve(const std::vector<std::string>& argv) {
     return fail("--retain-missions must be an integer in 0..100000000" + from("--retain-missions"));
   if (!parse_int(args->get("--max-import-mb"), 1, 4096, max_import_mb))
     return fail("--max-import-mb must be an integer in 1..4096" + from("--max-import-mb"));
+  CostBudget budget;
+  if (auto e = read_budget(*args, budget, from)) return fail(*e);
+  double tick_timeout = 5.0;
+  if (auto v = args->get("--tick-timeout")) {
+    std::size_t used = 0;
+    try {
+      tick_timeout = std::stod(*v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != v->size() || !(tick_timeout >= 0.01 && tick_timeout <= 86400))
+      return fail("--tick-timeout must be a number of seconds in [0.01, 86400]" + from("--tick-timeout"));
+  }
   std::optional<double> retain_days;
   if (auto v = args->get("--retain-days")) {
     std::size_t used = 0;
@@ -189,6 +204,8 @@ int run_serve(const std::vector<std::string>& argv) {
   mopts.limits.stored_particles = static_cast<std::size_t>(particles);
   mopts.max_active = static_cast<std::size_t>(max_missions);
   mopts.workers = static_cast<int>(workers);
+  mopts.budget = budget;
+  mopts.limits.tick_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(tick_timeout * 1000)));
   if (retain_days)
     mopts.retain_age = std::chrono::milliseconds(static_cast<std::int64_t>(*retain_days * 86400e3));
   if (retain_missions >= 0) mopts.retain_count = static_cast<int>(retain_missions);
@@ -248,7 +265,7 @@ int run_serve(const std::vector<std::string>& argv) {
 
   int sig = 0;
   sigwait(&signals, &sig);
-  spdlog::info("serve: {} received: finishing the ticks in progress", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  spdlog::info("serve: {} received: cancelling the ticks in progress", sig == SIGINT ? "SIGINT" : "SIGTERM");
   missions.shutdown();
   http.stop();
   spdlog::info("serve: stopped");

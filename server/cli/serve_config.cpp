@@ -49,6 +49,21 @@ constexpr std::array kOptions = {
         "particle points per label stored per tick; also the stream's and `/particles`' cap"},
     ServeOption{"--max-missions", "N", "64", true, true, true,
                 "missions in draft, running or paused at once"},
+    ServeOption{"--tick-timeout", "S", "5", true, true, true,
+                "seconds a tick may compute (filter and plan); a tick still running then is cancelled, "
+                "not stored, and its mission fails naming the tick and the deadline"},
+    ServeOption{"--max-particles", "N", "1e6", true, true, true,
+                "a mission's prior particles (labels x `filter.particles`) at most; a definition over this or "
+                "another budget is refused with 422 (docs/operations.md, Budgets)"},
+    ServeOption{"--max-hypotheses", "N", "2.5e4", true, true, true,
+                "a mission's initial hypotheses at most (sum over clusters of its possible counts, each at most "
+                "`filter.max_hypotheses`)"},
+    ServeOption{"--max-plan-work", "N", "5e8", true, true, true,
+                "particle (or occupancy cell) evaluations of one plan at most: candidates x sample points x "
+                "particles, every particle taken as under the sensor"},
+    ServeOption{"--max-tick-kb", "N", "1024", true, true, true,
+                "KiB stored per tick at most (the tick message and its particle samples, as the cost model "
+                "estimates them)"},
     ServeOption{
         "--retain-days", "D", "keep", false, true, true,
         "delete ended missions (finished, stopped, failed, interrupted) not updated for D days "

@@ -77,6 +77,22 @@ MissionManager::MissionManager(db::Store& store, Metrics& metrics, ManagerOption
 
 MissionManager::~MissionManager() { shutdown(); }
 
+SessionLimits MissionManager::session_limits() {
+  SessionLimits l = options_.limits;
+  l.watchdog = &watchdog_;
+  return l;
+}
+
+std::optional<ApiError> MissionManager::over_budget(const api::MissionRequest& req, const std::string& prefix) const {
+  const MissionCost cost =
+      mission_cost(req.scenario, req.planner, req.planner_params, options_.limits.stored_particles);
+  auto e = check_cost(cost, req.scenario, req.planner_params, options_.budget);
+  if (!e) return std::nullopt;
+  const std::string at = prefix + e->field;
+  spdlog::info("mission refused: {} {}", at, e->reason);
+  return ApiError{422, at + " " + e->reason, at};
+}
+
 void MissionManager::set_net_stats(NetStats s) {
   std::lock_guard lock(m_);
   net_ = std::move(s);
@@ -98,6 +114,8 @@ void MissionManager::shutdown() {
   }
   for (auto& w : replays)
     if (auto r = w.lock()) r->shutdown();
+  // Ticks in progress stop at the engine's next check instead of running to their end.
+  for (auto& s : all) s->cancel_ticks();
   std::mutex dm;
   std::condition_variable cv;
   std::size_t left = all.size();
@@ -137,12 +155,13 @@ std::shared_ptr<MissionSession> MissionManager::find(const std::string& id, ApiE
     return nullptr;
   }
   auto s = std::make_shared<MissionSession>(std::move(*row), std::get<api::MissionRequest>(std::move(req)),
-                                            pool_.get_executor(), store_, metrics_, options_.limits);
+                                            pool_.get_executor(), store_, metrics_, session_limits());
   sessions_.emplace(id, s);
   return s;
 }
 
 api::JsonResult MissionManager::create(const api::MissionRequest& req) {
+  if (auto e = over_budget(req, "")) return *e;
   {
     std::lock_guard lock(m_);
     if (shut_down_) return ApiError{503, "the server is shutting down", ""};
@@ -172,7 +191,7 @@ api::JsonResult MissionManager::create(const api::MissionRequest& req) {
     spdlog::error("creating a mission failed: {}", err);
     return ApiError{503, "the mission could not be stored (database error); nothing was created", ""};
   }
-  auto s = std::make_shared<MissionSession>(row, req, pool_.get_executor(), store_, metrics_, options_.limits);
+  auto s = std::make_shared<MissionSession>(row, req, pool_.get_executor(), store_, metrics_, session_limits());
   {
     std::lock_guard lock(m_);
     sessions_.emplace(row.id, s);
@@ -476,6 +495,7 @@ api::Result<std::string> MissionManager::export_bundle(const std::string& id) {
 }
 
 api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
+  if (auto e = over_budget(b.request, "/definition")) return *e;
   {
     std::lock_guard lock(m_);
     if (shut_down_) return ApiError{503, "the server is shutting down", ""};

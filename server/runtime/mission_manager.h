@@ -20,11 +20,16 @@
 #include "server/telemetry/metrics.h"
 #include "server/runtime/mission_session.h"
 #include "server/runtime/replay_session.h"
+#include "server/runtime/tick_watchdog.h"
+#include "engine/loop/mission_cost.h"
 
 namespace unisat::server {
 
 struct ManagerOptions {
-  SessionLimits limits;
+  SessionLimits limits;  ///< limits.tick_timeout is the tick deadline (the manager's watchdog holds it)
+  /// What one mission may cost (engine/loop/mission_cost.h): a definition over it is refused
+  /// with 422 at create, re-run and import, before anything is stored.
+  CostBudget budget;
   std::size_t max_active = 64;  ///< missions in draft, running or paused at once
   int workers = 0;              ///< mission worker threads; 0 = hardware concurrency
   /// Retention of ended missions (finished, stopped, failed, interrupted): deleted, with all
@@ -47,8 +52,8 @@ class MissionManager : public api::MissionService {
   MissionManager(db::Store& store, Metrics& metrics, ManagerOptions options);
   ~MissionManager() override;
 
-  /// Every mission finishes its tick in progress and is stored; running and paused ones are
-  /// marked interrupted. Then the workers stop. Idempotent.
+  /// Every tick in progress is cancelled (not stored: a resume recomputes it); running and
+  /// paused missions are marked interrupted. Then the workers stop. Idempotent.
   void shutdown();
   void set_net_stats(NetStats s);
 
@@ -84,9 +89,14 @@ class MissionManager : public api::MissionService {
   /// `err` when there is none (404) or its stored definition cannot be read (500).
   std::shared_ptr<MissionSession> find(const std::string& id, api::ApiError& err);
 
+  /// The request's cost against the budget: a 422 naming the field, or nothing.
+  std::optional<api::ApiError> over_budget(const api::MissionRequest& req, const std::string& prefix) const;
+  SessionLimits session_limits();
+
   db::Store& store_;
   Metrics& metrics_;
   const ManagerOptions options_;
+  TickWatchdog watchdog_;  ///< before pool_: the workers' ticks arm it until they are joined
   boost::asio::thread_pool pool_;
   mutable std::mutex m_;
   std::map<std::string, std::shared_ptr<MissionSession>> sessions_;

@@ -7,8 +7,11 @@
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/post.hpp>
 #include <ctime>
+#include <new>
 
 #include "api/mission_json.h"
+#include "engine/core/cancel.h"
+#include "server/runtime/tick_watchdog.h"
 
 namespace unisat::server {
 
@@ -220,8 +223,13 @@ bool MissionSession::ensure_engine(std::string& error) {
       agent_ = std::make_unique<AgentModel>(m.agent, m.workspace, m.motion.dt);
     }
     return true;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("mission {}: the engine could not start: out of memory", id_);
+    error = "the engine could not start (out of memory)";
+    return false;
   } catch (const std::exception& e) {
-    error = std::string("the engine could not start: ") + e.what();
+    spdlog::error("mission {}: the engine could not start: {}", id_, e.what());
+    error = "the engine could not start (internal error; the server's log has the details)";
     return false;
   }
 }
@@ -236,6 +244,23 @@ bool MissionSession::engine_done() const {
 // live one is fed its stored scans. Each regenerated tick must equal the stored one byte for
 // byte, or the mission is not continued (it stays interrupted, its rows untouched).
 bool MissionSession::rebuild_engine(std::string& error) {
+  try {
+    return replay_stored(error);
+  } catch (const Cancelled&) {
+    error = "the server is shutting down";
+  } catch (const std::bad_alloc&) {
+    spdlog::error("mission {}: rebuilding the engine ran out of memory", id_);
+    error = "the engine ran out of memory replaying the stored ticks";
+  } catch (const std::exception& e) {
+    spdlog::error("mission {}: rebuilding the engine failed: {}", id_, e.what());
+    error = "the engine failed replaying the stored ticks (internal error; the server's log has the details)";
+  }
+  sim_.reset();
+  live_.reset();
+  return false;
+}
+
+bool MissionSession::replay_stored(std::string& error) {
   sim_.reset();
   live_.reset();
   if (!ensure_engine(error)) return false;
@@ -261,7 +286,7 @@ bool MissionSession::rebuild_engine(std::string& error) {
                 std::to_string(sim_->t());
         return ok = false;
       }
-      const StepRecord& rec = sim_->step();
+      const StepRecord& rec = sim_->step(&stopping_);
       return ok = !differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2), row.json);
     });
     if (!ok) return give_up();
@@ -279,7 +304,7 @@ bool MissionSession::rebuild_engine(std::string& error) {
         return give_up();
       }
       EngineStep out;
-      if (auto e = live_->step(std::get<Scan>(scan), out)) {
+      if (auto e = live_->step(std::get<Scan>(scan), out, &stopping_)) {
         error = "stored scan " + std::to_string(sr.t) + " is refused by the engine: " + e->field + " " + e->reason;
         return give_up();
       }
@@ -317,7 +342,7 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
           return wrong(st == "paused" || st == "interrupted" ? " (resume it)" : " (only a draft starts)");
         if (!self->ensure_engine(err)) {
           self->set_state("failed", "engine error", err);
-          return done(ApiError{500, "the mission could not start: " + err, ""});
+          return done(ApiError{err.find("out of memory") != std::string::npos ? 503 : 500, "the mission could not start: " + err, ""});
         }
         set_speed();
         self->set_state("running", "start");
@@ -333,7 +358,9 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         if (st != "paused" && st != "interrupted") return wrong(" (only a paused or interrupted mission resumes)");
         std::string reason = "resume";
         if (st == "interrupted") {
-          if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
+          if (!self->rebuild_engine(err))
+            return done(self->stopping_ ? ApiError{503, "the server is shutting down", ""}
+                                        : conflict("cannot resume the mission: " + err));
           reason = "resumed after a restart: " + std::to_string(self->ticks()) + " stored ticks replayed";
           if (self->engine_done()) {
             self->set_state("finished", "reached the mission's duration");
@@ -350,7 +377,9 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         if (st != "draft" && st != "paused" && st != "interrupted")
           return wrong(st == "running" ? " (pause it first)" : " (only a draft, paused or interrupted mission steps)");
         if (st == "interrupted") {
-          if (!self->rebuild_engine(err)) return done(conflict("cannot resume the mission: " + err));
+          if (!self->rebuild_engine(err))
+            return done(self->stopping_ ? ApiError{503, "the server is shutting down", ""}
+                                        : conflict("cannot resume the mission: " + err));
           if (self->engine_done()) {
             self->set_state("finished", "reached the mission's duration");
             return done(conflict("the mission has reached its duration: nothing is left to step"));
@@ -359,7 +388,7 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
         }
         if (!self->ensure_engine(err)) {
           self->set_state("failed", "engine error", err);
-          return done(ApiError{500, "the mission could not start: " + err, ""});
+          return done(ApiError{err.find("out of memory") != std::string::npos ? 503 : 500, "the mission could not start: " + err, ""});
         }
         if (st == "draft") self->set_state("paused", "step");
         const bool ok = self->tick_simulated();
@@ -368,6 +397,7 @@ void MissionSession::act(MissionAction a, std::optional<double> speed, api::Json
           std::lock_guard lock(self->m_);
           out["tick"] = ok || self->latest_.t >= 0 ? json::parse(self->latest_.tick_text) : json();
         }
+        if (!ok && self->tick_error_) return done(*self->tick_error_);
         if (!ok && self->state() == "failed")
           return done(ApiError{500, "the tick could not be stored: " + self->resource().value("error", ""), ""});
         return done(out);
@@ -418,10 +448,84 @@ void MissionSession::pace(std::uint64_t epoch) {
   })));
 }
 
+MissionSession::TickEnd MissionSession::guarded_tick(int t, const std::function<void(const std::atomic<bool>*)>& work) {
+  tick_error_.reset();
+  {
+    std::lock_guard lock(cancel_m_);
+    if (stopping_) {
+      tick_error_ = ApiError{503, "the server is shutting down", ""};
+      return TickEnd::Shutdown;
+    }
+    cancel_ = false;
+    deadline_hit_ = false;
+  }
+  const auto timeout = limits_.tick_timeout;
+  const std::uint64_t armed =
+      limits_.watchdog ? limits_.watchdog->arm(&cancel_, &deadline_hit_, std::chrono::steady_clock::now() + timeout) : 0;
+  TickEnd end = TickEnd::Done;
+  std::string error;
+  try {
+    work(&cancel_);
+  } catch (const Cancelled&) {
+    end = deadline_hit_ ? TickEnd::Deadline : TickEnd::Shutdown;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("mission {}: tick {}: the engine ran out of memory", id_, t);
+    end = TickEnd::Failed;
+    error = "tick " + std::to_string(t) + ": the engine ran out of memory";
+  } catch (const std::exception& e) {
+    spdlog::error("mission {}: tick {}: the engine failed: {}", id_, t, e.what());
+    end = TickEnd::Failed;
+    error = "tick " + std::to_string(t) + ": the engine failed (internal error; the server's log has the details)";
+  } catch (...) {
+    spdlog::error("mission {}: tick {}: the engine failed with an exception of unknown type", id_, t);
+    end = TickEnd::Failed;
+    error = "tick " + std::to_string(t) + ": the engine failed (internal error; the server's log has the details)";
+  }
+  if (limits_.watchdog) limits_.watchdog->disarm(armed);
+  if (end == TickEnd::Done) return end;
+  // The engine stopped part-way through the tick: it is discarded, and nothing of the tick
+  // is stored (a resume recomputes it from the stored inputs).
+  sim_.reset();
+  live_.reset();
+  ++pacing_epoch_;
+  metrics_.tick_failures.fetch_add(1);
+  if (end == TickEnd::Shutdown) {
+    spdlog::info("mission {}: tick {} cancelled by the shutdown (not stored; resume recomputes it)", id_, t);
+    tick_error_ = ApiError{503, "the server is shutting down: tick " + std::to_string(t) +
+                                    " was cancelled and not stored (resume the mission after the restart)",
+                           ""};
+    return end;
+  }
+  if (end == TickEnd::Deadline) {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%g", std::chrono::duration<double>(timeout).count());
+    error = "tick " + std::to_string(t) + " did not finish within the tick deadline of " + secs +
+            " s (--tick-timeout): a cheaper definition (fewer particles, headings or sample points) fits it";
+    spdlog::warn("mission {}: {}", id_, error);
+    set_state("failed", "tick deadline", error);
+    tick_error_ = ApiError{503, error + "; the mission failed", ""};
+    return end;
+  }
+  set_state("failed", "engine error", error);
+  tick_error_ = ApiError{error.find("out of memory") != std::string::npos ? 503 : 500, error + "; the mission failed", ""};
+  return end;
+}
+
+void MissionSession::cancel_ticks() {
+  std::lock_guard lock(cancel_m_);
+  stopping_ = true;
+  cancel_ = true;
+}
+
 bool MissionSession::tick_simulated() {
+  tick_error_.reset();
   if (!sim_ || sim_->done()) return false;
   const auto t0 = std::chrono::steady_clock::now();
-  const StepRecord& rec = sim_->step();
+  const int t = sim_->t();
+  const StepRecord* done = nullptr;
+  if (guarded_tick(t, [&](const std::atomic<bool>* cancel) { done = &sim_->step(cancel); }) != TickEnd::Done)
+    return false;
+  const StepRecord& rec = *done;
   metrics_.engine_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (!publish(sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2)) return false;
   metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -513,7 +617,7 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
     const std::string st = self->state();
     if (st != "running") return done(conflict("the mission is " + st + ": scans are accepted while it is running"));
     std::string err;
-    if (!self->ensure_engine(err)) return done(ApiError{500, err, ""});
+    if (!self->ensure_engine(err)) return done(ApiError{err.find("out of memory") != std::string::npos ? 503 : 500, err, ""});
     if (scan.t <= self->live_->last_t())
       return done(ApiError{409,
                            "scan t=" + std::to_string(scan.t) + " is not after the last scan (t=" +
@@ -525,7 +629,11 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
                            "/t"});
     const auto t0 = std::chrono::steady_clock::now();
     EngineStep out;
-    if (auto e = self->live_->step(scan, out)) return done(ApiError{422, e->field + " " + e->reason, e->field});
+    Validation invalid;
+    if (self->guarded_tick(scan.t, [&](const std::atomic<bool>* cancel) { invalid = self->live_->step(scan, out, cancel); }) !=
+        TickEnd::Done)
+      return done(*self->tick_error_);
+    if (auto& e = invalid) return done(ApiError{422, e->field + " " + e->reason, e->field});
     self->metrics_.engine_seconds.observe(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     json tick;

@@ -16,6 +16,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/thread_pool.hpp>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -36,6 +37,10 @@ namespace unisat::server {
 struct SessionLimits {
   std::size_t stored_particles = 256;  ///< points per label in the database and the stream's cap
   std::size_t clients = 128;           ///< WebSocket subscribers per mission
+  /// The tick deadline (--tick-timeout): a tick still computing after it is cancelled and
+  /// its mission fails. Needs `watchdog`; without one, ticks have no deadline.
+  std::chrono::milliseconds tick_timeout{5000};
+  class TickWatchdog* watchdog = nullptr;
   /// Called on the mission's strand after each tick is stored and sent (the CoT push);
   /// empty = nothing. Must not block.
   std::function<void(const std::string& id, const api::MissionRequest& req, const nlohmann::json& tick)> on_tick;
@@ -78,8 +83,11 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   /// Tells every stream client the mission is gone and closes it (after a delete).
   void close_streams();
 
-  /// Lets the tick in progress finish and be stored, stops pacing, and marks a running or
-  /// paused mission interrupted; then calls `done` (from the strand).
+  /// Cancels the tick in progress, if any (from any thread): it is not stored, and no tick
+  /// starts after it. shutdown() then marks the mission interrupted; resume recomputes it.
+  void cancel_ticks();
+  /// Stops pacing and marks a running or paused mission interrupted (a tick in progress
+  /// finishes first, or stops at once after cancel_ticks()); then calls `done` (from the strand).
   void shutdown(std::function<void()> done);
 
  private:
@@ -105,12 +113,19 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   /// A new engine brought to the state after the last stored tick by replaying the mission's
   /// inputs; false (and `error`, no engine) when the replay does not give the stored ticks.
   bool rebuild_engine(std::string& error);
+  bool replay_stored(std::string& error);  ///< rebuild_engine's work; throws what the engine throws
   /// True when the engine has run the mission's whole duration.
   bool engine_done() const;
   void run_ticks();  ///< starts a running simulated mission's pacing
   void pace(std::uint64_t epoch);
-  /// One simulated tick; false when the mission can no longer tick (failed or finished).
+  /// One simulated tick; false when the mission can no longer tick (failed or finished, or
+  /// its tick was cancelled: tick_error_ then says what to answer).
   bool tick_simulated();
+  enum class TickEnd { Done, Deadline, Shutdown, Failed };
+  /// Runs `work` (one engine step of tick t) under the deadline and the shutdown's cancel
+  /// flag, catching what the engine throws. Anything but Done has discarded the engine, failed
+  /// the mission (Deadline, Failed) and set tick_error_ to the answer for the caller.
+  TickEnd guarded_tick(int t, const std::function<void(const std::atomic<bool>*)>& work);
   /// Stores and publishes a tick; false (mission failed) when storing failed. `tick_out`
   /// gets the tick message for a caller that answers with it.
   bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
@@ -136,6 +151,14 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   std::chrono::steady_clock::time_point next_due_;
   std::uint64_t pacing_epoch_ = 0;  ///< bumps when pacing restarts, so a stale timer does nothing
   bool shutting_down_ = false;
+  std::optional<api::ApiError> tick_error_;  ///< why the last tick did not complete
+
+  // The cancel flags the engine reads: cancel_ for the tick in progress (set by the watchdog,
+  // with deadline_hit_, or by cancel_ticks), stopping_ once the server shuts down.
+  std::mutex cancel_m_;
+  std::atomic<bool> cancel_{false};
+  std::atomic<bool> deadline_hit_{false};
+  std::atomic<bool> stopping_{false};
 
   mutable std::mutex m_;  // guards row_, latest_, subs_
   db::MissionRow row_;
