@@ -69,6 +69,7 @@ foreach(t
     test_http_server
     test_lmb
     test_mission_bundle
+    test_mission_cost
     test_mission_json
     test_mission_request
     test_models
@@ -86,6 +87,7 @@ foreach(t
     test_spatial_density
     test_static_files
     test_store
+    test_tick_watchdog
     test_tracks_csv
     test_workspace
   )

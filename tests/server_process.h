@@ -125,12 +125,22 @@ class ServerProcess {
     ::kill(pid_, SIGKILL);
     wait_for(std::chrono::seconds(10));
   }
+  /// Sends `sig` and waits up to `timeout` for the exit; returns the exit status (-1 when it
+  /// had to be killed).
+  int signal_and_wait(int sig, std::chrono::milliseconds timeout) {
+    if (pid_ <= 0) return exit_code_;
+    ::kill(pid_, sig);
+    return wait_for(timeout);
+  }
   /// Resident memory in KiB (VmRSS), 0 when unknown.
-  long rss_kib() const {
+  long rss_kib() const { return status_kib("VmRSS:"); }
+  /// Peak resident memory in KiB (VmHWM), 0 when unknown.
+  long peak_rss_kib() const { return status_kib("VmHWM:"); }
+  long status_kib(const std::string& field) const {
     std::ifstream f("/proc/" + std::to_string(pid_) + "/status");
     std::string key;
     while (f >> key) {
-      if (key == "VmRSS:") {
+      if (key == field) {
         long v = 0;
         f >> v;
         return v;
