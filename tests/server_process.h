@@ -36,6 +36,9 @@ struct ChildOptions {
   /// The executable to run; "" = UNISAT_BINARY (the build tree's). A child of another uid
   /// may need a copy it can reach (test_faults).
   std::string binary;
+  /// RLIMIT_AS in bytes (-1: unchanged): an allocation beyond it fails (std::bad_alloc), as
+  /// when the machine has no memory left, instead of the kernel's OOM killer taking the process.
+  long long address_space_limit = -1;
 };
 
 class ServerProcess {
@@ -75,6 +78,10 @@ class ServerProcess {
         getrlimit(RLIMIT_FSIZE, &lim);  // the soft limit only: lift_file_size_limit raises it again
         lim.rlim_cur = static_cast<rlim_t>(child.file_size_limit);
         if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(126);
+      }
+      if (child.address_space_limit >= 0) {
+        rlimit lim{static_cast<rlim_t>(child.address_space_limit), static_cast<rlim_t>(child.address_space_limit)};
+        if (setrlimit(RLIMIT_AS, &lim) != 0) _exit(126);
       }
       if (child.uid >= 0 && (setgroups(0, nullptr) != 0 || setgid(static_cast<gid_t>(child.uid)) != 0 ||
                              setuid(static_cast<uid_t>(child.uid)) != 0))

@@ -2,7 +2,8 @@
 // they would with ENOSPC; and a real ENOSPC on a small tmpfs in a mount namespace of the
 // test's own), a read-only database file, and WebSocket clients that disconnect mid-frame,
 // flood commands or never read. In each, the mission that cannot go on fails with a clear
-// event, everything else keeps working, nothing stored is lost, the server stays up.
+// event, everything else keeps working, nothing stored is lost, the server stays up. And an
+// engine out of memory (RLIMIT_AS) answers a stable problem, never the exception's text.
 // (SIGKILL at random moments is test_history's.)
 #include <catch2/catch.hpp>
 
@@ -23,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "cost_definitions.h"
 #include "http_client.h"
 #include "mission_helpers.h"
 #include "server_process.h"
@@ -424,3 +426,33 @@ TEST_CASE("WebSocket clients that disconnect mid-frame, flood commands or never 
   CHECK(metrics.find("unisat_websocket_clients") != std::string::npos);
   CHECK(server.stop() == 0);
 }
+
+#ifndef UNISAT_SANITIZED  // the sanitizers' shadow memory does not fit an address-space limit
+TEST_CASE("an engine out of memory fails its mission with a stable problem, not the exception's text, and the server stays up",
+          "[faults][memory]") {
+  // Issue 20's first definition under a raised budget and a 2 GiB address space: its belief
+  // (1e8 particles, 4 GB) cannot be made.
+  const auto db = fresh_db("faults_oom.db");
+  ChildOptions child;
+  child.address_space_limit = 2LL << 30;
+  ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1"},
+                       child);
+  HttpClient c(server.port());
+  const std::string id = create(c, many_objects(100, 200, 5000));
+  const auto r = c.post(kApi + id + "/step", "");
+  INFO(r.body);
+  CHECK(r.status == 503);
+  const std::string detail = r.json().at("detail").get<std::string>();
+  CHECK(detail == "the mission could not start: the engine could not start (out of memory)");
+  CHECK(r.body.find("bad_alloc") == std::string::npos);
+  const json m = c.get(kApi + id).json();
+  CHECK(m.at("state") == "failed");
+  CHECK(m.at("error") == "the engine could not start (out of memory)");
+  CHECK(c.get("/healthz").status == 200);
+  // The server goes on: a small mission runs to its end.
+  const std::string small = create(c, short_mission(5, 0));
+  run_to_end(c, small);
+  CHECK(server.log().find("out of memory") != std::string::npos);
+  CHECK(server.stop() == 0);
+}
+#endif
