@@ -430,11 +430,13 @@ TEST_CASE("WebSocket clients that disconnect mid-frame, flood commands or never 
 #ifndef UNISAT_SANITIZED  // the sanitizers' shadow memory does not fit an address-space limit
 TEST_CASE("an engine out of memory fails its mission with a stable problem, not the exception's text, and the server stays up",
           "[faults][memory]") {
-  // Issue 20's first definition under a raised budget and a 2 GiB address space: its belief
-  // (1e8 particles, 4 GB) cannot be made.
+  // Issue 20's first definition under a raised budget and a 768 MiB address space (an idle
+  // server maps 110 MB): its belief (1e8 particles, 4 GB) cannot be made. The limit is small so
+  // that the allocations fail within a second or two even on a loaded machine (the client
+  // waits 10 s).
   const auto db = fresh_db("faults_oom.db");
   ChildOptions child;
-  child.address_space_limit = 2LL << 30;
+  child.address_space_limit = 768LL << 20;
   ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1"},
                        child);
   HttpClient c(server.port());
