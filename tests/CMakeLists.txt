@@ -70,6 +70,7 @@ foreach(t
     test_lmb
     test_mbtiles
     test_mission_bundle
+    test_mission_cost
     test_mission_json
     test_mission_request
     test_models
@@ -89,6 +90,7 @@ foreach(t
     test_spatial_density
     test_static_files
     test_store
+    test_tick_watchdog
     test_tracks_csv
     test_workspace
   )

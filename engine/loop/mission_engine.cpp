@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "engine/belief/entropy.h"
+#include "engine/core/cancel.h"
 #include "engine/belief/estimator.h"
 
 namespace unisat {
@@ -53,8 +54,8 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
   const auto f0 = Clock::now();
-  if (auto e = filter_->step(scan)) return e;
-  if (assessment_) (void)assessment_->step(scan);  // the same scan: valid for both
+  if (auto e = filter_->step(scan, nullptr, cancel)) return e;
+  if (assessment_) (void)assessment_->step(scan, nullptr, cancel);  // the same scan: valid for both
   last_t_ = scan.t;
   planner_->observe(scan);
   out = EngineStep{};
@@ -70,7 +71,6 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   if (auto r = stop_reason(mission_.stop, out.search)) out.stop = *r + " at tick " + std::to_string(scan.t);
   stop_ = out.stop;
   out.filter_seconds = seconds_since(f0);
-  bool cancelled = false;
   if (scan.t % planner_->replan_interval() == 0) {
     PlanRequest req;
     req.t = scan.t;
@@ -80,22 +80,19 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
     const auto p0 = Clock::now();
     PlanResult p = planner_->plan(req, cancel);
     out.plan_seconds = seconds_since(p0);
-    cancelled = p.status == PlanStatus::Cancelled;
-    if (!cancelled) {
-      plan_ = std::move(p);
-      action_ = plan_.best;
-      planned_at_ = scan.t;
-      planned_from_ = scan.agent_m;
-      out.replanned = true;
-      outlook_ = outlook_of(req);
-    }
+    if (p.status == PlanStatus::Cancelled) throw Cancelled();
+    plan_ = std::move(p);
+    action_ = plan_.best;
+    planned_at_ = scan.t;
+    planned_from_ = scan.agent_m;
+    out.replanned = true;
+    outlook_ = outlook_of(req);
   }
   out.action = action_;
   out.plan = plan_;
   out.planned_at = planned_at_;
   out.planned_from = planned_from_;
   out.outlook = outlook_;
-  if (cancelled) out.plan.status = PlanStatus::Cancelled;
   return std::nullopt;
 }
 
