@@ -84,6 +84,7 @@ foreach(t
     test_router
     test_scenario_json
     test_search_areas
+    test_search_readout
     test_serve_config
     test_server
     test_simulation

@@ -45,6 +45,14 @@ test('the replay shows each stored tick as it was and seeks by tick, time and ke
   const lastTick = await page.evaluate(() => window.__unisatView.lastTick);
   assert.deepEqual(lastTick.agent, stored.agent, 'the agent where it was at tick 120');
   assert.deepEqual(lastTick.cardinality, stored.cardinality);
+  // The search readout of tick 120: a row per area with its POA now and at the start, and
+  // P(all found) in the summary line.
+  const poaText = (a) => `${(100 * a.poa).toFixed(1)}% (${(100 * a.poa_start).toFixed(1)}%)`;
+  await until(async () => {
+    const rows = await page.$$eval('[data-testid=area-table] [data-area]', (rs) => rs.map((r) => [r.dataset.area, r.children[1].textContent]));
+    return rows.length === stored.areas.length && stored.areas.every((a) => rows.find((r) => r[0] === String(a.cluster))?.[1] === poaText(a));
+  }, 'the area table shows tick 120\'s POA');
+  assert.ok((await page.textContent('[data-testid=search-summary]')).includes(`P(all found) ${(100 * stored.mission.p_all_found).toFixed(1)}%`));
   await until(async () => (await view(page)).counts.particles > 0, 'particles of tick 120 drawn');
   assert.ok((await drawnPixels(page)) > 1000, 'the map canvas shows something');
 
