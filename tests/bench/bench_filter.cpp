@@ -6,7 +6,7 @@
 // its own so that its peak resident memory is its own, with the mean count error against the
 // truth.
 //
-// usage: bench_filter MISSION.json REPORT.json [steps]
+// usage: bench_filter MISSION.json REPORT.json [steps [clutter_seed]]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -152,13 +152,15 @@ void print_row(const char* what, const std::string& value, const Figures& f) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_filter MISSION.json REPORT.json [steps]\n");
+    std::fprintf(stderr, "usage: bench_filter MISSION.json REPORT.json [steps [clutter_seed]]\n");
     return 2;
   }
   const auto loaded = bench::load_mission(argv[1]);
   if (!loaded) return 2;
   const Mission base = *loaded;
   const int steps = argc > 3 ? std::stoi(argv[3]) : 500;
+  // The cluttered scene's seed (its truth, scans and filter): 1 unless given.
+  const std::uint64_t clutter_seed = argc > 4 ? std::stoull(argv[4]) : 1;
   const int scale_steps = std::min(steps, 200);
   nlohmann::json report;
 
@@ -209,12 +211,12 @@ int main(int argc, char** argv) {
   std::printf("%-16s %8s %8s %10s %8s %10s %10s %10s %10s %9s %8s\n", "series", "value", "dets", "hyps", "factors",
               "tracks", "median ms", "p90 ms", "max ms", "count err", "RSS MB");
   for (int c : {0, 1, 10, 30, 100}) {
-    const ClutterFigures f = run_cluttered_apart(10, c, clutter_steps, 1);
+    const ClutterFigures f = run_cluttered_apart(10, c, clutter_steps, clutter_seed);
     print_clutter_row("clutter (10 obj)", c, f);
     report["cluttered"]["clutter"][std::to_string(c)] = to_json(f);
   }
   for (int n : {1, 5, 10, 20}) {
-    const ClutterFigures f = run_cluttered_apart(n, 30, clutter_steps, 1);
+    const ClutterFigures f = run_cluttered_apart(n, 30, clutter_steps, clutter_seed);
     print_clutter_row("objects (30 cl)", n, f);
     report["cluttered"]["objects"][std::to_string(n)] = to_json(f);
   }
