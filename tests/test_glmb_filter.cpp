@@ -18,6 +18,7 @@
 #include "test_support.h"
 
 using namespace unisat;
+using unisat::test::scan_at;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
@@ -39,14 +40,6 @@ double total_weight(const FactoredGlmb& b) {
 double sum(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
-  return s;
-}
-
-Scan scan_at(int t, Vec2 agent, std::vector<Vec2> z = {}) {
-  Scan s;
-  s.t = t;
-  s.agent_m = agent;
-  s.detections_m = std::move(z);
   return s;
 }
 

@@ -13,17 +13,10 @@
 #include "test_support.h"
 
 using namespace unisat;
+using unisat::test::scan_at;
 using Catch::Matchers::WithinAbs;
 
 namespace {
-
-Scan scan_at(int t, Vec2 agent, std::vector<Vec2> z = {}) {
-  Scan s;
-  s.t = t;
-  s.agent_m = agent;
-  s.detections_m = std::move(z);
-  return s;
-}
 
 /// Two clusters 1.5 km apart: the sensor (r_out 120 m by default) sees one at a time. Their
 /// 12 m spread keeps every particle inside r_in (80 m) of the centre and the clouds above

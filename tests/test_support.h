@@ -29,4 +29,13 @@ inline Cluster gaussian_cluster(std::string name, Vec2 mean, double sigma, std::
   return c;
 }
 
+/// A scan at time t from `agent` with detections `z`.
+inline Scan scan_at(int t, Vec2 agent, std::vector<Vec2> z = {}) {
+  Scan s;
+  s.t = t;
+  s.agent_m = agent;
+  s.detections_m = std::move(z);
+  return s;
+}
+
 }  // namespace unisat::test
