@@ -53,6 +53,11 @@ test('the replay shows each stored tick as it was and seeks by tick, time and ke
     return rows.length === stored.areas.length && stored.areas.every((a) => rows.find((r) => r[0] === String(a.cluster))?.[1] === poaText(a));
   }, 'the area table shows tick 120\'s POA');
   assert.ok((await page.textContent('[data-testid=search-summary]')).includes(`P(all found) ${(100 * stored.mission.p_all_found).toFixed(1)}%`));
+  // The plan's outlook: its horizon and P(all found) now and predicted.
+  const o = stored.plan.outlook;
+  assert.ok(o, 'tick 120 has a plan with an outlook');
+  const ot = await page.textContent('[data-testid=plan-outlook]');
+  assert.ok(ot.includes(`next ${o.horizon} steps`) && ot.includes(`${(100 * o.predicted.mission.p_all_found).toFixed(1)}%`), ot);
   await until(async () => (await view(page)).counts.particles > 0, 'particles of tick 120 drawn');
   assert.ok((await drawnPixels(page)) > 1000, 'the map canvas shows something');
 

@@ -390,7 +390,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     const pall = history.series('p_all_found');
     pallChart.set({ xs: toTime(pall.xs), ys: pall.ys, xMin, xMax, mark: t === null ? null : t * dt });
     pallInfo.textContent = tick?.mission ? `now ${(100 * tick.mission.p_all_found).toFixed(1)}%` : '';
-    areaTable.set(tick?.areas ?? [], tick?.mission ?? null);
+    areaTable.set(tick?.areas ?? [], tick?.mission ?? null, tick?.plan ?? null);
     trackList.set(tick?.estimates ?? [], hovered?.label ?? null);
   }
 

@@ -1,7 +1,7 @@
 // The search readout of the current tick, the operator's main numbers: one row per prior
 // cluster (`data-area`: its index) with its name, POA now and at the start, cumulative POD,
 // objects found and still expected, and a summary line with P(all found) and the expected
-// number not found. The tick's `areas` and `mission` come from the server (the belief's
+// number not found, and the plan's predicted effect on both. The tick's `areas` and `mission` come from the server (the belief's
 // exact figures; docs/api.md, "The search readout").
 import { el } from '../dom.js';
 
@@ -11,6 +11,7 @@ const num = (x) => (Number.isFinite(x) ? x.toFixed(2) : '–');
 export function createAreaTable(container) {
   const body = el('tbody');
   const summary = el('p', { class: 'area-summary', 'data-testid': 'search-summary' }, 'no readout yet');
+  const outlook = el('p', { class: 'area-summary muted', 'data-testid': 'plan-outlook' });
   const table = el('table', { class: 'area-table', 'data-testid': 'area-table' },
     el('thead', {}, el('tr', {},
       el('th', {}, 'area'),
@@ -19,14 +20,20 @@ export function createAreaTable(container) {
       el('th', { class: 'num', title: 'objects found (GM tracks of the area)' }, 'found'),
       el('th', { class: 'num', title: 'objects expected and not found' }, 'remaining'))),
     body);
-  container.append(summary, el('div', { class: 'area-scroll' }, table));
+  container.append(summary, outlook, el('div', { class: 'area-scroll' }, table));
   const rows = new Map();
   const setText = (node, text) => {
     if (node.textContent !== text) node.textContent = text;
   };
 
   return {
-    set(areas, mission) {
+    // `plan`: the tick's plan in force, whose outlook (when present) predicts what flying it
+    // does to P(all found) and the expected number remaining over its horizon.
+    set(areas, mission, plan = null) {
+      const o = plan?.outlook;
+      setText(outlook, o
+        ? `this plan, next ${o.horizon} steps: P(all found) ${pct(o.now.mission.p_all_found)} → ${pct(o.predicted.mission.p_all_found)}, remaining ${num(o.now.mission.expected_remaining)} → ${num(o.predicted.mission.expected_remaining)}`
+        : '');
       if (mission) {
         setText(summary, `P(all found) ${pct(mission.p_all_found)} · expected remaining ${num(mission.expected_remaining)} of ${num(mission.expected_start)} · found ${num(mission.found)}` +
           (mission.found_outside > 0.005 ? ` (${num(mission.found_outside)} outside the areas)` : ''));
