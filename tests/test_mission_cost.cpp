@@ -243,7 +243,14 @@ TEST_CASE("a definition just under the budget runs, under the memory the model p
                "test_mission_cost: %.0f particles: server peak RSS %ld KiB (idle %ld KiB), the model predicted %.0f KiB\n",
                cost.particles, peak_kib, idle_kib, predicted_kib);
   CHECK(peak_kib > 0);
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer (make asan: the server too) the shadow memory, redzones and the
+  // freed-memory quarantine about double the resident memory (572 MB against 284 MB measured):
+  // the model is the Release server's, so the bound is checked in the Release tree only.
+  WARN("AddressSanitizer build: peak RSS " << peak_kib << " KiB not compared with the model's " << predicted_kib);
+#else
   CHECK(static_cast<double>(peak_kib) < predicted_kib);
+#endif
   // What a tick stored is within the model's bytes: the tick message and the particle samples.
   const auto ticks = stored_ticks(c, id);
   REQUIRE(ticks.size() == 12);
