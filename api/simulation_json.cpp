@@ -38,12 +38,13 @@ nlohmann::json step_json(const StepRecord& r, const AgentModel& agent) {
 }
 
 nlohmann::json summary_json(const SimulationSummary& s) {
-  return {{"summary",
-           {{"ospa2_final", s.ospa2_final},
-            {"ospa2_mean", s.ospa2_mean},
-            {"found", s.found},
-            {"truth", s.truth},
-            {"steps", s.steps}}}};
+  nlohmann::json j{{"ospa2_final", s.ospa2_final},
+                   {"ospa2_mean", s.ospa2_mean},
+                   {"found", s.found},
+                   {"truth", s.truth},
+                   {"steps", s.steps}};
+  if (!s.stop.empty()) j["stop"] = s.stop;  // the stop rule ended the run before T
+  return {{"summary", std::move(j)}};
 }
 
 nlohmann::json run_result_json(const RunResult& r) {
