@@ -400,31 +400,26 @@ void add_mission_routes(Router& router, MissionService& svc) {
                if (auto* e = std::get_if<ParamError>(&bundle)) return respond(invalid(*e));
                answer_created(respond, s->import_bundle(std::get<MissionBundle>(bundle)));
              });
-  router.add("GET", base + "/missions/{id}/tracks.csv", Role::Viewer, "every estimate of every stored tick as CSV",
-             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
-               HttpResponse err;
-               if (!known_params(req, {}, err)) return respond(std::move(err));
-               auto r = s->tracks_csv(p.at("id"));
-               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
-               HttpResponse resp;
-               resp.content_type = "text/csv; charset=utf-8; header=present";
-               resp.body = std::get<std::string>(std::move(r));
-               resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-tracks.csv\"");
-               respond(std::move(resp));
-             });
-  router.add("GET", base + "/missions/{id}/areas.csv", Role::Viewer,
-             "the search readout (POA, POD, POS per area, P(all found)) of every stored tick as CSV",
-             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
-               HttpResponse err;
-               if (!known_params(req, {}, err)) return respond(std::move(err));
-               auto r = s->areas_csv(p.at("id"));
-               if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
-               HttpResponse resp;
-               resp.content_type = "text/csv; charset=utf-8; header=present";
-               resp.body = std::get<std::string>(std::move(r));
-               resp.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + p.at("id") + "-areas.csv\"");
-               respond(std::move(resp));
-             });
+  // The CSV exports of the stored ticks: `name` is the route's last segment and the file's suffix.
+  const auto csv_route = [&](const std::string& name, const char* what,
+                             Result<std::string> (MissionService::*export_csv)(const std::string&)) {
+    router.add("GET", base + "/missions/{id}/" + name, Role::Viewer, what,
+               [s, name, export_csv](const HttpRequest& req, const PathParams& p, Responder respond) {
+                 HttpResponse err;
+                 if (!known_params(req, {}, err)) return respond(std::move(err));
+                 auto r = ((*s).*export_csv)(p.at("id"));
+                 if (const auto* e = std::get_if<ApiError>(&r)) return respond(from_error(*e));
+                 HttpResponse resp;
+                 resp.content_type = "text/csv; charset=utf-8; header=present";
+                 resp.body = std::get<std::string>(std::move(r));
+                 resp.headers.emplace_back("Content-Disposition",
+                                           "attachment; filename=\"" + p.at("id") + "-" + name + "\"");
+                 respond(std::move(resp));
+               });
+  };
+  csv_route("tracks.csv", "every estimate of every stored tick as CSV", &MissionService::tracks_csv);
+  csv_route("areas.csv", "the search readout (POA, POD, POS per area, P(all found)) of every stored tick as CSV",
+            &MissionService::areas_csv);
   router.add("GET", base + "/missions/{id}/definition", Role::Viewer,
              "the mission's stored definition, every default filled in",
              [s](const HttpRequest& req, const PathParams& p, Responder respond) {

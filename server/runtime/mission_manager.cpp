@@ -544,30 +544,26 @@ api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
   return s->resource();
 }
 
-api::Result<std::string> MissionManager::areas_csv(const std::string& id) {
+api::Result<std::string> MissionManager::ticks_csv(const std::string& id, const std::string& header,
+                                                   void (*append)(std::string&, const json&, double)) {
   ApiError err;
   auto s = find(id, err);
   if (!s) return err;
   const double dt = s->request().scenario.mission.motion.dt;
-  std::string out = api::areas_csv_header();
+  std::string out = header;
   store_.for_each_tick(id, 0, INT_MAX, [&](const db::TickRow& r) {
-    api::append_areas_csv(out, json::parse(r.json), dt);
+    append(out, json::parse(r.json), dt);
     return true;
   });
   return out;
 }
 
+api::Result<std::string> MissionManager::areas_csv(const std::string& id) {
+  return ticks_csv(id, api::areas_csv_header(), api::append_areas_csv);
+}
+
 api::Result<std::string> MissionManager::tracks_csv(const std::string& id) {
-  ApiError err;
-  auto s = find(id, err);
-  if (!s) return err;
-  const double dt = s->request().scenario.mission.motion.dt;
-  std::string out = api::tracks_csv_header();
-  store_.for_each_tick(id, 0, INT_MAX, [&](const db::TickRow& r) {
-    api::append_tracks_csv(out, json::parse(r.json), dt);
-    return true;
-  });
-  return out;
+  return ticks_csv(id, api::tracks_csv_header(), api::append_tracks_csv);
 }
 
 api::Result<std::string> MissionManager::definition(const std::string& id) {

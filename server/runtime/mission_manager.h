@@ -89,6 +89,9 @@ class MissionManager : public api::MissionService {
   /// The session of mission `id`, loading it from the database when needed; nullptr and
   /// `err` when there is none (404) or its stored definition cannot be read (500).
   std::shared_ptr<MissionSession> find(const std::string& id, api::ApiError& err);
+  /// `header` and then `append` of every stored tick of mission `id` (the CSV exports).
+  api::Result<std::string> ticks_csv(const std::string& id, const std::string& header,
+                                     void (*append)(std::string&, const nlohmann::json&, double));
 
   /// The request's cost against the budget: a 422 naming the field, or nothing.
   std::optional<api::ApiError> over_budget(const api::MissionRequest& req, const std::string& prefix) const;
