@@ -536,13 +536,12 @@ bool MissionSession::tick_simulated() {
   metrics_.engine_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   if (!publish(sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2)) return false;
   metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  finish_if_done(rec.t);
+  finish_if_done();
   return state() == "running" || state() == "paused";
 }
 
-void MissionSession::finish_if_done(int t) {
-  const bool done = sim_ ? sim_->done() : t >= req_.scenario.mission.duration_steps - 1 || (live_ && live_->stopped());
-  if (!done) return;
+void MissionSession::finish_if_done() {
+  if (!engine_done()) return;
   ++pacing_epoch_;
   set_state("finished", done_reason());
   sim_.reset();
@@ -648,7 +647,7 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
       return done(ApiError{500, "the tick could not be stored: " + self->resource().value("error", ""), ""});
     self->metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     json answer{{"tick", tick}, {"plan", api::plan_view(tick)}};
-    self->finish_if_done(scan.t);
+    self->finish_if_done();
     done(std::move(answer));
   }));
 }

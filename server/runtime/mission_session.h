@@ -133,7 +133,8 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
                std::optional<double> ospa2, nlohmann::json* tick_out = nullptr);
   void broadcast_event(const std::string& text);
-  void finish_if_done(int t);
+  /// Finishes the mission (done_reason()) once engine_done().
+  void finish_if_done();
 
   const std::string id_;
   const api::MissionRequest req_;
