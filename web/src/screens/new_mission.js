@@ -292,14 +292,7 @@ export function mountNewMission(root, { query = {} } = {}) {
       const fc = await readGeoFile(file);
       const plan = planImport(file.name, fc, model, geoMode.value);
       applyImport(plan, model);
-      layer = 'prior';
-      selected = null;
-      errors.clear();
-      banner.hidden = true;
-      form.refresh();
-      panel.render();
-      map.fit();
-      placeErrors();
+      showAll();
       showOrigin();
       status.textContent = describeImport(file.name, plan);
       screen.dataset.imported = file.name;
@@ -332,6 +325,12 @@ export function mountNewMission(root, { query = {} } = {}) {
   // Fills the whole editor from a definition (its search area included).
   function load(def, scenarioName) {
     loadDefinition(model, def, scenarioName);
+    showAll();
+  }
+
+  // After the model changed as a whole: the prior layer, no selection or errors, the form,
+  // the panel and the map redrawn and fitted.
+  function showAll() {
     layer = 'prior';
     selected = null;
     errors.clear();
