@@ -204,6 +204,19 @@ SceneRun run_scene(GlmbFilter& f, int scans, std::uint64_t truth_seed) {
   return out;
 }
 
+/// The two beliefs hold the same factors with the same hypotheses, bit for bit.
+void check_same_hypotheses(const FactoredGlmb& a, const FactoredGlmb& b) {
+  REQUIRE(a.factors.size() == b.factors.size());
+  for (std::size_t k = 0; k < a.factors.size(); ++k) {
+    const Glmb &fa = a.factors[k], &fb = b.factors[k];
+    REQUIRE(fa.hyps.size() == fb.hyps.size());
+    for (std::size_t i = 0; i < fa.hyps.size(); ++i) {
+      CHECK(fa.hyps[i].log_w == fb.hyps[i].log_w);
+      CHECK(fa.hyps[i].tracks == fb.hyps[i].tracks);
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("a 50-scan run with clutter finds and keeps the objects of a scripted scene", "[filter][scene]") {
@@ -254,15 +267,7 @@ TEST_CASE("the same seed gives the same output bit for bit", "[filter][scene]") 
   const SceneRun ra = run_scene(a, 25, 8), rb = run_scene(b, 25, 8), rc = run_scene(c, 25, 8);
   CHECK(ra.pmfs == rb.pmfs);
   CHECK(ra.entropies == rb.entropies);
-  REQUIRE(a.belief().factors.size() == b.belief().factors.size());
-  for (std::size_t k = 0; k < a.belief().factors.size(); ++k) {
-    const Glmb &fa = a.belief().factors[k], &fb = b.belief().factors[k];
-    REQUIRE(fa.hyps.size() == fb.hyps.size());
-    for (std::size_t i = 0; i < fa.hyps.size(); ++i) {
-      CHECK(fa.hyps[i].log_w == fb.hyps[i].log_w);
-      CHECK(fa.hyps[i].tracks == fb.hyps[i].tracks);
-    }
-  }
+  check_same_hypotheses(a.belief(), b.belief());
   CHECK(ra.entropies != rc.entropies);  // another seed, other particles
 }
 
@@ -296,14 +301,9 @@ TEST_CASE("a cancelled step throws and leaves the filter as it was, and an unset
     CHECK(a.belief().cardinality() == b.belief().cardinality());
   }
   CHECK(cancelled == 5);
-  REQUIRE(a.belief().factors.size() == b.belief().factors.size());
+  check_same_hypotheses(a.belief(), b.belief());
   for (std::size_t k = 0; k < a.belief().factors.size(); ++k) {
     const Glmb &fa = a.belief().factors[k], &fb = b.belief().factors[k];
-    REQUIRE(fa.hyps.size() == fb.hyps.size());
-    for (std::size_t i = 0; i < fa.hyps.size(); ++i) {
-      CHECK(fa.hyps[i].log_w == fb.hyps[i].log_w);
-      CHECK(fa.hyps[i].tracks == fb.hyps[i].tracks);
-    }
     REQUIRE(fa.tracks.size() == fb.tracks.size());
     for (std::size_t i = 0; i < fa.tracks.size(); ++i)
       if (const auto* ca = fa.tracks[i].cloud()) {

@@ -78,8 +78,9 @@ export async function launchBrowser() {
 }
 
 // A page at 1280x800 that fails the test on any uncaught page error or console error.
-export async function openPage(browser, url, viewport = { width: 1280, height: 800 }) {
-  const context = await browser.newContext({ viewport });
+// `contextOptions` go to the browser context as well (e.g. `{ hasTouch: true }`).
+export async function openPage(browser, url, viewport = { width: 1280, height: 800 }, contextOptions = {}) {
+  const context = await browser.newContext({ viewport, ...contextOptions });
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));

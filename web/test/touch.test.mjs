@@ -5,20 +5,13 @@
 // legend: open on a tablet, collapsed on a phone (390 x 844), where it would cover the map.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { createShort, until, withServerAndBrowser } from './harness.mjs';
+import { createShort, openPage, until, withServerAndBrowser } from './harness.mjs';
 
 const env = withServerAndBrowser();
 const TABLET = { width: 768, height: 1024 };
 
 async function touchPage(url, viewport = TABLET) {
-  const context = await env.browser.newContext({ viewport, hasTouch: true, isMobile: false });
-  const page = await context.newPage();
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
-  page.on('console', (m) => {
-    if (m.type() === 'error' && !/status of 4\d\d/.test(m.text())) errors.push(`console error: ${m.text()}`);
-  });
-  await page.goto(url);
+  const { page, context, errors } = await openPage(env.browser, url, viewport, { hasTouch: true, isMobile: false });
   const cdp = await context.newCDPSession(page);
   const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
   return {
