@@ -99,6 +99,7 @@ add_library(unisat_api
   replay_command.cpp
   router.cpp
   tick_json.cpp
+  tick_team.cpp
   tracks_csv.cpp
   tracks_geojson.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp"

@@ -1,5 +1,7 @@
 #include "api/cot.h"
 
+#include "api/tick_team.h"
+
 #include <algorithm>
 #include <cassert>
 #include <charconv>
@@ -97,35 +99,65 @@ std::string xml_escape(const std::string& s) {
 
 namespace {
 
-std::optional<std::string> event(const EnuFrame& frame, const json& estimate, const CotMission& mission,
-                                 std::int64_t now_ms, double stale_s) {
+/// What differs between the events of an estimate and of an aircraft.
+struct EventParts {
+  std::string uid_suffix;  ///< after "unisat-<mission>-"
+  const char* type;
+  const char* how;
+  std::string ce;          ///< metres, or kCotUnknown
+  std::string name;        ///< the callsign after the mission's name
+  std::string remarks;
+};
+
+/// One event at `xy` (finite) with the parts, stamped `now_ms`, stale `stale_s` later.
+std::string event_text(const EnuFrame& frame, const Vec2& xy, const EventParts& p, const CotMission& mission,
+                       std::int64_t now_ms, double stale_s) {
   assert(std::isfinite(stale_s) && stale_s >= 0.0);
-  const json& mean = estimate.at("mean");
-  const Vec2 xy(number(mean.at(0)), number(mean.at(1)));
-  if (!std::isfinite(xy.x()) || !std::isfinite(xy.y())) return std::nullopt;
   const GeoPoint g = frame.from_plane(xy);
-  const std::string& label = estimate.at("label").get_ref<const std::string&>();
   const std::string now = iso8601_utc_ms(now_ms);
   const std::int64_t stale_ms = now_ms + static_cast<std::int64_t>(std::llround(stale_s * 1000.0));
-  const double r = number(estimate.at("r"));
-
   std::string e = "<event version=\"2.0\" uid=\"";
-  e += xml_escape("unisat-" + mission.id + "-" + label);
-  e += "\" type=\"a-u-G\" how=\"m-f\" time=\"" + now + "\" start=\"" + now + "\" stale=\"";
+  e += xml_escape("unisat-" + mission.id + "-" + p.uid_suffix);
+  e += std::string("\" type=\"") + p.type + "\" how=\"" + p.how + "\" time=\"" + now + "\" start=\"" + now + "\" stale=\"";
   e += iso8601_utc_ms(stale_ms);
   e += "\"><point lat=\"" + fixed(std::round(g.lat * 1e9) / 1e9);
   e += "\" lon=\"" + fixed(std::round(g.lon * 1e9) / 1e9);
   e += "\" hae=\"";
   e += kCotUnknown;
-  e += "\" ce=\"" + circular_error(estimate.at("cov"));
+  e += "\" ce=\"" + p.ce;
   e += "\" le=\"";
   e += kCotUnknown;
   e += "\"/><detail><contact callsign=\"";
-  e += xml_escape(mission.name.empty() ? label : mission.name + " " + label);
+  e += xml_escape(mission.name.empty() ? p.name : mission.name + " " + p.name);
   e += "\"/><remarks>";
-  e += xml_escape(label + " r=" + (std::isfinite(r) ? shortest(r) : "unknown"));
+  e += xml_escape(p.remarks);
   e += "</remarks></detail></event>";
   return e;
+}
+
+std::optional<std::string> event(const EnuFrame& frame, const json& estimate, const CotMission& mission,
+                                 std::int64_t now_ms, double stale_s) {
+  const json& mean = estimate.at("mean");
+  const Vec2 xy(number(mean.at(0)), number(mean.at(1)));
+  if (!std::isfinite(xy.x()) || !std::isfinite(xy.y())) return std::nullopt;
+  const std::string& label = estimate.at("label").get_ref<const std::string&>();
+  const double r = number(estimate.at("r"));
+  return event_text(frame, xy,
+                    {label, "a-u-G", "m-f", circular_error(estimate.at("cov")), label,
+                     label + " r=" + (std::isfinite(r) ? shortest(r) : "unknown")},
+                    mission, now_ms, stale_s);
+}
+
+/// The event of one aircraft of the team: uid unisat-<mission>-agent-<name>, type a-f-A-M-F-Q
+/// (friendly, air, military fixed wing, UAV), how m-g (machine, GPS: the pose the aircraft
+/// reported or the simulator flew), its position with hae and ce unknown.
+std::optional<std::string> aircraft_event(const EnuFrame& frame, const TickAircraft& a, const CotMission& mission,
+                                          std::int64_t now_ms, double stale_s) {
+  if (!std::isfinite(a.pos.x()) || !std::isfinite(a.pos.y())) return std::nullopt;
+  return event_text(frame, a.pos,
+                    {"agent-" + a.name, "a-f-A-M-F-Q", "m-g", kCotUnknown, a.name,
+                     a.action_name.empty() ? a.name : a.name + " " + a.action_name},
+                    mission, now_ms, stale_s);
 }
 
 }  // namespace
@@ -141,6 +173,12 @@ std::string cot_events(const GeoOrigin& origin, const json& tick, const CotMissi
   std::string out;
   for (const json& est : tick.at("estimates")) {
     if (auto e = event(frame, est, mission, time_ms, stale_s)) {
+      out += *e;
+      out += '\n';
+    }
+  }
+  for (const TickAircraft& a : tick_aircraft(tick)) {
+    if (auto e = aircraft_event(frame, a, mission, time_ms, stale_s)) {
       out += *e;
       out += '\n';
     }

@@ -7,6 +7,12 @@
 //     <point lat=".." lon=".." hae="9999999.0" ce=".." le="9999999.0"/>
 //     <detail><contact callsign="<mission name> <label>"/><remarks><label> r=<r></remarks></detail></event>
 //
+// After the estimates, one event per aircraft of the team (api/tick_team.h), friendly air UAV:
+//
+//   <event version="2.0" uid="unisat-<mission_id>-agent-<name>" type="a-f-A-M-F-Q" how="m-g" ...>
+//     <point lat=".." lon=".." hae="9999999.0" ce="9999999.0" le="9999999.0"/>
+//     <detail><contact callsign="<mission name> <name>"/><remarks><name> <action></remarks></detail></event>
+//
 // The events of a tick, one per line, are not one XML document (there is no root element):
 // over HTTP they are kCotEventsMediaType, a stream of complete <event> documents, as TAK's
 // stream inputs read them.
@@ -61,7 +67,8 @@ struct CotMission {
 /// not finite. `stale_s` must be finite and >= 0.
 std::optional<std::string> cot_event(const GeoOrigin& origin, const nlohmann::json& estimate,
                                      const CotMission& mission, std::int64_t time_ms, double stale_s);
-/// The events of every estimate of `tick` with a finite mean, each followed by "\n".
+/// The events of every estimate of `tick` with a finite mean, then of every aircraft of the
+/// team, each followed by "\n".
 std::string cot_events(const GeoOrigin& origin, const nlohmann::json& tick, const CotMission& mission,
                        std::int64_t time_ms, double stale_s);
 

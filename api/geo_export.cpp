@@ -1,9 +1,11 @@
 #include "api/geo_export.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "api/cot.h"
 #include "api/plan_files.h"
+#include "api/tick_team.h"
 #include "api/tracks_geojson.h"
 
 namespace unisat::api {
@@ -32,7 +34,7 @@ std::variant<GeoOrigin, HttpResponse> stored_origin(const TickSnapshot& snap, co
 }  // namespace
 
 HttpResponse plan_file_export(const TickSnapshot& snap, const std::string& id, const std::string& format,
-                              std::optional<double> alt_m) {
+                              std::optional<double> alt_m, const std::string* agent) {
   auto found = stored_origin(snap, id);
   if (auto* r = std::get_if<HttpResponse>(&found)) return std::move(*r);
   const GeoOrigin origin = std::get<GeoOrigin>(found);
@@ -40,15 +42,39 @@ HttpResponse plan_file_export(const TickSnapshot& snap, const std::string& id, c
   if (!(alt > 0.0 && alt <= kMaxPlanAltM))
     return problem(422, "the flight altitude must be in (0, 10000] m above home: give ?alt=METRES (the mission's "
                    "origin.alt, the default, is " + std::to_string(origin.alt) + ")", "?alt");
+  // The aircraft: ?agent=NAME, the first of the team without it.
+  const auto team = snap.definition.find("agents");
+  const bool is_team = team != snap.definition.end() && team->is_array();
+  std::vector<std::string> names;
+  if (is_team)
+    for (const auto& a : *team) names.push_back(a.value("name", ""));
+  else
+    names.push_back("uav1");
+  std::size_t which = 0;
+  if (agent) {
+    which = static_cast<std::size_t>(std::find(names.begin(), names.end(), *agent) - names.begin());
+    if (which == names.size()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      return problem(422, "query parameter agent: the mission has no aircraft '" + *agent + "' (its aircraft: " + list + ")",
+                     "?agent");
+    }
+  }
   if (snap.tick.is_null() || !snap.tick.contains("plan") || snap.tick.at("plan").is_null())
     return problem(409, "mission '" + id + "' has no plan yet: it has not made its first tick", "?format");
-  const nlohmann::json& plan = snap.tick.at("plan");
+  const auto aircraft = tick_aircraft(snap.tick);
+  if (which >= aircraft.size() || aircraft[which].plan->is_null())
+    return problem(409, "mission '" + id + "' has no plan for that aircraft yet", "?agent");
+  const nlohmann::json& plan = *aircraft[which].plan;
   HttpResponse r;
   std::string file = id;
+  if (is_team) file += "-" + aircraft[which].name;
   if (format == "qgc") {
     double speed = 1.0;
     if (const auto a = snap.definition.find("agent"); a != snap.definition.end() && a->is_object())
       speed = a->value("speed", 1.0);
+    else if (is_team)
+      speed = (*team)[which].value("speed", 1.0);
     r.body = qgc_plan(origin, plan, alt, speed).dump(2);
     file += ".plan";
   } else {

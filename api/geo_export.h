@@ -36,9 +36,11 @@ inline constexpr double kMaxPlanAltM = 10000.0;
 
 /// The answer for `format` "qgc" (a QGroundControl .plan, application/json) or "wpl" (QGC WPL
 /// 110 text) of mission `id`'s snapshot, as an attachment named after the mission. `alt_m`:
-/// metres above home; absent, the origin's alt. 409 without an origin or without a plan yet,
-/// 422 (?alt) when the altitude so found is not above 0.
+/// metres above home; absent, the origin's alt. `agent`: the aircraft of the team whose plan
+/// it is (its name; null: the first), the file then named "<id>-<name>" for a team. 409 without
+/// an origin or without a plan yet, 422 (?alt) when the altitude so found is not above 0,
+/// 422 (?agent) for a name the mission has no aircraft of.
 HttpResponse plan_file_export(const TickSnapshot& snap, const std::string& id, const std::string& format,
-                              std::optional<double> alt_m);
+                              std::optional<double> alt_m, const std::string* agent = nullptr);
 
 }  // namespace unisat::api

@@ -138,19 +138,20 @@ void check_t(int t, int prev, int duration, const std::string& at, const char* w
                  std::to_string(duration) + " ticks (t 0.." + std::to_string(duration - 1) + ")");
 }
 
-std::vector<BundleScan> read_scans(const json& v, int duration) {
+std::vector<BundleScan> read_scans(const json& v, const Mission& mission) {
+  const int duration = mission.duration_steps;
   const json& scans = json_reader::array(v, "/scans");
   std::vector<BundleScan> out;
   out.reserve(scans.size());
   int prev = -1;
   for (std::size_t i = 0; i < scans.size(); ++i) {
     const std::string at = at_index("/scans", i);
-    auto parsed = scan_from_json(scans[i]);
+    auto parsed = team_scan_from_json(scans[i], mission);
     if (const auto* e = std::get_if<ParamError>(&parsed)) throw Bad{e->prefixed(at)};
-    const Scan& s = std::get<Scan>(parsed);
+    const TeamScan& s = std::get<TeamScan>(parsed);
     check_t(s.t, prev, duration, at + "/t", "scan");
     prev = s.t;
-    out.push_back(BundleScan{s.t, text_of(scan_to_json(s))});
+    out.push_back(BundleScan{s.t, text_of(team_scan_to_json(s, mission))});
   }
   return out;
 }
@@ -249,6 +250,24 @@ std::set<std::string> read_message(const json& m, const std::string& at, BundleT
   bt.action = json_reader::integer(member(m, at, "action"), at_key(at, "action"));
   json_reader::str(member(m, at, "action_name"), at_key(at, "action_name"));
   read_plan(member(m, at, "plan"), at_key(at, "plan"));
+  // A team's tick: its aircraft, each {"name", "agent": {"x", "y"}, "action_name", "plan"} at
+  // least (api/tick_team.h reads them for the GeoJSON, CoT and plan exports).
+  if (const auto team = m.find("agents"); team != m.end()) {
+    const std::string tat = at_key(at, "agents");
+    const json& agents = json_reader::array(*team, tat);
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      const std::string ai = at_index(tat, i);
+      require_object(agents[i], ai, "an aircraft of the team");
+      json_reader::str(member(agents[i], ai, "name"), at_key(ai, "name"));
+      const std::string pat = at_key(ai, "agent");
+      const json& pose = member(agents[i], ai, "agent");
+      require_object(pose, pat, "{\"x\", \"y\"}");
+      number_or_null(member(pose, pat, "x"), at_key(pat, "x"));
+      number_or_null(member(pose, pat, "y"), at_key(pat, "y"));
+      json_reader::str(member(agents[i], ai, "action_name"), at_key(ai, "action_name"));
+      read_plan(member(agents[i], ai, "plan"), at_key(ai, "plan"));
+    }
+  }
   bt.entropy = json_reader::num(member(m, at, "entropy"), at_key(at, "entropy"));
   if (const auto it = m.find("ospa2"); it != m.end())
     bt.ospa2 = json_reader::num(*it, at_key(at, "ospa2"));
@@ -387,7 +406,7 @@ MissionBundle read_bundle(const json& j) {
   b.definition_json = text_of(mission_request_to_json(b.request));
   check_agreement(b.mission, b.request);
   const int duration = b.request.scenario.mission.duration_steps;
-  b.scans = read_scans(o.field("scans"), duration);
+  b.scans = read_scans(o.field("scans"), b.request.scenario.mission);
   b.ticks = read_ticks(o.field("ticks"), duration);
   check_pairs(b.scans, b.ticks);
   b.events = read_events(o.field("events"), b.ticks.empty() ? -1 : b.ticks.back().t);

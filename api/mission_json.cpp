@@ -145,11 +145,22 @@ std::vector<Cluster> read_clusters(const json& v, const std::string& at) {
               [&i](const json& c, const std::string& cp) { return cluster(c, cp, i++); });
 }
 
+SensorParams sensor_params(const json& v, const std::string& p) {
+  Object s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
+  SensorParams r;
+  s.opt("p_d", r.p_d, num);
+  s.opt("r_in", r.r_in, num);
+  s.opt("r_out", r.r_out, num);
+  s.opt("sigma", r.sigma, num);
+  s.opt("clutter_rate", r.clutter_rate, num);
+  return r;
+}
+
 Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
   const Object o(j, "",
                  {"name", "workspace", "clusters", "motion", "survival", "prior_survival", "sensor",
-                  "birth", "agent", "filter", "duration", "stop"},
+                  "birth", "agent", "agents", "filter", "duration", "stop"},
                  extra);
   o.opt("name", m.name, json_reader::name);
   m.workspace = o.req("workspace", [](const json& v, const std::string& p) {
@@ -174,16 +185,7 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   });
   o.opt("survival", m.survival, num);
   o.opt("prior_survival", m.prior_survival, num);
-  o.opt("sensor", m.sensor, [](const json& v, const std::string& p) {
-    Object s(v, p, {"p_d", "r_in", "r_out", "sigma", "clutter_rate"});
-    SensorParams r;
-    s.opt("p_d", r.p_d, num);
-    s.opt("r_in", r.r_in, num);
-    s.opt("r_out", r.r_out, num);
-    s.opt("sigma", r.sigma, num);
-    s.opt("clutter_rate", r.clutter_rate, num);
-    return r;
-  });
+  o.opt("sensor", m.sensor, sensor_params);
   o.opt("birth", m.birth, [](const json& v, const std::string& p) {
     Object s(v, p, {"enabled", "r_b", "sigma"});
     BirthParams r;
@@ -192,14 +194,38 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     s.opt("sigma", r.sigma_m, num);
     return r;
   });
-  o.opt("agent", m.agent, [](const json& v, const std::string& p) {
-    Object s(v, p, {"start", "speed", "headings"});
-    AgentParams r;
+  // The team: "agent" (a team of one, as before teams) or "agents" (one or more), not both.
+  const bool one_agent = o.find("agents") == nullptr;
+  if (!one_agent && o.find("agent")) fail("/agent", "cannot be given with \"agents\" (a team of one is \"agent\" or a one-item \"agents\")");
+  // The fields an aircraft of either form has.
+  const auto flight = [](const Object& s, AgentParams& r) {
     s.opt("start", r.start_m, vec2);
     s.opt("speed", r.speed_mps, num);
     s.opt("headings", r.headings, integer);
-    return r;
-  });
+  };
+  if (one_agent) {
+    o.opt("agent", m.agents.front(), [&](const json& v, const std::string& p) {
+      Object s(v, p, {"start", "speed", "headings"});
+      AgentParams r;
+      flight(s, r);
+      return r;
+    });
+  } else {
+    m.agents = o.req("agents", [&](const json& v, const std::string& p) {
+      std::size_t i = 0;
+      auto team = list(v, p, static_cast<std::size_t>(Mission::kMaxAgents), [&](const json& a, const std::string& ap) {
+        Object s(a, ap, {"name", "start", "speed", "headings", "sensor"});
+        AgentParams r;
+        r.name = "uav" + std::to_string(++i);
+        s.opt("name", r.name, json_reader::name);
+        flight(s, r);
+        if (s.find("sensor")) r.sensor = s.req("sensor", sensor_params);
+        return r;
+      });
+      if (team.empty()) fail(p, "must hold at least one agent");
+      return team;
+    });
+  }
   o.opt("filter", m.filter, [](const json& v, const std::string& p) {
     Object s(v, p,
              {"particles", "max_hypotheses", "association", "prune_threshold", "gm_threshold",
@@ -225,9 +251,13 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     if (r.empty()) throw Bad{{p, "must hold p_all_found or expected_remaining (or both)"}};
     return r;
   });
-  // Mission::validate() reports pointers with the JSON key names used above ("/agent/start",
-  // "/filter/gm_threshold", "/birth/sigma", "/duration"), so no renaming is needed here.
-  if (auto e = m.validate()) throw Bad{*e};
+  // Mission::validate() reports pointers with the JSON key names used above ("/agents/1/start",
+  // "/filter/gm_threshold", "/birth/sigma", "/duration"); a team of one given as "agent" is
+  // "/agent" in them.
+  if (auto e = m.validate()) {
+    if (one_agent && e->field.rfind("/agents/0", 0) == 0) e->field = "/agent" + e->field.substr(9);
+    throw Bad{*e};
+  }
   return m;
 }
 
@@ -301,6 +331,10 @@ json workspace_json(const Workspace& ws) {
   return j;
 }
 
+json sensor_json(const SensorParams& s) {
+  return {{"p_d", s.p_d}, {"r_in", s.r_in}, {"r_out", s.r_out}, {"sigma", s.sigma}, {"clutter_rate", s.clutter_rate}};
+}
+
 json mission_to_json(const Mission& m) {
   json clusters = clusters_to_json(m.prior.clusters);
   const auto& mo = m.motion;
@@ -317,17 +351,8 @@ json mission_to_json(const Mission& m) {
         {"velocity_sigma", mo.velocity_sigma}}},
       {"survival", m.survival},
       {"prior_survival", m.prior_survival},
-      {"sensor",
-       {{"p_d", s.p_d},
-        {"r_in", s.r_in},
-        {"r_out", s.r_out},
-        {"sigma", s.sigma},
-        {"clutter_rate", s.clutter_rate}}},
+      {"sensor", sensor_json(s)},
       {"birth", {{"enabled", m.birth.enabled}, {"r_b", m.birth.r_b}, {"sigma", m.birth.sigma_m}}},
-      {"agent",
-       {{"start", vec2_json(m.agent.start_m)},
-        {"speed", m.agent.speed_mps},
-        {"headings", m.agent.headings}}},
       {"filter",
        {{"particles", f.particles},
         {"max_hypotheses", f.max_hypotheses},
@@ -339,6 +364,24 @@ json mission_to_json(const Mission& m) {
         {"entropy_cell", f.entropy_cell_m},
         {"gate", f.gate}}},
       {"duration", m.duration_steps}};
+  // A team of one with the default name and the mission's sensor stays "agent" (every
+  // mission stored before teams reads and writes back the same).
+  const auto agent_json = [](const AgentParams& a) {
+    return json{{"start", vec2_json(a.start_m)}, {"speed", a.speed_mps}, {"headings", a.headings}};
+  };
+  const AgentParams& lead = m.agents.front();
+  if (m.agents.size() == 1 && lead.name == AgentParams{}.name && !lead.sensor) {
+    j["agent"] = agent_json(lead);
+  } else {
+    json team = json::array();
+    for (const auto& a : m.agents) {
+      json aj = agent_json(a);
+      aj["name"] = a.name;
+      if (a.sensor) aj["sensor"] = sensor_json(*a.sensor);
+      team.push_back(std::move(aj));
+    }
+    j["agents"] = std::move(team);
+  }
   if (!m.stop.empty()) {
     json stop = json::object();
     if (m.stop.p_all_found) stop["p_all_found"] = *m.stop.p_all_found;
@@ -372,6 +415,89 @@ json scan_to_json(const Scan& s) {
   return {{"t", s.t},
           {"agent", {{"x", s.agent_m.x()}, {"y", s.agent_m.y()}}},
           {"detections", std::move(det)}};
+}
+
+namespace {
+
+std::string team_names(const Mission& m) {
+  std::string s;
+  for (const auto& a : m.agents) s += (s.empty() ? "" : ", ") + a.name;
+  return s;
+}
+
+}  // namespace
+
+std::variant<TeamScan, ParamError> team_scan_from_json(const json& j, const Mission& m) {
+  try {
+    if (!j.is_object() || !j.contains("scans")) {
+      // One agent's scan line: a team of one's.
+      if (m.team_size() > 1 && j.is_object())
+        return ParamError{"/scans", "is required: a team's scans name their agents ({\"t\", \"scans\": [{\"agent\", "
+                                    "\"agent_pose\", \"detections\"}]})"};
+      auto one = scan_from_json(j);
+      if (auto* e = std::get_if<ParamError>(&one)) return *e;
+      return TeamScan::of(std::get<Scan>(one));
+    }
+    const Object o(j, "", {"t", "scans"});
+    TeamScan ts;
+    ts.t = o.req("t", integer);
+    ts.scans = o.req("scans", [&](const json& v, const std::string& p) {
+      return list(v, p, static_cast<std::size_t>(Mission::kMaxAgents), [&](const json& sj, const std::string& sp) {
+        const Object so(sj, sp, {"agent", "agent_pose", "detections"});
+        Scan s;
+        s.t = ts.t;
+        const std::string name = so.req("agent", json_reader::name);
+        s.agent = m.agent_index(name);
+        if (s.agent < 0) fail(so.ptr("agent"), "is no agent of the mission (its agents: " + team_names(m) + ")");
+        s.agent_m = so.req("agent_pose", [](const json& a, const std::string& ap) {
+          Object ao(a, ap, {"x", "y"});
+          return Vec2{ao.req("x", num), ao.req("y", num)};  // braces: x is read first
+        });
+        so.opt("detections", s.detections_m,
+               [](const json& d, const std::string& dp) { return list(d, dp, kUnbounded, vec2); });
+        return s;
+      });
+    });
+    // In the team's order; one scan per agent.
+    std::vector<std::size_t> order(ts.scans.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return ts.scans[a].agent < ts.scans[b].agent; });
+    for (std::size_t k = 1; k < order.size(); ++k)
+      if (ts.scans[order[k]].agent == ts.scans[order[k - 1]].agent)
+        return ParamError{"/scans/" + std::to_string(std::max(order[k], order[k - 1])) + "/agent",
+                          "scans agent " + m.agents[static_cast<std::size_t>(ts.scans[order[k]].agent)].name +
+                              " a second time in this tick"};
+    std::vector<Scan> sorted;
+    for (std::size_t i : order) sorted.push_back(ts.scans[i]);
+    ts.scans = std::move(sorted);
+    if (auto e = ts.validate(m.team_size())) {
+      // Pointers into the sorted scans back to the posted ones.
+      const std::string pre = "/scans/";
+      if (e->field.rfind(pre, 0) == 0) {
+        const std::size_t end = e->field.find('/', pre.size());
+        const std::size_t k = std::stoul(e->field.substr(pre.size(), end - pre.size()));
+        e->field = pre + std::to_string(order[k]) + (end == std::string::npos ? "" : e->field.substr(end));
+      }
+      return *e;
+    }
+    return ts;
+  } catch (const Bad& b) {
+    return b.error;
+  }
+}
+
+json team_scan_to_json(const TeamScan& ts, const Mission& m) {
+  if (m.team_size() == 1 && ts.scans.size() == 1) return scan_to_json(ts.scans.front());
+  json scans = json::array();
+  for (const auto& s : ts.scans) {
+    json det = json::array();
+    for (const auto& z : s.detections_m) det.push_back(vec2_json(z));
+    scans.push_back({{"agent", m.agents[static_cast<std::size_t>(s.agent)].name},
+                     {"agent_pose", {{"x", s.agent_m.x()}, {"y", s.agent_m.y()}}},
+                     {"detections", std::move(det)}});
+  }
+  return {{"t", ts.t}, {"scans", std::move(scans)}};
 }
 
 }  // namespace unisat::api

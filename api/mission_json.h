@@ -9,7 +9,10 @@
 //    "clusters": [{"name", "spatial": {...}, "cardinality": [p0, p1, ...]}],
 //    "motion": {"model": "random_walk" | "near_constant_velocity", "sigma", "dt",
 //    "velocity_sigma"}, "survival", "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},
-//    "birth": {"enabled", "r_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"},
+//    "birth": {"enabled", "r_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"}
+//    (a team of one) or "agents": [{"name", "start", "speed", "headings", "sensor"?: {...}}]
+//    (a team of 1..8 sharing the one belief; names unique, default "uav<i>"; an agent without a
+//    sensor has the mission's), not both,
 //    "filter": {"particles", "max_hypotheses", "association": "gibbs" | "murty",
 //               "prune_threshold", "gm_threshold", "resample_ess_ratio", "entropy_cell"},
 //    "duration"}
@@ -56,5 +59,14 @@ nlohmann::json clusters_to_json(const std::vector<Cluster>& clusters);
 /// `agent` required, `detections` defaults to []. Also runs Scan::validate().
 std::variant<Scan, ParamError> scan_from_json(const nlohmann::json& j);
 nlohmann::json scan_to_json(const Scan& s);
+
+/// The scans of one tick of mission `m`: {"t", "scans": [{"agent": <name>, "agent_pose":
+/// {"x", "y"}, "detections"?: [[x, y], ...]}]} (any subset of the team, each agent at most
+/// once, in any order: they are applied in the team's order), or, for a team of one, the one
+/// scan line above. An agent the mission does not have is an error at "/scans/<i>/agent".
+std::variant<TeamScan, ParamError> team_scan_from_json(const nlohmann::json& j, const Mission& m);
+/// The stored form: a team of one's scan as scan_to_json (what was stored before teams),
+/// a team's as {"t", "scans": [...]} in the team's order.
+nlohmann::json team_scan_to_json(const TeamScan& s, const Mission& m);
 
 }  // namespace unisat::api

@@ -163,11 +163,18 @@ void apply_search_area(json& def) {
   ws["width"] = w.width_m;
   ws["height"] = w.height_m;
   ws["boundary"] = v;
-  json& agent = def["agent"];
-  if (agent.is_null()) agent = json::object();
-  if (agent.is_object() && !agent.contains("start")) {
-    const Vec2 c = w.clamp(Vec2((b.x_min + b.x_max) / 2.0, (b.y_min + b.y_max) / 2.0));
-    agent["start"] = {c.x(), c.y()};
+  // Every aircraft without a start starts at the area's point nearest its centre.
+  const Vec2 c = w.clamp(Vec2((b.x_min + b.x_max) / 2.0, (b.y_min + b.y_max) / 2.0));
+  const auto start_at_centre = [&](json& agent) {
+    if (agent.is_object() && !agent.contains("start")) agent["start"] = {c.x(), c.y()};
+  };
+  if (const auto team = def.find("agents"); team != def.end()) {
+    if (team->is_array())
+      for (json& a : *team) start_at_centre(a);
+  } else {
+    json& agent = def["agent"];
+    if (agent.is_null()) agent = json::object();
+    start_at_centre(agent);
   }
 }
 

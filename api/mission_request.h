@@ -20,7 +20,7 @@
 // workspace.boundary in metres about "origin" (vertices up to 1 mm south or west of it are moved
 // onto its axes), or about the area's south-west corner, which
 // becomes the origin, when "origin" is not given; the workspace's width and height default to the
-// area's extent and agent.start to the area's point nearest its centre; not stored: the
+// area's extent and agent.start (every agents[i].start missing) to the area's point nearest its centre; not stored: the
 // definition keeps the boundary and the origin).
 // Errors name the field with a JSON pointer into the body ("/clusters/0/cardinality/2").
 #pragma once

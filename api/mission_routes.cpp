@@ -118,11 +118,13 @@ void geo_view(MissionService& s, const HttpRequest& req, const std::string& id, 
   if (!int_param(req, "t", 0, 1000000000, -1, t, err)) return respond(std::move(err));
   if (req.param("alt") && !plan_file)
     return respond(problem(422, "query parameter alt is only for format=qgc or format=wpl", "?alt"));
+  if (req.param("agent") && !plan_file)
+    return respond(problem(422, "query parameter agent is only for format=qgc or format=wpl", "?agent"));
   if (!num_param(req, "alt", 0.001, kMaxPlanAltM, "(0, 10000] (metres above home)", alt, err))
     return respond(std::move(err));
   auto snap = s.snapshot(id, t >= 0 ? std::optional<int>(t) : std::nullopt);
   if (const auto* e = std::get_if<ApiError>(&snap)) return respond(from_error(*e));
-  if (plan_file) return respond(plan_file_export(std::get<TickSnapshot>(snap), id, format, alt));
+  if (plan_file) return respond(plan_file_export(std::get<TickSnapshot>(snap), id, format, alt, req.param("agent")));
   const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                           std::chrono::system_clock::now().time_since_epoch()).count();
   respond(geo_export(std::get<TickSnapshot>(snap), id, tracks ? GeoView::Tracks : GeoView::Plan, format, now_ms));
@@ -290,7 +292,7 @@ void add_mission_routes(Router& router, MissionService& svc) {
                  HttpResponse err;
                  if (v == MissionView::Belief   ? !known_params(req, {}, err)
                      : v == MissionView::Tracks ? !known_params(req, {"format", "t"}, err)
-                                                : !known_params(req, {"format", "t", "alt"}, err))
+                                                : !known_params(req, {"format", "t", "alt", "agent"}, err))
                    return respond(std::move(err));
                  const std::string* format = req.param("format");
                  if (format && *format != "json") return geo_view(*s, req, p.at("id"), v, *format, respond);
@@ -298,6 +300,8 @@ void add_mission_routes(Router& router, MissionService& svc) {
                    return respond(problem(422, "query parameter t is only for format=geojson, cot, qgc or wpl", "?t"));
                  if (req.param("alt"))
                    return respond(problem(422, "query parameter alt is only for format=qgc or format=wpl", "?alt"));
+                 if (req.param("agent"))
+                   return respond(problem(422, "query parameter agent is only for format=qgc or format=wpl", "?agent"));
                  answer_text(respond, s->view(p.at("id"), v));
                });
   }
@@ -330,10 +334,8 @@ void add_mission_routes(Router& router, MissionService& svc) {
                HttpResponse err;
                auto body = parse_body(req, err);
                if (!body) return respond(std::move(err));
-               auto scan = scan_from_json(*body);
-               if (auto* e = std::get_if<ParamError>(&scan))
-                 return respond(invalid(*e));
-               s->post_scan(p.at("id"), std::get<Scan>(scan), done_to(std::move(respond)));
+               // Read against the mission's team (its agents' names), by the mission.
+               s->post_scan(p.at("id"), *body, done_to(std::move(respond)));
              });
   router.add_ws(base + "/missions/{id}/replay", Role::Viewer,
                 "WebSocket: the stored ticks again, paced by mission time, with pause/seek/speed commands",

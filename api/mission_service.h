@@ -84,8 +84,10 @@ class MissionService {
   virtual JsonResult ticks(const std::string& id, int from, int to, int limit) = 0;
   /// A particle frame (api/tick_json.h) of tick `tick` (the latest when absent).
   virtual JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) = 0;
-  /// Live missions: {"tick": <tick message>, "plan": <plan view>} (api/tick_json.h).
-  virtual void post_scan(const std::string& id, const Scan& scan, JsonDone done) = 0;
+  /// Live missions: the body is a scan of the mission's team (api/mission_json.h
+  /// team_scan_from_json; a bad one is a 422 naming its field); answers {"tick": <tick
+  /// message>, "plan": <plan view>} (api/tick_json.h).
+  virtual void post_scan(const std::string& id, const nlohmann::json& body, JsonDone done) = 0;
   /// The tick stream of a mission, `particles` points per label per frame (0 = none).
   virtual WsUpgrade stream(const std::string& id, std::size_t particles) = 0;
   /// A replay of the stored ticks: the same tick messages and particle frames as the live

@@ -4,9 +4,11 @@
 
 namespace unisat::api {
 
-nlohmann::json step_json(const StepRecord& r, const AgentModel& agent) {
+namespace {
+
+nlohmann::json candidates_json(const StepRecord& r, const PlanResult& plan) {
   nlohmann::json cands = nlohmann::json::array();
-  for (const auto& c : r.plan.candidates) {
+  for (const auto& c : plan.candidates) {
     nlohmann::json cj{{"action", c.action}, {"value", c.value}};
     if (!c.objectives.empty()) cj["objectives"] = c.objectives;
     if (r.replanned) {
@@ -16,25 +18,53 @@ nlohmann::json step_json(const StepRecord& r, const AgentModel& agent) {
     }
     cands.push_back(std::move(cj));
   }
+  return cands;
+}
+
+nlohmann::json detections_json(const Scan& s) {
+  nlohmann::json det = nlohmann::json::array();
+  for (const auto& z : s.detections_m) det.push_back({z.x(), z.y()});
+  return det;
+}
+
+}  // namespace
+
+nlohmann::json step_json(const StepRecord& r, const std::vector<AgentModel>& agents) {
   nlohmann::json est = nlohmann::json::array();
   for (const auto& e : r.estimates) est.push_back(estimate_json(e));
   nlohmann::json truth = nlohmann::json::array();
   for (const auto& o : r.truth) truth.push_back({{"id", o.id}, {"x", o.pos().x()}, {"y", o.pos().y()}});
   nlohmann::json det = nlohmann::json::array();
-  for (const auto& z : r.scan.detections_m) det.push_back({z.x(), z.y()});
-  return {{"t", r.t},
-          {"agent", {{"x", r.agent_m.x()}, {"y", r.agent_m.y()}}},
-          {"action", r.action},
-          {"action_name", agent.action_name(r.action)},
-          {"replanned", r.replanned},
-          {"candidates", std::move(cands)},
-          {"detections", std::move(det)},
-          {"estimates", std::move(est)},
-          {"cardinality", r.cardinality},
-          {"entropy", r.entropy},
-          {"hypotheses", r.hypotheses},
-          {"truth", std::move(truth)},
-          {"ospa2", r.ospa2}};
+  for (const auto& s : r.scans.scans)
+    for (const auto& z : s.detections_m) det.push_back({z.x(), z.y()});
+  const AgentStep& lead = r.agents.front();
+  nlohmann::json j{{"t", r.t},
+                   {"agent", {{"x", lead.agent_m.x()}, {"y", lead.agent_m.y()}}},
+                   {"action", lead.action},
+                   {"action_name", agents.front().action_name(lead.action)},
+                   {"replanned", r.replanned},
+                   {"candidates", candidates_json(r, lead.plan)},
+                   {"detections", std::move(det)},
+                   {"estimates", std::move(est)},
+                   {"cardinality", r.cardinality},
+                   {"entropy", r.entropy},
+                   {"hypotheses", r.hypotheses},
+                   {"truth", std::move(truth)},
+                   {"ospa2", r.ospa2}};
+  if (r.agents.size() > 1) {
+    nlohmann::json team = nlohmann::json::array();
+    for (std::size_t i = 0; i < r.agents.size(); ++i) {
+      const AgentStep& a = r.agents[i];
+      team.push_back({{"name", agents[i].params().name},
+                      {"agent", {{"x", a.agent_m.x()}, {"y", a.agent_m.y()}}},
+                      {"action", a.action},
+                      {"action_name", agents[i].action_name(a.action)},
+                      {"candidates", candidates_json(r, a.plan)},
+                      {"detections", detections_json(r.scans.scans[i])}});
+    }
+    j["agents"] = std::move(team);
+  }
+  return j;
 }
 
 nlohmann::json summary_json(const SimulationSummary& s) {
@@ -109,6 +139,8 @@ nlohmann::json aggregate_json(const Aggregate& a) {
           {"reached_all_found_90", a.reached_90},
           {"t_all_found_95_mean", a.reached_95 > 0 ? nlohmann::json(a.t_all_found_95_mean) : nlohmann::json()},
           {"reached_all_found_95", a.reached_95},
+          {"t_all_found_95_censored_mean", a.t_all_found_95_censored_mean},
+          {"t_all_found_95_censored_ci95", a.t_all_found_95_censored_ci95},
           {"ospa2_curve_mean", a.ospa2_curve_mean},
           {"ospa2_curve_ci95", a.ospa2_curve_ci95}};
 }

@@ -11,8 +11,10 @@ namespace unisat::api {
 
 /// {"t", "agent": {"x", "y"}, "action", "action_name", "replanned", "candidates": [{"action",
 ///  "value", "objectives"?, "path"? (only when replanned)}], "detections", "estimates": [...],
-///  "cardinality", "entropy", "hypotheses", "truth": [{"id", "x", "y"}], "ospa2"}
-nlohmann::json step_json(const StepRecord& r, const AgentModel& agent);
+///  "cardinality", "entropy", "hypotheses", "truth": [{"id", "x", "y"}], "ospa2"}, the agent's
+/// fields the first agent's and "detections" the whole team's; a team of more than one adds
+/// "agents": [{"name", "agent", "action", "action_name", "candidates", "detections"}].
+nlohmann::json step_json(const StepRecord& r, const std::vector<AgentModel>& agents);
 /// {"summary": {"ospa2_final", "ospa2_mean", "found", "truth", "steps"}}
 nlohmann::json summary_json(const SimulationSummary& s);
 

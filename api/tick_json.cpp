@@ -16,8 +16,8 @@ static_assert(std::endian::native == std::endian::little, "particle blobs are li
 
 json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
 
-json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, const Vec2& from,
-               const std::optional<PlanOutlook>& outlook) {
+json plan_json(const TickContext& ctx, const AgentModel& agent, const PlanResult& plan, int planned_at,
+               const Vec2& from, const std::optional<PlanOutlook>& outlook) {
   json cands = json::array();
   json waypoints = json::array();
   for (const auto& c : plan.candidates) {
@@ -26,7 +26,7 @@ json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, c
     const auto step = static_cast<std::size_t>(std::max(1, ctx.sample_interval));
     for (std::size_t i = step - 1; i < c.path.size(); i += step) path.push_back(point(c.path[i]));
     if (!c.path.empty() && c.path.size() % step != 0) path.push_back(point(c.path.back()));
-    json cj{{"action", c.action}, {"action_name", ctx.agent.action_name(c.action)}, {"value", c.value}};
+    json cj{{"action", c.action}, {"action_name", agent.action_name(c.action)}, {"value", c.value}};
     if (!c.objectives.empty()) cj["objectives"] = c.objectives;
     cj["path"] = std::move(path);
     cands.push_back(std::move(cj));
@@ -37,7 +37,7 @@ json plan_json(const TickContext& ctx, const PlanResult& plan, int planned_at, c
   json j{{"planned_at", planned_at},
          {"from", point(from)},
          {"best", plan.best},
-         {"action_name", ctx.agent.action_name(plan.best)},
+         {"action_name", agent.action_name(plan.best)},
          {"waypoints", std::move(waypoints)},
          {"candidates", std::move(cands)}};
   if (outlook) j["outlook"] = outlook_json(*outlook);
@@ -59,20 +59,23 @@ float get_float(const std::string& blob, std::size_t at) {
 
 }  // namespace
 
-json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
+json tick_json(const TickContext& ctx, const EngineStep& step, const TeamScan& scans, const std::vector<TruthObject>* truth,
                std::optional<double> ospa2) {
   json det = json::array();
-  for (const auto& z : scan.detections_m) det.push_back(point(z));
+  for (const auto& s : scans.scans)
+    for (const auto& z : s.detections_m) det.push_back(point(z));
   json est = json::array();
   for (const auto& e : step.estimates) est.push_back(estimate_json(e));
   json lmb = json::array();
   for (const auto& c : step.lmb.components) lmb.push_back(lmb_component_json(c));
+  const AgentStep& lead = step.agents.front();
+  const AgentModel& lead_model = ctx.agents.front();
   // The plan in force was made at the last replanning time: a multiple of the interval.
   json j{{"type", "tick"},
          {"t", step.t},
-         {"agent", {{"x", step.agent_m.x()}, {"y", step.agent_m.y()}}},
-         {"action", step.action},
-         {"action_name", ctx.agent.action_name(step.action)},
+         {"agent", {{"x", lead.agent_m.x()}, {"y", lead.agent_m.y()}}},
+         {"action", lead.action},
+         {"action_name", lead_model.action_name(lead.action)},
          {"replanned", step.replanned},
          {"plan", json()},
          {"detections", std::move(det)},
@@ -84,8 +87,30 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan,
          {"areas", areas_json(step.search)},
          {"mission", mission_summary_json(step.search)}};
   if (step.stop) j["stop"] = *step.stop;
-  if (!step.plan.candidates.empty())
-    j["plan"] = plan_json(ctx, step.plan, step.planned_at, step.planned_from, step.outlook);
+  if (!lead.plan.candidates.empty())
+    j["plan"] = plan_json(ctx, lead_model, lead.plan, step.planned_at, lead.planned_from, step.outlook);
+  if (step.agents.size() > 1) {
+    json team = json::array();
+    std::size_t next_scan = 0;
+    for (std::size_t i = 0; i < step.agents.size(); ++i) {
+      const AgentStep& a = step.agents[i];
+      const AgentModel& model = ctx.agents[i];
+      json adet = json::array();
+      if (next_scan < scans.scans.size() && scans.scans[next_scan].agent == static_cast<int>(i))
+        for (const auto& z : scans.scans[next_scan++].detections_m) adet.push_back(point(z));
+      json aj{{"name", model.params().name},
+              {"agent", {{"x", a.agent_m.x()}, {"y", a.agent_m.y()}}},
+              {"scanned", a.scanned},
+              {"action", a.action},
+              {"action_name", model.action_name(a.action)},
+              {"plan", json()},
+              {"detections", std::move(adet)}};
+      if (!a.plan.candidates.empty()) aj["plan"] = plan_json(ctx, model, a.plan, step.planned_at, a.planned_from, std::nullopt);
+      team.push_back(std::move(aj));
+    }
+    j["agents"] = std::move(team);
+    j["plan_rounds"] = step.plan_rounds;
+  }
   if (truth) {
     json tj = json::array();
     for (const auto& o : *truth) tj.push_back({{"id", o.id}, {"x", o.pos().x()}, {"y", o.pos().y()}});
@@ -190,11 +215,13 @@ json belief_view(const json& tick) {
 json tracks_view(const json& tick) { return {{"t", tick.at("t")}, {"tracks", tick.at("estimates")}}; }
 
 json plan_view(const json& tick) {
-  return {{"t", tick.at("t")},
-          {"agent", tick.at("agent")},
-          {"action", tick.at("action")},
-          {"action_name", tick.at("action_name")},
-          {"plan", tick.at("plan")}};
+  json v{{"t", tick.at("t")},
+         {"agent", tick.at("agent")},
+         {"action", tick.at("action")},
+         {"action_name", tick.at("action_name")},
+         {"plan", tick.at("plan")}};
+  if (tick.contains("agents")) v["agents"] = tick.at("agents");
+  return v;
 }
 
 }  // namespace unisat::api

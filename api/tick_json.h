@@ -7,6 +7,12 @@
 //    "replanned", "plan": <plan>, "detections": [[x, y], ...], "estimates": [<estimate>],
 //    "lmb": [<component>], "cardinality": [p0, ...], "entropy", "hypotheses",
 //    "truth"?: [{"id", "x", "y"}], "ospa2"?}              (truth and ospa2 when simulated)
+//   A team of more than one agent: "agent", "action", "action_name" and "plan" are the first
+//   agent's (its plan's "outlook" the team's), "detections" every scan's in the team's order,
+//   and the tick adds "agents": [{"name", "agent": {"x", "y"}, "scanned" (a scan of it was in
+//   this tick; otherwise its last known position), "action", "action_name", "plan": <plan>
+//   without "outlook" | null, "detections": its own}] and "plan_rounds" (team_planner.h). A
+//   team of one's tick is what it was before teams.
 // Plan: {"planned_at", "from": [x, y], "best", "action_name", "waypoints": [[x, y], ...]
 //        (the chosen trajectory, one point per step after "from"), "candidates": [{"action",
 //        "action_name", "value", "objectives"?, "path": [[x, y], ...] ("from", then the
@@ -28,11 +34,11 @@
 namespace unisat::api {
 
 struct TickContext {
-  const AgentModel& agent;
+  const std::vector<AgentModel>& agents;  ///< the team, by agent index
   int sample_interval = 10;  ///< the planner's: candidate paths are sent at these points
 };
 
-nlohmann::json tick_json(const TickContext& ctx, const EngineStep& step, const Scan& scan,
+nlohmann::json tick_json(const TickContext& ctx, const EngineStep& step, const TeamScan& scans,
                          const std::vector<TruthObject>* truth, std::optional<double> ospa2);
 
 /// One label's downsampled cloud: float32 x, y, w triples, little-endian (the database's
@@ -54,7 +60,7 @@ std::vector<ParticleSample> cut_samples(const std::vector<ParticleSample>& s, st
 nlohmann::json particles_json(int t, const std::vector<ParticleSample>& labels);
 
 /// The views of a tick message: {"t", "cardinality", "entropy", "hypotheses", "lmb"},
-/// {"t", "tracks": estimates}, {"t", "agent", "action", "action_name", "plan"}.
+/// {"t", "tracks": estimates}, {"t", "agent", "action", "action_name", "plan", "agents"? (a team)}.
 nlohmann::json belief_view(const nlohmann::json& tick);
 nlohmann::json tracks_view(const nlohmann::json& tick);
 nlohmann::json plan_view(const nlohmann::json& tick);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "api/json_reader.h"
+#include "api/tick_team.h"
 #include "engine/models/polygon.h"
 #include "engine/models/workspace.h"
 
@@ -318,30 +319,49 @@ json tracks_geojson(const GeoOrigin& origin, const json& tick, const json& defin
                                                       {"kind", "ellipse"},
                                                       {"sigma", kEllipseSigmas}}));
   }
+  for (const TickAircraft& a : tick_aircraft(tick)) {
+    json point = finite(a.pos) ? json{{"type", "Point"}, {"coordinates", position(frame, a.pos)}} : json();
+    features.push_back(
+        feature(std::move(point), {{"role", "agent"}, {"name", a.name}, {"action_name", a.action_name}, {"t", tick.at("t")}}));
+  }
   return collection(std::move(features));
 }
 
-json plan_geojson(const GeoOrigin& origin, const json& tick) {
-  const json& plan = tick.at("plan");
-  json features = json::array();
-  if (plan.is_null()) return collection(std::move(features));
-  const EnuFrame frame(origin);
+namespace {
+
+/// The features of one plan; `agent` names its aircraft in each (a team's), or is empty.
+void plan_features(const EnuFrame& frame, const json& plan, const std::string& agent, json& features) {
+  if (plan.is_null()) return;
+  const auto with_agent = [&](json props) {
+    if (!agent.empty()) props["agent"] = agent;
+    return props;
+  };
   Ring chosen{vec2(plan.at("from"))};
   for (const json& p : plan.at("waypoints")) chosen.push_back(vec2(p));
-  features.push_back(
-      feature(path_line(frame, std::move(chosen)), {{"role", "plan"},
-                                                    {"planned_at", plan.at("planned_at")},
-                                                    {"action", plan.at("best")},
-                                                    {"action_name", plan.at("action_name")}}));
+  features.push_back(feature(path_line(frame, std::move(chosen)), with_agent({{"role", "plan"},
+                                                                              {"planned_at", plan.at("planned_at")},
+                                                                              {"action", plan.at("best")},
+                                                                              {"action_name", plan.at("action_name")}})));
   for (const json& c : plan.at("candidates")) {
     Ring path;
     for (const json& p : c.at("path")) path.push_back(vec2(p));
-    features.push_back(feature(path_line(frame, std::move(path)),
-                               {{"role", "candidate"},
-                                {"action", c.at("action")},
-                                {"action_name", c.at("action_name")},
-                                {"value", c.at("value")},
-                                {"chosen", c.at("action") == plan.at("best")}}));
+    features.push_back(feature(path_line(frame, std::move(path)), with_agent({{"role", "candidate"},
+                                                                              {"action", c.at("action")},
+                                                                              {"action_name", c.at("action_name")},
+                                                                              {"value", c.at("value")},
+                                                                              {"chosen", c.at("action") == plan.at("best")}})));
+  }
+}
+
+}  // namespace
+
+json plan_geojson(const GeoOrigin& origin, const json& tick) {
+  json features = json::array();
+  const EnuFrame frame(origin);
+  if (tick.contains("agents")) {
+    for (const TickAircraft& a : tick_aircraft(tick)) plan_features(frame, *a.plan, a.name, features);
+  } else {
+    plan_features(frame, tick.at("plan"), "", features);
   }
   return collection(std::move(features));
 }

@@ -24,13 +24,16 @@
 //                                  local ENU, as in the tick; r the existence probability)
 //   {role: "ellipse", label, kind: "ellipse", sigma: 2}  the estimate's 2-sigma covariance
 //                                  ellipse (Polygon of 64 vertices), right after its Point
+//   {role: "agent", name, action_name, t}  per aircraft of the team (Point at its position;
+//                                  api/tick_team.h), after the estimates
 // An estimate whose mean is not finite (a NaN is null in the tick) has a null geometry, and its
 // ellipse is left out, as it is when the covariance is not finite and positive definite.
 //
 // plan_geojson(origin, tick): a FeatureCollection of the plan in force (empty when it is null):
 //   {role: "plan", planned_at, action, action_name}  LineString: plan.from, then plan.waypoints
 //   {role: "candidate", action, action_name, value, chosen}  LineString per candidate's path
-// (a path of one position is that position twice, an empty one a null geometry).
+// (a path of one position is that position twice, an empty one a null geometry). A team's tick
+// gives every aircraft's plan so, each feature with its aircraft's "agent" name.
 //
 // `tick` is a stored tick message and `definition` a stored mission definition (the full form
 // of api/mission_request.h), trusted to have that shape: a well-formed one throws nothing, one

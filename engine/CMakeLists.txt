@@ -36,6 +36,7 @@ add_library(unisat_engine
   planning/plan_outlook.cpp
   planning/planner.cpp
   planning/simple_planners.cpp
+  planning/team_planner.cpp
   planning/unisat_planner.cpp
   simulation/ground_truth.cpp
   simulation/monte_carlo.cpp

@@ -78,6 +78,7 @@ foreach(t
     test_openapi
     test_plan_files
     test_planner
+    test_team_planner
     test_polygon
     test_ospa2
     test_replay_command

@@ -113,3 +113,24 @@ TEST_CASE("filter rejects bad input with the field named and a non-zero exit", "
     CHECK(run("nosuchcommand").exit_code == 2);
   }
 }
+
+TEST_CASE("filter runs a team's scans and names a bad one's aircraft", "[cli][team]") {
+  nlohmann::json m = nlohmann::json::parse(slurp(kDemo + "mission.json"));
+  m.erase("agent");
+  m["agents"] = nlohmann::json::parse(R"([{"name": "alpha", "start": [600, 600]}, {"name": "bravo", "start": [300, 300]}])");
+  const auto mission = write("team-mission.json", m.dump());
+  std::string scans;
+  for (int t = 0; t < 10; ++t)
+    scans += nlohmann::json{{"t", t},
+                            {"scans", {{{"agent", "alpha"}, {"agent_pose", {{"x", 600}, {"y", 600}}}},
+                                       {{"agent", "bravo"}, {"agent_pose", {{"x", 300 + t}, {"y", 300}}}}}}}
+                 .dump() + "\n";
+  const Result ok = run("filter --mission " + mission.string() + " --scans " + write("team.jsonl", scans).string());
+  REQUIRE(ok.exit_code == 0);
+  CHECK(std::count(ok.out.begin(), ok.out.end(), '\n') == 10);
+  const std::string bad = R"({"t": 0, "scans": [{"agent": "charlie", "agent_pose": {"x": 1, "y": 1}}]})";
+  const Result r = run("filter --mission " + mission.string() + " --scans " + write("team-bad.jsonl", bad + "\n").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("team-bad.jsonl:1: /scans/0/agent"));
+  CHECK_THAT(r.err, Catch::Contains("alpha, bravo"));
+}

@@ -91,13 +91,15 @@ TEST_CASE("the CoT push sends every event of every tick as a UDP datagram", "[co
   const std::string id = create(c, with_origin(20));
   REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
   wait_for(c, id, [](const json& m) { return in_state(m, "finished"); });
-  const std::size_t expected = estimates_of(c, id, 20);
-  REQUIRE(expected > 0);
+  const std::size_t estimates = estimates_of(c, id, 20);
+  REQUIRE(estimates > 0);
+  const std::size_t expected = estimates + 20;  // and the aircraft's event of every tick
   const std::string got = read_until(udp.fd, [&](const std::string& t) { return count(t, "<event ") >= expected; });
   CHECK(count(got, "<event ") == expected);
   CHECK(count(got, "uid=\"unisat-" + id + "-") == expected);
   CHECK(got.find("unisat-" + plain) == std::string::npos);
-  CHECK(count(got, "type=\"a-u-G\"") == expected);
+  CHECK(count(got, "type=\"a-u-G\"") == estimates);
+  CHECK(count(got, "uid=\"unisat-" + id + "-agent-uav1\" type=\"a-f-A-M-F-Q\"") == 20);
   const std::string metrics = c.get("/metrics").body;
   CHECK(metrics.find("unisat_cot_events_sent_total " + std::to_string(expected) + "\n") != std::string::npos);
   CHECK(metrics.find("unisat_cot_events_dropped_total 0\n") != std::string::npos);
@@ -114,7 +116,7 @@ TEST_CASE("the CoT push over TCP writes the events on one connection", "[cot]") 
   const std::string id = create(c, with_origin(15));
   REQUIRE(c.post("/api/v1/missions/" + id + "/start", "").status == 200);
   wait_for(c, id, [](const json& m) { return in_state(m, "finished"); });
-  const std::size_t expected = estimates_of(c, id, 15);
+  const std::size_t expected = estimates_of(c, id, 15) + 15;  // and the aircraft's event of every tick
   const std::string got = read_until(conn, [&](const std::string& t) { return count(t, "</event>") >= expected; });
   close(conn);
   CHECK(count(got, "</event>") == expected);

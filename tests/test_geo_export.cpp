@@ -69,7 +69,7 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
     areas += role == "search_area";
     clusters += role == "cluster";
   }
-  CHECK(points == last.at("estimates").size());
+  CHECK(points == last.at("estimates").size() + 1);  // and the aircraft
   CHECK(areas == 1);
   CHECK(clusters == def.at("clusters").size());
 
@@ -94,7 +94,8 @@ TEST_CASE("a mission with a geodetic origin exports its tracks and plan as GeoJS
   CHECK(cot.header("content-type") == "application/vnd.unisat.cot-events; charset=utf-8");
   std::size_t events = 0;
   for (std::size_t at = 0; (at = cot.body.find("<event ", at)) != std::string::npos; ++at) ++events;
-  CHECK(events == last.at("estimates").size());
+  CHECK(events == last.at("estimates").size() + 1);  // and the aircraft
+  CHECK(cot.body.find("uid=\"unisat-" + id + "-agent-uav1\" type=\"a-f-A-M-F-Q\"") != std::string::npos);
   CHECK(cot.body.find("type=\"a-u-G\"") != std::string::npos);
   CHECK(cot.body.find("how=\"m-f\"") != std::string::npos);
   CHECK(cot.body.find("uid=\"unisat-" + id + "-") != std::string::npos);

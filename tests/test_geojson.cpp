@@ -138,7 +138,7 @@ TEST_CASE("a tick's FeatureCollection: RFC 7946 structure and properties", "[geo
   const json fc = tracks_geojson(kOrigin, t, definition());
   CHECK(fc.at("type") == "FeatureCollection");
   const json& fs = fc.at("features");
-  REQUIRE(fs.size() == 1 + 4 + 2 * 2);
+  REQUIRE(fs.size() == 1 + 4 + 2 * 2 + 1);
   for (const json& f : fs) {
     CHECK(f.at("type") == "Feature");
     check_geometry(f.at("geometry"));
@@ -169,13 +169,17 @@ TEST_CASE("a tick's FeatureCollection: RFC 7946 structure and properties", "[geo
   CHECK(fs[6].at("geometry").at("coordinates")[0].size() == 65);  // 64 vertices, closed
   CHECK(fs[7].at("properties").at("label") == "b3:0");
   CHECK(fs[8].at("properties").at("kind") == "ellipse");
+  // The aircraft (a team of one: "uav1") after the estimates.
+  CHECK(fs[9].at("geometry").at("type") == "Point");
+  CHECK(fs[9].at("properties").at("role") == "agent");
+  CHECK(fs[9].at("properties").at("name") == "uav1");
 
   // Positions are rounded to 1e-9 degree.
   for (const json& p : fs[6].at("geometry").at("coordinates")[0])
     for (const json& d : p)
       CHECK(std::abs(d.get<double>() * 1e9 - std::round(d.get<double>() * 1e9)) < 1e-3);
-  // Nothing of the tick without estimates but the definition's shapes.
-  CHECK(tracks_geojson(kOrigin, tick(0, json::array()), definition()).at("features").size() == 5);
+  // Nothing of the tick without estimates but the definition's shapes and the aircraft.
+  CHECK(tracks_geojson(kOrigin, tick(0, json::array()), definition()).at("features").size() == 6);  // the area, four clusters, the aircraft
 }
 
 TEST_CASE("positions are [lon, lat]: east increases lon, north lat, by the right amounts",
@@ -550,12 +554,12 @@ TEST_CASE("GDAL reads the FeatureCollections back (ogrinfo, Debian package gdal-
   const json fc = tracks_geojson(kOrigin, t, definition());
   const auto file = unisat::test::write_scratch("tracks.geojson", fc.dump());
   const std::string summary = run("-ro -al -so " + file.string());
-  CHECK_THAT(summary, Catch::Contains("Feature Count: 9"));
+  CHECK_THAT(summary, Catch::Contains("Feature Count: 10"));
   CHECK_THAT(summary, Catch::Contains("WGS 84"));
   const std::string all = run("-ro -al " + file.string());
   CHECK(count(all, "\n  POLYGON ((") == 1 + 3 + 2);
   CHECK(count(all, "\n  MULTIPOLYGON (((") == 1);
-  CHECK(count(all, "\n  POINT (") == 2);
+  CHECK(count(all, "\n  POINT (") == 3);  // two estimates and the aircraft
   CHECK_THAT(all, Catch::Contains("b3:<&\"0'>"));
   // The first estimate's point, as GDAL prints it.
   const auto at = all.find("\n  POINT (");

@@ -705,3 +705,159 @@ TEST_CASE("clusters the sensor never sees keep their prior for 500 scans", "[fil
   for (const auto& e : est) found += e.kind == TrackKind::Gm && (e.moments.pos_mean() - truth[1]).norm() < 15.0 ? 1 : 0;
   CHECK(found >= 2);
 }
+
+namespace {
+
+/// A team of two agents (uav1, uav2) over `m`, the second with a sensor of its own.
+Mission team_of_two(Mission m) {
+  m.agents.resize(2);
+  m.agents[1].name = "uav2";
+  SensorParams own = m.sensor;
+  own.r_in = 60.0;
+  own.r_out = 100.0;
+  own.p_d = 0.9;
+  m.agents[1].sensor = own;
+  REQUIRE(!m.validate());
+  return m;
+}
+
+Scan agent_scan(int agent, int t, Vec2 at, std::vector<Vec2> z = {}) {
+  Scan s = scan_at(t, at, std::move(z));
+  s.agent = agent;
+  return s;
+}
+
+/// pmf and LMB (r, and the mean of every label) of two filters equal to `tol`.
+void check_same_belief(const GlmbFilter& a, const GlmbFilter& b, double tol) {
+  const auto pa = a.belief().cardinality(), pb = b.belief().cardinality();
+  REQUIRE(pa.size() == pb.size());
+  for (std::size_t n = 0; n < pa.size(); ++n) CHECK_THAT(pa[n], WithinAbs(pb[n], tol));
+  const Lmb la = to_lmb(a.belief()), lb = to_lmb(b.belief());
+  REQUIRE(la.components.size() == lb.components.size());
+  for (const auto& c : la.components) {
+    const auto it = std::find_if(lb.components.begin(), lb.components.end(), [&](const LmbComponent& k) { return k.label == c.label; });
+    REQUIRE(it != lb.components.end());
+    INFO(c.label.str());
+    CHECK_THAT(c.r, WithinAbs(it->r, tol));
+    CHECK_THAT((c.moments().pos_mean() - it->moments().pos_mean()).norm(), WithinAbs(0.0, tol));
+    CHECK_THAT(c.moments().pos_cov().norm() - it->moments().pos_cov().norm(), WithinAbs(0.0, tol));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a team's scans update the belief one sensor after the other, exactly when nothing is truncated",
+          "[filter][team]") {
+  // Overlapping fields of view, each agent with its own sensor: the team step equals the
+  // brute-force update with the first scan (after the prediction) then the second (no time
+  // passing). (The other order differs here by about 1e-5: a GM track's P_D is taken at its
+  // mean, which the first sensor's update moves; the order-independence is checked below where
+  // it holds exactly.)
+  const Mission m = team_of_two(exact_mission(1.0));
+  const FactoredGlmb start = three_factors(700, Vec2(640, 600));
+  const Scan s0 = agent_scan(0, 2, Vec2(650, 600), {{601, 599}, {580, 500}});
+  const Scan s1 = agent_scan(1, 2, Vec2(690, 610), {{699, 602}});
+  GlmbFilter f(m, start, 1);
+  REQUIRE(f.step(TeamScan{2, {s0, s1}}) == std::nullopt);
+  Mission m1 = m;  // the brute force reads the scan's sensor from the mission
+  m1.sensor = m.sensor_of(1);
+  std::vector<brute::Hyp> ref = brute::step(brute::step(brute::product(start), s0, 2, m), s1, 0, m1);
+  check_against(f, ref, true);
+}
+
+TEST_CASE("with disjoint fields of view the order of the agents' scans does not change the belief", "[filter][team]") {
+  // A cluster of expected objects (SMC) and a found object (GM) under each agent, the fields of
+  // view 450 m apart, with the filter's own truncation (pruning, the hypothesis cap) on.
+  // Detections fall on the GM tracks only (40 m or more from any particle: outside the SMC gates)
+  // and the clouds get negative information without resampling (resample_ess_ratio 0), so every
+  // term is deterministic: the belief after (uav1, uav2) equals the one after (uav2, uav1).
+  Mission base = test::small_mission({0.2, 0.5, 0.3}, 10.0);
+  base.prior.clusters.push_back(test::gaussian_cluster("east", Vec2(1000, 380), 10, {0.3, 0.7}));
+  base.birth.enabled = false;
+  base.filter.resample_ess_ratio = 0.0;
+  base.filter.particles = 400;
+  const Mission m = team_of_two(base);
+  // Scans are applied in the team's order, so the reverse order is the same team with its two
+  // agents swapped (and the scans' agent indices with them).
+  Mission swapped = m;
+  std::swap(swapped.agents[0], swapped.agents[1]);
+  REQUIRE(!swapped.validate());
+  FactoredGlmb start = GlmbFilter(m, 11).belief();
+  start.factors.push_back(gm_factor({{Label::prior(7, 1), {600, 680}}}, {{{}, 0.3}, {{0}, 0.7}}));
+  start.factors.push_back(gm_factor({{Label::prior(8, 1), {1000, 460}}}, {{{}, 0.4}, {{0}, 0.6}}));
+  const Vec2 west(600, 640), east(1000, 420);
+  GlmbFilter a(m, start, 11), b(swapped, start, 11);
+  for (int t = 1; t < 7; ++t) {
+    const std::vector<Vec2> zw = t % 2 == 0 ? std::vector<Vec2>{{602, 679}} : std::vector<Vec2>{};
+    const std::vector<Vec2> ze = t % 3 == 0 ? std::vector<Vec2>{{1001, 462}} : std::vector<Vec2>{};
+    REQUIRE(a.step(TeamScan{t, {agent_scan(0, t, west, zw), agent_scan(1, t, east, ze)}}) == std::nullopt);
+    REQUIRE(b.step(TeamScan{t, {agent_scan(0, t, east, ze), agent_scan(1, t, west, zw)}}) == std::nullopt);
+    INFO("t = " << t);
+    check_same_belief(a, b, 1e-9);
+  }
+  // The clouds did see the agents (negative information lowered their existence).
+  const Lmb lmb = to_lmb(a.belief());
+  for (const auto& c : lmb.components)
+    if (c.label == Label::prior(0, 1)) CHECK(c.r < 0.8 - 0.01);
+}
+
+TEST_CASE("a team scan is checked as a whole and a bad one changes nothing", "[filter][team]") {
+  const Mission m = team_of_two(test::small_mission());
+  GlmbFilter f(m, 3);
+  REQUIRE(f.step(TeamScan{0, {agent_scan(0, 0, Vec2(600, 600))}}) == std::nullopt);  // a subset of the team
+  const auto before = f.belief().cardinality();
+  const auto bad = [&](TeamScan ts, const std::string& field) {
+    const auto e = f.step(ts);
+    REQUIRE(e);
+    CHECK(e->field == field);
+    CHECK(f.belief().cardinality() == before);
+    CHECK(f.updates() == 1);
+  };
+  bad(TeamScan{1, {agent_scan(2, 1, Vec2(600, 600))}}, "/scans/0/agent");
+  bad(TeamScan{1, {agent_scan(1, 1, Vec2(600, 600)), agent_scan(0, 1, Vec2(600, 600))}}, "/scans/1/agent");
+  bad(TeamScan{1, {agent_scan(0, 1, Vec2(600, 600)), agent_scan(0, 1, Vec2(600, 600))}}, "/scans/1/agent");
+  bad(TeamScan{1, {agent_scan(0, 1, Vec2(600, 600)), agent_scan(1, 2, Vec2(600, 600))}}, "/scans/1/t");
+  bad(TeamScan{1, {}}, "/scans");
+  bad(TeamScan{0, {agent_scan(1, 0, Vec2(600, 600))}}, "/t");  // not after the belief
+  // A second scan with zero likelihood (P_D = 1 and an object surely there) fails the whole
+  // step: the first scan's update is undone too.
+  Mission certain = team_of_two(test::small_mission({0.0, 1.0}, 5.0));
+  certain.sensor.p_d = 1.0;
+  certain.agents[1].sensor->p_d = 1.0;
+  certain.agents[1].sensor->r_in = 100.0;
+  certain.agents[1].sensor->r_out = 120.0;
+  certain.sensor.clutter_rate = 1e-9;
+  certain.agents[1].sensor->clutter_rate = 1e-9;
+  certain.birth.enabled = false;
+  GlmbFilter g(certain, 5);
+  const auto prior = g.belief().cardinality();
+  const auto e = g.step(TeamScan{0, {agent_scan(0, 0, Vec2(600, 600), {{601, 600}}), agent_scan(1, 0, Vec2(600, 600))}});
+  REQUIRE(e);
+  CHECK(e->field == "/scans/1/detections");
+  CHECK(g.belief().cardinality() == prior);
+  CHECK(g.updates() == 0);
+  // One scan: the team form's pointer names it, the one scan's its own field.
+  const auto one = g.step(TeamScan{0, {agent_scan(0, 0, Vec2(600, 600))}});
+  REQUIRE(one);
+  CHECK(one->field == "/scans/0/detections");
+  const auto line = g.step(agent_scan(0, 0, Vec2(600, 600)));
+  REQUIRE(line);
+  CHECK(line->field == "/detections");
+  CHECK(g.updates() == 0);
+  REQUIRE(g.step(TeamScan{0, {agent_scan(0, 0, Vec2(600, 600), {{601, 600}}), agent_scan(1, 0, Vec2(600, 600), {{600, 601}})}}) ==
+          std::nullopt);
+}
+
+TEST_CASE("a team of one's team scan is the same step as its scan, bit for bit", "[filter][team]") {
+  const Mission m = test::small_mission({0.1, 0.3, 0.6}, 30.0);
+  GlmbFilter a(m, 9), b(m, 9);
+  Rng rng(4);
+  const SensorModel sensor(m.sensor);
+  const std::vector<Vec2> truth{{605, 590}, {580, 620}};
+  for (int t = 0; t < 20; ++t) {
+    const Scan s = simulate_scan(t, Vec2(560 + 5 * t, 600), truth, sensor, rng).scan;
+    REQUIRE(a.step(s) == std::nullopt);
+    REQUIRE(b.step(TeamScan::of(s)) == std::nullopt);
+  }
+  check_same_belief(a, b, 0.0);
+}

@@ -661,3 +661,110 @@ TEST_CASE("unisat serve refuses a file that is not SQLite, a corrupt one or a ne
   std::ofstream(corrupt, std::ios::binary) << bytes;
   refused(corrupt.string(), "malformed");
 }
+
+namespace {
+
+/// A Base Config mission flown by two aircraft (the second with a sensor of its own).
+json team_mission(json def) {
+  def.erase("agent");
+  def["agents"] = json::parse(R"([{"name": "alpha", "start": [600, 600], "speed": 10},
+      {"name": "bravo", "start": [300, 900], "speed": 12, "headings": 8,
+       "sensor": {"p_d": 0.9, "r_in": 70, "r_out": 110, "sigma": 4, "clutter_rate": 0.01}}])");
+  return def;
+}
+
+/// A live team's scans: alpha every tick, bravo every other tick, with a detection now and then.
+std::vector<std::string> team_scans(int n) {
+  std::vector<std::string> out;
+  for (int t = 0; t < n; ++t) {
+    json scans = json::array();
+    scans.push_back({{"agent", "alpha"}, {"agent_pose", {{"x", 600 + 5 * t}, {"y", 600}}},
+                     {"detections", t % 4 == 0 ? json::array({json::array({610 + 5 * t, 598})}) : json::array()}});
+    if (t % 2 == 0) scans.push_back({{"agent", "bravo"}, {"agent_pose", {{"x", 300}, {"y", 900 - 6 * t}}}});
+    out.push_back(json{{"t", t}, {"scans", scans}}.dump());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a two-agent mission resumes after SIGKILL and replays byte for byte like a one-agent one", "[history][team]") {
+  const auto db = fresh_db("history-team.db");
+  const auto scans = team_scans(24);
+  std::string sim, live;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    sim = create(c, team_mission(short_mission(40, 25, 41)));
+    json ld = team_mission(live_definition(9));
+    ld["duration"] = 24;
+    live = create(c, ld);
+    REQUIRE(c.post(kApi + live + "/start", "").status == 200);
+    for (std::size_t i = 0; i < 12; ++i) {
+      const auto r = c.post(kApi + live + "/scans", scans[i]);
+      INFO(r.body);
+      REQUIRE(r.status == 200);
+    }
+    REQUIRE(c.post(kApi + sim + "/start", "").status == 200);
+    wait_for(c, sim, [](const json& j) { return j.at("ticks").get<int>() >= 8; });
+    server.kill_now();
+  }
+  CHECK(stored_problems(db).empty());
+  ServerProcess server(db);
+  HttpClient c(server.port());
+  REQUIRE(mission(c, sim).at("state") == "interrupted");
+  const auto resumed = c.post(kApi + sim + "/resume", R"({"speed": 0})");
+  INFO(resumed.body);
+  REQUIRE(resumed.status == 200);
+  CHECK(wait_for(c, sim, [](const json& j) { return !in_state(j, "running"); }, 120s).at("state") == "finished");
+  const std::string ref = create(c, team_mission(short_mission(40, 0, 41)));
+  run_to_end(c, ref);
+  const auto a = stored_ticks(c, sim), b = stored_ticks(c, ref);
+  REQUIRE(a.size() == 40);
+  CHECK(a == b);
+  // Every tick holds the team: both aircraft, their plans, the first one's at the top level.
+  for (const auto& text : a) {
+    const json t = json::parse(text);
+    REQUIRE(t.at("agents").size() == 2);
+    CHECK(t.at("agents")[0].at("name") == "alpha");
+    CHECK(t.at("agents")[1].at("name") == "bravo");
+    CHECK(t.at("agents")[0].at("agent") == t.at("agent"));
+    CHECK(t.at("agents")[0].at("plan") == [&] {
+      json p = t.at("plan");
+      if (p.is_object()) p.erase("outlook");
+      return p;
+    }());
+    CHECK(t.at("agents")[1].at("scanned") == true);
+  }
+
+  // The live team resumes and takes the rest of its scans like an uninterrupted one.
+  REQUIRE(c.post(kApi + live + "/resume", "").status == 200);
+  for (std::size_t i = 12; i < scans.size(); ++i) REQUIRE(c.post(kApi + live + "/scans", scans[i]).status == 200);
+  json ld = team_mission(live_definition(9));
+  ld["duration"] = 24;
+  const std::string live_ref = create(c, ld);
+  REQUIRE(c.post(kApi + live_ref + "/start", "").status == 200);
+  for (const auto& s : scans) REQUIRE(c.post(kApi + live_ref + "/scans", s).status == 200);
+  const auto la = stored_ticks(c, live), lb = stored_ticks(c, live_ref);
+  REQUIRE(la.size() == 24);
+  CHECK(la == lb);
+  CHECK(json::parse(la[1]).at("agents")[1].at("scanned") == false);  // bravo scans every other tick
+
+  // The replay sends the stored ticks byte for byte, as for one aircraft.
+  Frames fwd;
+  WsClient replay(server.port(), kApi + sim + "/replay?speed=16");
+  read_frames(replay, fwd, ended);
+  REQUIRE(fwd.ticks.size() == 40);
+  for (int t = 0; t < 40; ++t) CHECK(json::parse(fwd.ticks[t]) == json::parse(a[static_cast<std::size_t>(t)]));
+
+  // Export and import: the team comes back and replays the same.
+  const auto bundle = c.get(kApi + sim + "/export");
+  REQUIRE(bundle.status == 200);
+  const auto imported = c.post(kApi + "import", bundle.body);
+  INFO(imported.body);
+  REQUIRE(imported.status == 201);
+  const std::string copy = imported.json().at("id");
+  CHECK(stored_ticks(c, copy) == a);
+  CHECK(c.get(kApi + copy + "/definition").json().at("agents").size() == 2);
+  CHECK(server.stop() == 0);
+}

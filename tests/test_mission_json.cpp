@@ -18,6 +18,7 @@ using unisat::Scan;
 using unisat::SmcEntropy;
 using unisat::UniformPolygonSpatial;
 using unisat::Vec2;
+using unisat::TeamScan;
 namespace api = unisat::api;
 
 namespace {
@@ -99,9 +100,9 @@ TEST_CASE("mission_from_json reads the documented example") {
   CHECK(m.birth.enabled);
   CHECK(m.birth.r_b == 0.05);
   CHECK(m.birth.sigma_m == 0.0);
-  CHECK(m.agent.start_m == Vec2(600, 600));
-  CHECK(m.agent.speed_mps == 10.0);
-  CHECK(m.agent.headings == 12);
+  CHECK(m.agents[0].start_m == Vec2(600, 600));
+  CHECK(m.agents[0].speed_mps == 10.0);
+  CHECK(m.agents[0].headings == 12);
   CHECK(m.filter.particles == 1000);
   CHECK(m.filter.max_hypotheses == 1000);
   CHECK(m.filter.association == AssociationMethod::Gibbs);
@@ -149,9 +150,9 @@ TEST_CASE("mission_from_json fills defaults") {
   CHECK(m.birth.enabled == d.birth.enabled);
   CHECK(m.birth.r_b == d.birth.r_b);
   CHECK(m.birth.sigma_m == d.birth.sigma_m);
-  CHECK(m.agent.start_m == d.agent.start_m);
-  CHECK(m.agent.speed_mps == d.agent.speed_mps);
-  CHECK(m.agent.headings == d.agent.headings);
+  CHECK(m.agents[0].start_m == d.agents[0].start_m);
+  CHECK(m.agents[0].speed_mps == d.agents[0].speed_mps);
+  CHECK(m.agents[0].headings == d.agents[0].headings);
   CHECK(m.filter.particles == d.filter.particles);
   CHECK(m.filter.max_hypotheses == d.filter.max_hypotheses);
   CHECK(m.filter.association == d.filter.association);
@@ -193,7 +194,9 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   m.prior_survival = 0.999;
   m.sensor = {0.7, 33.3, 99.9, 4.4, 1e-6};
   m.birth = {false, 0.0123, 7.7};
-  m.agent = {Vec2(1.0 / 7.0, 100.0 / 3.0), 12.345, 7};
+  m.agents[0].start_m = Vec2(1.0 / 7.0, 100.0 / 3.0);
+  m.agents[0].speed_mps = 12.345;
+  m.agents[0].headings = 7;
   m.filter = {321, 77, AssociationMethod::Murty, 1e-12, 3.3, 0.25, SmcEntropy::Histogram, 2.5, 0.99};
   m.duration_steps = 42;
   REQUIRE_FALSE(m.validate());
@@ -205,7 +208,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   const Mission back2 = parse_ok(json::parse(j.dump()));
   CHECK(api::mission_to_json(back2) == j);
   CHECK(back2.workspace.width_m == m.workspace.width_m);
-  CHECK(back2.agent.start_m == m.agent.start_m);
+  CHECK(back2.agents[0].start_m == m.agents[0].start_m);
   CHECK(back2.motion.sigma == m.motion.sigma);
   CHECK(back2.survival == m.survival);
   CHECK(back2.prior_survival == m.prior_survival);
@@ -519,4 +522,135 @@ TEST_CASE("scan_from_json rejects bad scans with the exact pointer") {
     CHECK(std::get<ParamError>(r).field == pointer);
     CHECK(!std::get<ParamError>(r).reason.empty());
   }
+}
+
+namespace {
+
+json team_example() {
+  json j = example();
+  j.erase("agent");
+  j["agents"] = json::parse(R"([{"name": "alpha", "start": [600, 600], "speed": 10, "headings": 12},
+     {"name": "bravo", "start": [100, 100], "speed": 15, "headings": 8,
+      "sensor": {"p_d": 0.9, "r_in": 60, "r_out": 100, "sigma": 3, "clutter_rate": 0.02}},
+     {"start": [900, 900]}])");
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("a team's mission: agents with names, their own sensors, round-trips", "[team]") {
+  const Mission m = parse_ok(team_example());
+  REQUIRE(m.team_size() == 3);
+  CHECK(m.agents[0].name == "alpha");
+  CHECK(m.agents[1].name == "bravo");
+  CHECK(m.agents[2].name == "uav3");  // the default name is its place in the team
+  CHECK(m.agents[1].speed_mps == 15);
+  CHECK(m.agents[1].headings == 8);
+  CHECK(m.agents[2].start_m == Vec2(900, 900));
+  CHECK_FALSE(m.agents[0].sensor);
+  REQUIRE(m.agents[1].sensor);
+  CHECK(m.sensor_of(1).r_out == 100);
+  CHECK(m.sensor_of(0).r_out == 120);  // the mission's
+  CHECK(m.agent_index("bravo") == 1);
+  CHECK(m.agent_index("charlie") == -1);
+  const json j = api::mission_to_json(m);
+  CHECK(j.contains("agents"));
+  CHECK_FALSE(j.contains("agent"));
+  CHECK(api::mission_to_json(parse_ok(json::parse(j.dump()))) == j);
+  // A team of one stays "agent", as every mission stored before teams.
+  const json one = api::mission_to_json(parse_ok(example()));
+  CHECK(one.contains("agent"));
+  CHECK_FALSE(one.contains("agents"));
+  CHECK(one.at("agent") == example().at("agent"));
+  // A one-item "agents" with a name of its own keeps its form.
+  json named = example();
+  named.erase("agent");
+  named["agents"] = json::parse(R"([{"name": "solo", "start": [600, 600]}])");
+  CHECK(api::mission_to_json(parse_ok(named)).at("agents").at(0).at("name") == "solo");
+}
+
+TEST_CASE("a bad team is refused with the pointer of the bad agent's field", "[team]") {
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> cases = {
+      {[](json& j) { j["agents"][1]["speed"] = -1; }, "/agents/1/speed"},
+      {[](json& j) { j["agents"][2]["start"] = json::array({5000, 5}); }, "/agents/2/start"},
+      {[](json& j) { j["agents"][1]["headings"] = 0; }, "/agents/1/headings"},
+      {[](json& j) { j["agents"][1]["sensor"]["p_d"] = 1.5; }, "/agents/1/sensor/p_d"},
+      {[](json& j) { j["agents"][1]["sensor"]["range"] = 1; }, "/agents/1/sensor/range"},
+      {[](json& j) { j["agents"][1]["colour"] = "red"; }, "/agents/1/colour"},
+      {[](json& j) { j["agents"][2]["name"] = "alpha"; }, "/agents/2/name"},
+      {[](json& j) { j["agents"][0]["name"] = ""; }, "/agents/0/name"},
+      {[](json& j) { j["agents"][0]["name"] = 7; }, "/agents/0/name"},
+      {[](json& j) { j["agents"] = json::array(); }, "/agents"},
+      {[](json& j) { j["agents"] = json::object(); }, "/agents"},
+      {[](json& j) {
+         for (int i = 0; i < 6; ++i) j["agents"].push_back(json{{"start", {10 * i + 10, 10}}});
+       },
+       "/agents"},
+      {[](json& j) { j["agent"] = json{{"start", {1, 1}}}; }, "/agent"},
+  };
+  for (const auto& [edit, pointer] : cases) {
+    json j = team_example();
+    edit(j);
+    INFO(j.at("agents").dump());
+    auto r = api::mission_from_json(j);
+    REQUIRE(std::holds_alternative<ParamError>(r));
+    CHECK(std::get<ParamError>(r).field == pointer);
+    CHECK(!std::get<ParamError>(r).reason.empty());
+  }
+  // A team of one given as "agent" keeps its pointers.
+  json j = example();
+  j["agent"]["speed"] = -1;
+  auto r = api::mission_from_json(j);
+  REQUIRE(std::holds_alternative<ParamError>(r));
+  CHECK(std::get<ParamError>(r).field == "/agent/speed");
+}
+
+TEST_CASE("team scans: by agent name, any subset, in any order, and a bad one names its field", "[team]") {
+  const Mission m = parse_ok(team_example());
+  auto r = api::team_scan_from_json(json::parse(R"({"t": 4, "scans": [
+      {"agent": "uav3", "agent_pose": {"x": 900, "y": 910}, "detections": [[901, 905]]},
+      {"agent": "alpha", "agent_pose": {"x": 600, "y": 610}}]})"), m);
+  REQUIRE(std::holds_alternative<TeamScan>(r));
+  const TeamScan ts = std::get<TeamScan>(r);
+  CHECK(ts.t == 4);
+  REQUIRE(ts.scans.size() == 2);
+  CHECK(ts.scans[0].agent == 0);  // in the team's order
+  CHECK(ts.scans[0].agent_m == Vec2(600, 610));
+  CHECK(ts.scans[0].detections_m.empty());
+  CHECK(ts.scans[1].agent == 2);
+  CHECK(ts.scans[1].t == 4);
+  CHECK(ts.scans[1].detections_m == std::vector<Vec2>{Vec2(901, 905)});
+  const json stored = api::team_scan_to_json(ts, m);
+  auto back = api::team_scan_from_json(json::parse(stored.dump()), m);
+  REQUIRE(std::holds_alternative<TeamScan>(back));
+  CHECK(api::team_scan_to_json(std::get<TeamScan>(back), m) == stored);
+
+  const std::vector<std::pair<const char*, std::string>> bad = {
+      {R"({"t": 4, "scans": [{"agent": "charlie", "agent_pose": {"x": 1, "y": 1}}]})", "/scans/0/agent"},
+      {R"({"t": 4, "scans": [{"agent": "alpha", "agent_pose": {"x": 1, "y": 1}},
+                              {"agent": "alpha", "agent_pose": {"x": 1, "y": 1}}]})", "/scans/1/agent"},
+      {R"({"t": 4, "scans": [{"agent": "alpha"}]})", "/scans/0/agent_pose"},
+      {R"({"t": 4, "scans": [{"agent": "alpha", "agent_pose": {"x": 1}}]})", "/scans/0/agent_pose/y"},
+      {R"({"t": 4, "scans": [{"agent": "bravo", "agent_pose": {"x": 1, "y": 1}, "detections": [[1]]}]})",
+       "/scans/0/detections/0"},
+      {R"({"t": 4, "scans": [{"agent": "bravo", "agent_pose": {"x": 1, "y": 1}, "when": 3}]})", "/scans/0/when"},
+      {R"({"t": 4, "scans": []})", "/scans"},
+      {R"({"scans": [{"agent": "alpha", "agent_pose": {"x": 1, "y": 1}}]})", "/t"},
+      {R"({"t": 4, "agent": {"x": 1, "y": 1}})", "/scans"},  // one agent's line, for a team
+  };
+  for (const auto& [text, pointer] : bad) {
+    INFO(text);
+    auto e = api::team_scan_from_json(json::parse(text), m);
+    REQUIRE(std::holds_alternative<ParamError>(e));
+    CHECK(std::get<ParamError>(e).field == pointer);
+  }
+  // A team of one reads its scan line as before, and a team scan naming its one agent.
+  const Mission solo = parse_ok(example());
+  const json line = json::parse(R"({"t": 2, "agent": {"x": 1.5, "y": 2.0}, "detections": [[1.0, 2.0]]})");
+  auto one = api::team_scan_from_json(line, solo);
+  REQUIRE(std::holds_alternative<TeamScan>(one));
+  CHECK(api::team_scan_to_json(std::get<TeamScan>(one), solo) == line);  // stored as before teams
+  auto named = api::team_scan_from_json(json::parse(R"({"t": 2, "scans": [{"agent": "uav1", "agent_pose": {"x": 1, "y": 2}}]})"), solo);
+  REQUIRE(std::holds_alternative<TeamScan>(named));
+  CHECK(std::get<TeamScan>(named).scans.at(0).agent == 0);
 }

@@ -149,7 +149,7 @@ TEST_CASE("a GeoJSON search area becomes the workspace's boundary", "[mission_re
     CHECK(std::abs(ws.height_m - 1100.0) < 1e-3);
     // The start: the bounding box's centre (500, 550) is in the L's notch; the nearest point of
     // the area is (400, 550).
-    CHECK((r.scenario.mission.agent.start_m - Vec2(400, 550)).norm() < 1e-3);
+    CHECK((r.scenario.mission.agents[0].start_m - Vec2(400, 550)).norm() < 1e-3);
     REQUIRE(r.origin);
     CHECK(r.origin->lat == o.lat);
   }

@@ -99,7 +99,7 @@ TEST_CASE("every built-in scenario parses, validates and has the paper's setup")
     CHECK(s.mission.filter.particles == 1000);
     CHECK(s.mission.sensor.p_d == 0.8825);
     CHECK(s.mission.sensor.clutter_rate == 0.01);
-    CHECK(s.mission.agent.headings == 12);
+    CHECK(s.mission.agents[0].headings == 12);
     CHECK(s.random_start);
     // The file the text was embedded from says the same.
     std::ifstream in(std::string(UNISAT_SOURCE_DIR) + "/data/scenarios/" + name + ".json");

@@ -287,6 +287,16 @@ TEST_CASE("bad input gets its status and a problem naming the field, and changes
       {"scans to a simulated mission", "POST", "/api/v1/missions/" + sim + "/scans",
        R"({"t": 9, "agent": {"x": 1, "y": 1}})", {}, 409, ""},
       {"bad scan", "POST", "/api/v1/missions/" + sim + "/scans", R"({"t": -1, "agent": {"x": 1, "y": 1}})", {}, 422, "/t"},
+      {"a scan of an aircraft the mission does not have", "POST", "/api/v1/missions/" + sim + "/scans",
+       R"({"t": 9, "scans": [{"agent": "nobody", "agent_pose": {"x": 1, "y": 1}}]})", {}, 422, "/scans/0/agent"},
+      {"a team with a bad aircraft", "POST", "/api/v1/missions",
+       [] {
+         json j = short_mission(5, 0);
+         j.erase("agent");
+         j["agents"] = json::parse(R"([{"name": "a", "start": [600, 600]}, {"name": "b", "speed": -3}])");
+         return j.dump();
+       }(),
+       {}, 422, "/agents/1/speed"},
       {"bad speed", "POST", "/api/v1/missions/" + sim + "/resume", R"({"speed": -2})", {}, 422, "/speed"},
       {"unknown query parameter", "GET", "/api/v1/missions?colour=red", "", {}, 422, "?colour"},
       {"bad limit", "GET", "/api/v1/missions?limit=0", "", {}, 422, "?limit"},

@@ -40,11 +40,11 @@ TEST_CASE("the same seed gives the same run", "[simulation]") {
     REQUIRE(a.size() == 60);
     REQUIRE(b.size() == 60);
     for (std::size_t t = 0; t < a.size(); ++t) {
-      CHECK(a[t].agent_m == b[t].agent_m);
-      CHECK(a[t].action == b[t].action);
+      CHECK(a[t].agents[0].agent_m == b[t].agents[0].agent_m);
+      CHECK(a[t].agents[0].action == b[t].agents[0].action);
       CHECK(a[t].ospa2 == b[t].ospa2);
       CHECK(a[t].entropy == b[t].entropy);
-      CHECK(a[t].scan.detections_m == b[t].scan.detections_m);
+      CHECK(a[t].scans.scans[0].detections_m == b[t].scans.scans[0].detections_m);
     }
   }
 }
@@ -53,9 +53,9 @@ TEST_CASE("every planner flies over the same world for a seed", "[simulation]") 
   const auto a = run(setup("unisat", 11, 2)), b = run(setup("multiobjective", 11, 2));
   REQUIRE(a[0].truth.size() == b[0].truth.size());
   for (std::size_t i = 0; i < a[0].truth.size(); ++i) CHECK(a[0].truth[i].state == b[0].truth[i].state);
-  CHECK(a[0].agent_m == b[0].agent_m);  // random start, same draw
+  CHECK(a[0].agents[0].agent_m == b[0].agents[0].agent_m);  // random start, same draw
   const auto c = run(setup("unisat", 12, 2));
-  CHECK(c[0].agent_m != a[0].agent_m);
+  CHECK(c[0].agents[0].agent_m != a[0].agents[0].agent_m);
 }
 
 TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
@@ -65,7 +65,7 @@ TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
     const StepRecord& r = sim.step();
     CHECK(r.ospa2 >= 0.0);
     CHECK(r.ospa2 <= 50.0);
-    CHECK(sim.mission().workspace.contains(r.agent_m));
+    CHECK(sim.mission().workspace.contains(r.agents[0].agent_m));
     replans += r.replanned ? 1 : 0;
     double s = 0;
     for (double p : r.cardinality) s += p;
@@ -87,17 +87,48 @@ TEST_CASE("a cancel flag that is never set gives the same run bit for bit, and a
     while (!sim.done()) flagged.push_back(sim.step(&never));
     REQUIRE(flagged.size() == plain.size());
     for (std::size_t t = 0; t < plain.size(); ++t) {
-      CHECK(flagged[t].agent_m == plain[t].agent_m);
-      CHECK(flagged[t].action == plain[t].action);
+      CHECK(flagged[t].agents[0].agent_m == plain[t].agents[0].agent_m);
+      CHECK(flagged[t].agents[0].action == plain[t].agents[0].action);
       CHECK(flagged[t].entropy == plain[t].entropy);
       CHECK(flagged[t].cardinality == plain[t].cardinality);
       CHECK(flagged[t].ospa2 == plain[t].ospa2);
-      REQUIRE(flagged[t].plan.candidates.size() == plain[t].plan.candidates.size());
-      for (std::size_t k = 0; k < plain[t].plan.candidates.size(); ++k)
-        CHECK(flagged[t].plan.candidates[k].value == plain[t].plan.candidates[k].value);
+      REQUIRE(flagged[t].agents[0].plan.candidates.size() == plain[t].agents[0].plan.candidates.size());
+      for (std::size_t k = 0; k < plain[t].agents[0].plan.candidates.size(); ++k)
+        CHECK(flagged[t].agents[0].plan.candidates[k].value == plain[t].agents[0].plan.candidates[k].value);
     }
   }
   Simulation sim(setup("unisat", 9, 30));
   std::atomic<bool> set{true};
   CHECK_THROWS_AS(sim.step(&set), Cancelled);
+}
+
+TEST_CASE("a team flies one world: the team of one's truth, every agent scanning, the same seed the same run", "[simulation][team]") {
+  for (const char* planner : {"unisat", "multiobjective", "random"}) {
+    INFO(planner);
+    SimulationSetup one = setup(planner, 12, 40);
+    SimulationSetup two = one;
+    two.scenario = with_team(one.scenario, 2);
+    REQUIRE(!two.validate());
+    CHECK(two.scenario.name == "test/2 agents");
+    const auto a = run(one), b = run(two), c = run(two);
+    REQUIRE(a.size() == b.size());
+    REQUIRE(b.size() == c.size());
+    bool apart = false;
+    for (std::size_t t = 0; t < a.size(); ++t) {
+      REQUIRE(a[t].truth.size() == b[t].truth.size());
+      for (std::size_t k = 0; k < a[t].truth.size(); ++k) CHECK(a[t].truth[k].pos() == b[t].truth[k].pos());
+      REQUIRE(b[t].agents.size() == 2);
+      REQUIRE(b[t].scans.scans.size() == 2);
+      CHECK(b[t].scans.scans[1].agent == 1);
+      CHECK(b[t].scans.scans[1].agent_m == b[t].agents[1].agent_m);
+      apart = apart || (b[t].agents[0].agent_m - b[t].agents[1].agent_m).norm() > 1.0;
+      CHECK(b[t].agents[0].agent_m == c[t].agents[0].agent_m);
+      CHECK(b[t].agents[1].agent_m == c[t].agents[1].agent_m);
+      CHECK(b[t].entropy == c[t].entropy);
+      CHECK(b[t].ospa2 == c[t].ospa2);
+    }
+    // The random start draws each agent its own place; agent 0's is the team of one's.
+    CHECK(a[0].agents[0].agent_m == b[0].agents[0].agent_m);
+    CHECK(apart);
+  }
 }

@@ -116,7 +116,7 @@ TEST_CASE("a simulated mission over a polygon keeps the agent and the truth insi
     s.scenario.name = "L";
     Mission& m = s.scenario.mission;
     m.workspace = l_shape();
-    m.agent.start_m = Vec2(150, 150);
+    m.agents[0].start_m = Vec2(150, 150);
     m.prior.clusters.push_back(test::gaussian_cluster("a", Vec2(700, 250), 40, {0.2, 0.5, 0.3}));
     m.prior.clusters.push_back(test::gaussian_cluster("b", Vec2(250, 800), 60, {0.5, 0.5}));
     m.filter.particles = 200;
@@ -131,9 +131,9 @@ TEST_CASE("a simulated mission over a polygon keeps the agent and the truth insi
     while (!sim.done()) {
       const StepRecord& r = sim.step();
       INFO(planner << " step " << r.t);
-      REQUIRE(m.workspace.contains(r.agent_m));
+      REQUIRE(m.workspace.contains(r.agents[0].agent_m));
       for (const TruthObject& o : r.truth) REQUIRE(m.workspace.contains(o.pos()));
-      for (const PlanCandidate& c : r.plan.candidates)
+      for (const PlanCandidate& c : r.agents[0].plan.candidates)
         for (const Vec2& p : c.path) REQUIRE(m.workspace.contains(p));
       ++steps;
     }

@@ -185,16 +185,18 @@ double gate_d2_of(double p) { return p >= 1.0 ? std::numeric_limits<double>::inf
 }  // namespace
 
 GlmbFilter::GlmbFilter(const Mission& mission, std::uint64_t seed)
-    : mission_(mission), motion_(mission.motion), sensor_(mission.sensor), rng_(seed) {
+    : mission_(mission), motion_(mission.motion), rng_(seed) {
   assert(!mission.validate());
+  for (int i = 0; i < mission_.team_size(); ++i) sensors_.emplace_back(mission_.sensor_of(i));
   init_ = initialise_belief(mission_.prior, mission_.filter, motion_, rng_);
   glmb_ = std::move(init_.glmb);
   init_.glmb = FactoredGlmb{};  // the summary keeps only the figures
 }
 
 GlmbFilter::GlmbFilter(const Mission& mission, FactoredGlmb belief, std::uint64_t seed)
-    : mission_(mission), motion_(mission.motion), sensor_(mission.sensor), rng_(seed), glmb_(std::move(belief)) {
+    : mission_(mission), motion_(mission.motion), rng_(seed), glmb_(std::move(belief)) {
   assert(!mission.validate());
+  for (int i = 0; i < mission_.team_size(); ++i) sensors_.emplace_back(mission_.sensor_of(i));
 }
 
 namespace {
@@ -215,25 +217,78 @@ GlmbFilter::GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed)
 
 Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::atomic<bool>* cancel) {
   if (auto e = scan.validate()) return e;
-  if (scan.t < glmb_.t || (updates_ > 0 && scan.t == glmb_.t))
-    return ParamError{"/t", "scan time " + std::to_string(scan.t) + " is not after the belief time " +
+  if (scan.agent < 0 || scan.agent >= mission_.team_size()) return ParamError{"/agent", "is not an agent of the mission"};
+  if (auto e = step(TeamScan::of(scan), summary, cancel)) return as_scan_error(*e);
+  return std::nullopt;
+}
+
+Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std::atomic<bool>* cancel) {
+  if (auto e = ts.validate(mission_.team_size())) return e;
+  if (ts.t < glmb_.t || (updates_ > 0 && ts.t == glmb_.t))
+    return ParamError{"/t", "scan time " + std::to_string(ts.t) + " is not after the belief time " +
                                 std::to_string(glmb_.t)};
+  // A team's later updates change the belief after the first: keep what to put back.
+  std::optional<FactoredGlmb> belief_before;
+  std::vector<BirthCandidate> births_before;
+  const Rng rng_before = rng_;
+  if (ts.scans.size() > 1) {
+    belief_before = glmb_;
+    births_before = births_;
+  }
+  const auto restore = [&] {
+    if (belief_before) {
+      glmb_ = std::move(*belief_before);
+      births_ = std::move(births_before);
+    }
+    rng_ = rng_before;
+  };
+  std::vector<BirthCandidate> next;
+  UpdateTally tally;
+  int offset = 0;
+  try {
+    for (std::size_t k = 0; k < ts.scans.size(); ++k) {
+      const Scan& scan = ts.scans[k];
+      const int steps = k == 0 ? scan.t - glmb_.t : 0;
+      if (auto e = update(scan, steps, k == 0, offset, next, tally, cancel)) {
+        restore();
+        return e->prefixed("/scans/" + std::to_string(k));
+      }
+      offset += static_cast<int>(scan.detections_m.size());
+    }
+  } catch (const Cancelled&) {
+    restore();
+    throw;
+  }
+  births_ = std::move(next);
+  ++updates_;
+  if (summary) {
+    summary->t = ts.t;
+    summary->children = tally.children;
+    summary->hypotheses = glmb_.hypotheses();
+    summary->pruned_mass = std::max(0.0, 1.0 - tally.kept);
+    summary->births_used = tally.births_used;
+    summary->births_next = static_cast<int>(births_.size());
+    summary->tracks = glmb_.tracks();
+    summary->factors = static_cast<int>(glmb_.factors.size());
+    summary->groups = tally.groups;
+  }
+  return std::nullopt;
+}
+
+Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int birth_offset,
+                              std::vector<BirthCandidate>& next, UpdateTally& tally, const std::atomic<bool>* cancel) {
   const FilterParams& fp = mission_.filter;
-  const int steps = scan.t - glmb_.t;
+  const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
   const int m = static_cast<int>(scan.detections_m.size());
   const double gate_d2 = gate_d2_of(fp.gate);
 
   // --- Prediction of every distinct track once (eq. 3), into new densities, so that a scan
   // that is rejected below leaves the belief as it was. Rows: the factors' tracks, factor by
   // factor, then the birth candidates.
-  const Rng rng_before = rng_;
   // Nothing of the filter's own changes before the new belief is assembled but the random
-  // stream, so a cancelled step puts that back and leaves the filter as it was.
+  // stream, which step() puts back when this throws Cancelled or fails.
   const auto check_cancel = [&] {
-    if (is_cancelled(cancel)) {
-      rng_ = rng_before;
-      throw Cancelled();
-    }
+    if (is_cancelled(cancel)) throw Cancelled();
   };
   auto predicted = [&](const std::shared_ptr<TrackDensity>& d) -> std::shared_ptr<TrackDensity> {
     if (steps == 0) return d;
@@ -248,7 +303,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
     return out;
   };
   const int F = static_cast<int>(glmb_.factors.size());
-  const int B = static_cast<int>(births_.size());
+  const int B = use_births ? static_cast<int>(births_.size()) : 0;
   std::vector<int> row_base(static_cast<std::size_t>(F) + 1, 0);
   std::vector<std::shared_ptr<TrackDensity>> pred;
   std::vector<int> unit_of;  // factor index, or F + birth index
@@ -278,7 +333,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
   for (int r = 0; r < R; ++r) {
     const auto ur = static_cast<std::size_t>(r);
     if ((r & 63) == 0) check_cancel();
-    terms.push_back(terms_of(*pred[ur], scan, sensor_, gate_d2));
+    terms.push_back(terms_of(*pred[ur], scan, sensor, gate_d2));
     if (r < birth_row0) {
       const double ps = std::holds_alternative<ParticleCloud>(*pred[ur]) ? ps_smc : ps_gm;
       lexist[ur] = safe_log(ps);
@@ -413,7 +468,6 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
     const double lz = log_sum_exp(lws);
     if (lz == kNegInf) {
       // Only possible with P_D = 1: every hypothesis is contradicted by the scan.
-      rng_ = rng_before;
       return ParamError{"/detections", "the scan has zero likelihood under the current belief"};
     }
     std::vector<std::size_t> order;
@@ -475,7 +529,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
           // Only particles under the sensor can explain a detection; the posterior is
           // resampled back to N particles.
           const Vec2& z = scan.detections_m[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])];
-          ParticleCloud nc = detected_particles(*c, tt.in_view, tt.log_pd, z, sensor_);
+          ParticleCloud nc = detected_particles(*c, tt.in_view, tt.log_pd, z, sensor);
           nc.normalise();
           nc.resample(static_cast<std::size_t>(fp.particles), rng_);
           post = maybe_to_gaussian(std::move(nc), fp.gm_threshold_m);
@@ -485,7 +539,7 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
         post = g == 0 ? pd
                       : std::make_shared<TrackDensity>(kalman_update(
                             gauss, scan.detections_m[static_cast<std::size_t>(dets[static_cast<std::size_t>(g - 1)])],
-                            sensor_));
+                            sensor));
       }
       out.tracks.push_back(Track{label, std::move(post)});
     }
@@ -508,12 +562,12 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
   auto holds_something = [](const Glmb& g) { return !(g.hyps.size() == 1 && g.hyps.front().tracks.empty()); };
   FactoredGlmb next_belief;
   next_belief.t = scan.t;
-  double kept_joint = 1.0;
-  int births_used = 0;
   for (const auto& r : results) {
-    kept_joint *= 1.0 - r.removed;
-    births_used += r.births_used;
+    tally.kept *= 1.0 - r.removed;
+    tally.births_used += r.births_used;
   }
+  tally.children += children_total;
+  tally.groups += static_cast<int>(groups.size());
   for (int f = 0; f < F; ++f) {
     const int gi = group_of_unit[static_cast<std::size_t>(f)];
     if (gi < 0) {
@@ -533,16 +587,15 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
 
   // --- Adaptive birth for the next step: one candidate per measurement inside the
   // workspace, with existence r_b (1 - r_U(z)) (Reuter et al. 2014, section IV).
-  std::vector<BirthCandidate> next;
   if (mission_.birth.enabled && mission_.birth.r_b > 0.0) {
-    const double sb = mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : mission_.sensor.sigma;
+    const double sb = mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
     const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
     for (int j = 0; j < m; ++j) {
       const Vec2& z = scan.detections_m[static_cast<std::size_t>(j)];
       const double r = mission_.birth.r_b * std::clamp(1.0 - r_u[static_cast<std::size_t>(j)], 0.0, 1.0);
       if (r < 1e-6 || !mission_.workspace.contains(z)) continue;
       BirthCandidate bc;
-      bc.label = Label::birth(scan.t, j);
+      bc.label = Label::birth(scan.t, birth_offset + j);
       bc.density.mean << z.x(), z.y(), 0.0, 0.0;
       bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
       bc.log_r = std::log(r);
@@ -551,19 +604,6 @@ Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::a
   }
 
   glmb_ = std::move(next_belief);
-  if (summary) {
-    summary->t = scan.t;
-    summary->children = children_total;
-    summary->hypotheses = glmb_.hypotheses();
-    summary->pruned_mass = std::max(0.0, 1.0 - kept_joint);
-    summary->births_used = births_used;
-    summary->births_next = static_cast<int>(next.size());
-    summary->tracks = glmb_.tracks();
-    summary->factors = static_cast<int>(glmb_.factors.size());
-    summary->groups = static_cast<int>(groups.size());
-  }
-  births_ = std::move(next);
-  ++updates_;
   return std::nullopt;
 }
 

@@ -78,6 +78,20 @@ class GlmbFilter {
   GlmbFilter(const Mission& mission, FactoredGlmb belief, std::uint64_t seed);
   GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed);
 
+  /// The scans of a team (TeamScan): one prediction from belief().t to scans.t, then the
+  /// update with each agent's scan in turn, each with that agent's sensor (the iterated
+  /// corrector: the first update is the joint prediction-update with the births of the last
+  /// step, the later ones update only, with no time passing, so nothing dies and nothing is
+  /// born in them). It approximates the multi-sensor GLMB update by doing the sensors'
+  /// updates one after the other, each truncated on its own (hypotheses pruned and capped after
+  /// every sensor, SMC clouds resampled after it) rather than the joint association of all
+  /// sensors' detections at once; without truncation or resampling it is that update exactly,
+  /// and the order of the sensors does not matter. Births for the next step come from every
+  /// sensor's unexplained detections: label b<t>:<j> numbers the detections of the tick across
+  /// the scans in order. Scans of one agent with no other give exactly step(scan).
+  /// An invalid team scan, or one that fails part-way, leaves the filter as it was (belief,
+  /// births, random stream); pointers are into {"t", "scans": [...]}.
+  Validation step(const TeamScan& scans, StepSummary* summary = nullptr, const std::atomic<bool>* cancel = nullptr);
   /// Joint prediction (from belief().t to scan.t) and update with the scan. The scan time
   /// must be >= the belief time, and strictly greater after the first update; otherwise
   /// nothing changes and the error says why. `cancel`, when set from another thread during
@@ -90,7 +104,9 @@ class GlmbFilter {
   const BeliefInit& init_info() const { return init_; }
   const std::vector<BirthCandidate>& pending_births() const { return births_; }
   const Mission& mission() const { return mission_; }
-  const SensorModel& sensor() const { return sensor_; }
+  /// The sensor of agent 0 (the mission's when it has none of its own), and of agent i.
+  const SensorModel& sensor() const { return sensors_.front(); }
+  const SensorModel& sensor(int agent) const { return sensors_[static_cast<std::size_t>(agent)]; }
   const MotionModel& motion() const { return motion_; }
   /// Number of updates done so far.
   int updates() const { return updates_; }
@@ -98,12 +114,25 @@ class GlmbFilter {
  private:
   Mission mission_;
   MotionModel motion_;
-  SensorModel sensor_;
+  std::vector<SensorModel> sensors_;  ///< per agent
   Rng rng_;
   BeliefInit init_;
   FactoredGlmb glmb_;
   std::vector<BirthCandidate> births_;
   int updates_ = 0;
+
+  /// What one sensor's update adds to the step's summary.
+  struct UpdateTally {
+    int children = 0;
+    double kept = 1.0;  ///< product of (1 - removed) over the groups
+    int births_used = 0;
+    int groups = 0;
+  };
+  /// One sensor's update after a prediction by `steps` (0: update only, no births used).
+  /// The new births it makes (labels from `birth_offset` on) are appended to `next_births`.
+  /// On a zero-likelihood scan the belief is left as it was and the error returned.
+  Validation update(const Scan& scan, int steps, bool use_births, int birth_offset,
+                    std::vector<BirthCandidate>& next_births, UpdateTally& tally, const std::atomic<bool>* cancel);
 };
 
 }  // namespace unisat

@@ -59,15 +59,18 @@ MissionCost mission_cost(const Scenario& s, const std::string& planner, const Pl
   const bool mo = is_multiobjective(planner);
   c.particles = mo ? 0.0 : c.labels * n_per_label;
   const bool rolls_out = planner == "unisat" || mo;
-  c.candidates = m.agent.headings + 1;
+  const double team = m.team_size();
+  double per_round = 0;
+  for (const auto& a : m.agents) per_round += a.headings + 1;
+  c.candidates = per_round * (team > 1 && rolls_out ? p.team_rounds : 1);
   c.sample_points = std::floor(static_cast<double>(p.horizon) / p.sample_interval);
   double cells = 0;
   if (mo)
     cells = std::ceil(m.workspace.width_m / p.grid_cell_m) * std::ceil(m.workspace.height_m / p.grid_cell_m);
-  c.plan_work = rolls_out ? c.candidates * c.sample_points * (c.particles + cells) : 0.0;
+  c.plan_work = rolls_out ? c.candidates * c.sample_points * team * (c.particles + cells) : 0.0;
   const double stored = std::min(static_cast<double>(stored_particles), n_per_label);
   const double labels_in_tick = mo ? 0.0 : c.labels;
-  const double path_points = rolls_out ? c.candidates * (c.sample_points + 2) + p.horizon : p.horizon;
+  const double path_points = rolls_out ? per_round * (c.sample_points + 2) + team * p.horizon : team * p.horizon;
   c.tick_path_bytes = path_points * CostBudget::kTickPointBytes;
   c.tick_bytes = CostBudget::kTickFixedBytes +
                  labels_in_tick * (CostBudget::kTickLabelBytes + stored * CostBudget::kSampleBytes) + c.tick_path_bytes;

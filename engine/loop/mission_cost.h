@@ -7,16 +7,18 @@
 //               (their filter knows nothing of the prior): P = 0.
 //   hypotheses  H = sum_c min(k_c, H_max): the initial belief's hypotheses (k_c = the counts
 //               with rho_c(n) > 0, one factor per cluster, each capped at max_hypotheses).
-//   plan work   W = candidates x sample points x (P + cells), an upper bound of the particle
-//               (or occupancy cell) evaluations of one plan: every particle taken as under the
-//               sensor at every sample point of every candidate. candidates = headings + 1,
-//               sample points = floor(horizon / sample_interval); cells = the occupancy grid's
-//               for the multi-objective baselines; 0 for lawnmower and random.
+//   plan work   W = candidates x sample points x n x (P + cells), an upper bound of the
+//               particle (or occupancy cell) evaluations of one plan: every particle taken as
+//               under each of the team's n sensors at every sample point of every candidate.
+//               candidates = the sum over the agents of headings + 1, times team_rounds for a
+//               team of more than one (team_planner.h); sample points = floor(horizon /
+//               sample_interval); cells = the occupancy grid's for the multi-objective
+//               baselines; 0 for lawnmower and random.
 //   tick bytes  B = the stored particle samples (12 bytes a point, min(--particles, N) points
 //               per label) plus the tick message: kTickFixedBytes, kTickLabelBytes per label
 //               (its LMB entry, estimate and cardinality entry), kTickPointBytes per point of
 //               the candidates' paths (sample points + 2 each) and of the chosen waypoints
-//               (horizon).
+//               (horizon), for every agent.
 //   memory      M = kBaseBytes + P kParticleBytes + sum over hypotheses (kHypothesisBytes + 4
 //               tracks) + kTickCopies B: the mission's peak resident memory, calibrated on
 //               this machine (tests/test_mission_cost.cpp measures it against a real server).

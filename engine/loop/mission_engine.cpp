@@ -32,23 +32,36 @@ MissionEngine::MissionEngine(const Mission& mission, const std::string& planner,
     filter_ = std::make_unique<GlmbFilter>(mission_, filter_seed(seed));
   planner_ = make_planner(planner, mission_, params, Rng(seed).split(3).next_u64());
   assert(planner_);
+  agents_.resize(mission_.agents.size());
+  for (std::size_t i = 0; i < agents_.size(); ++i) agents_[i].agent_m = agents_[i].planned_from = mission_.agents[i].start_m;
 }
 
 std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req) const {
-  const auto& path = plan_.candidates.empty() ? std::vector<Vec2>{}
-                                              : plan_.candidates[static_cast<std::size_t>(plan_.best)].path;
-  if (path.empty()) return std::nullopt;
-  if (!assessment_) return plan_outlook(req, path, mission_, params_);
+  std::vector<std::vector<Vec2>> paths;
+  bool any = false;
+  for (const auto& a : agents_) {
+    paths.push_back(chosen_path(a.plan));
+    any = any || !paths.back().empty();
+  }
+  if (!any) return std::nullopt;
+  if (!assessment_) return plan_outlook(req, paths, mission_, params_);
   // The baselines: the same path over the assessment belief.
   const Lmb lmb = to_lmb(assessment_->belief());
   const std::vector<Estimate> est = estimate(assessment_->belief(), lmb);
   PlanRequest a = req;
   a.lmb = &lmb;
   a.estimates = &est;
-  return plan_outlook(a, path, mission_, params_);
+  return plan_outlook(a, paths, mission_, params_);
 }
 
 Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
+  if (auto e = scan.validate()) return e;
+  if (scan.agent < 0 || scan.agent >= mission_.team_size()) return ParamError{"/agent", "is not an agent of the mission"};
+  if (auto e = step(TeamScan::of(scan), out, cancel)) return as_scan_error(*e);
+  return std::nullopt;
+}
+
+Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -57,10 +70,15 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   if (auto e = filter_->step(scan, nullptr, cancel)) return e;
   if (assessment_) (void)assessment_->step(scan, nullptr, cancel);  // the same scan: valid for both
   last_t_ = scan.t;
-  planner_->observe(scan);
+  for (auto& a : agents_) a.scanned = false;
+  for (const Scan& s : scan.scans) {
+    planner_->observe(s);
+    AgentStep& a = agents_[static_cast<std::size_t>(s.agent)];
+    a.agent_m = s.agent_m;
+    a.scanned = true;
+  }
   out = EngineStep{};
   out.t = scan.t;
-  out.agent_m = scan.agent_m;
   out.lmb = to_lmb(filter_->belief());
   out.estimates = estimate(filter_->belief(), out.lmb);
   out.cardinality = filter_->belief().cardinality();
@@ -74,24 +92,28 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   if (scan.t % planner_->replan_interval() == 0) {
     PlanRequest req;
     req.t = scan.t;
-    req.agent_m = scan.agent_m;
     req.lmb = &out.lmb;
     req.estimates = &out.estimates;
+    std::vector<Vec2> positions;
+    for (const auto& a : agents_) positions.push_back(a.agent_m);
     const auto p0 = Clock::now();
-    PlanResult p = planner_->plan(req, cancel);
+    TeamPlanResult p = plan_team(*planner_, req, positions, params_.team_rounds, cancel);
     out.plan_seconds = seconds_since(p0);
     if (p.status == PlanStatus::Cancelled) throw Cancelled();
-    plan_ = std::move(p);
-    action_ = plan_.best;
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      agents_[i].plan = std::move(p.agents[i]);
+      agents_[i].action = agents_[i].plan.best;
+      agents_[i].planned_from = agents_[i].agent_m;
+    }
     planned_at_ = scan.t;
-    planned_from_ = scan.agent_m;
+    plan_rounds_ = p.rounds;
     out.replanned = true;
+    req.agent_m = positions.front();
     outlook_ = outlook_of(req);
   }
-  out.action = action_;
-  out.plan = plan_;
+  out.agents = agents_;
   out.planned_at = planned_at_;
-  out.planned_from = planned_from_;
+  out.plan_rounds = plan_rounds_;
   out.outlook = outlook_;
   return std::nullopt;
 }

@@ -20,6 +20,7 @@
 #include "engine/belief/search_areas.h"
 #include "engine/planning/plan_outlook.h"
 #include "engine/planning/planner.h"
+#include "engine/planning/team_planner.h"
 
 namespace unisat {
 
@@ -27,15 +28,22 @@ namespace unisat {
 /// live mission with seed N and the CLI agree on the same scans).
 std::uint64_t filter_seed(std::uint64_t mission_seed);
 
-/// What one scan did to the belief and the plan.
+/// One agent of the team at a step.
+struct AgentStep {
+  Vec2 agent_m = Vec2::Zero();  ///< its position: the scan's, or the last known when it did not scan
+  bool scanned = false;         ///< a scan of it was in this step
+  Action action = 0;            ///< the action to fly from this step to the next
+  PlanResult plan;              ///< its plan in force (fresh when replanned)
+  Vec2 planned_from = Vec2::Zero();  ///< its position when the plan was made (paths start after it)
+};
+
+/// What one scan (or one team's scans) did to the belief and the plan.
 struct EngineStep {
   int t = 0;
-  Vec2 agent_m = Vec2::Zero();
-  Action action = 0;     ///< the action to fly from this step to the next
+  std::vector<AgentStep> agents;  ///< the whole team, by agent index
   bool replanned = false;
-  PlanResult plan;       ///< the plan in force (fresh when replanned)
-  int planned_at = 0;    ///< time step the plan in force was made
-  Vec2 planned_from = Vec2::Zero();  ///< agent position then (candidate paths start after it)
+  int planned_at = 0;    ///< time step the plans in force were made
+  int plan_rounds = 0;   ///< rounds of the team's plan then (team_planner.h)
   Lmb lmb;               ///< LMB of the updated belief
   std::vector<Estimate> estimates;
   std::vector<double> cardinality;
@@ -45,8 +53,8 @@ struct EngineStep {
   /// baselines, whose tracker knows nothing of the prior, it is read from an assessment
   /// belief: the UniSaT filter with the prior, fed the same scans (its own random stream).
   SearchStatus search;
-  /// The plan in force's predicted effect on the readout (made when it was planned); none
-  /// before the first plan or when its path is empty.
+  /// The team's plans in force's predicted effect on the readout (made when they were
+  /// planned); none before the first plan or when every chosen path is empty.
   std::optional<PlanOutlook> outlook;
   /// Set when the mission's stop rule fires on this step's readout: why.
   std::optional<std::string> stop;
@@ -63,13 +71,17 @@ class MissionEngine {
   MissionEngine(const Mission& mission, const std::string& planner, const PlannerParams& params,
                 std::uint64_t seed);
 
-  /// Runs the filter on `scan` (its t must be after the belief's), then plans when
-  /// scan.t is a multiple of the replan interval. An invalid scan changes nothing and its
+  /// Runs the filter on the team's scans (their t must be after the belief's; any subset of
+  /// the team, the others keep their last known position), then plans the whole team when t
+  /// is a multiple of the replan interval (team_planner.h). An invalid scan changes nothing and its
   /// error is returned (field pointer into the scan JSON). `cancel` set from another thread
   /// stops the step at the filter's or the planner's next check and throws Cancelled
   /// (engine/core/cancel.h); the engine is then part-way through the step and must be
   /// discarded (a server rebuilds it from the stored inputs). Unset, it changes nothing: the
   /// same scans give the same steps bit for bit with or without a flag.
+  Validation step(const TeamScan& scans, EngineStep& out, const std::atomic<bool>* cancel = nullptr);
+  /// One agent's scan (a team of one's, or one member's): step(TeamScan::of(scan)), with the
+  /// pointers of a single scan.
   Validation step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel = nullptr);
 
   const GlmbFilter& filter() const { return *filter_; }
@@ -81,7 +93,7 @@ class MissionEngine {
   int last_t() const { return last_t_; }
 
  private:
-  /// The outlook of the plan just made (plan_) from the belief `req` planned on.
+  /// The outlook of the plans just made (plans_) from the belief `req` planned on.
   std::optional<PlanOutlook> outlook_of(const PlanRequest& req) const;
 
   Mission mission_;
@@ -91,10 +103,9 @@ class MissionEngine {
   std::optional<PlanOutlook> outlook_;
   std::optional<std::string> stop_;
   std::unique_ptr<Planner> planner_;
-  Action action_ = 0;
-  PlanResult plan_;
+  std::vector<AgentStep> agents_;  ///< per agent: last known position, action and plan in force
   int planned_at_ = 0;
-  Vec2 planned_from_ = Vec2::Zero();
+  int plan_rounds_ = 0;
   int last_t_ = -1;
 };
 

@@ -8,12 +8,17 @@
 namespace unisat {
 
 Validation AgentParams::validate(const Workspace& ws) const {
+  if (name.empty() || name.size() > 64) return ParamError{"/name", "must be a text of 1 to 64 characters"};
+  for (const unsigned char ch : name)
+    if (ch < 0x20 || ch == 0x7f) return ParamError{"/name", "must not hold control characters"};
   if (!is_finite(start_m.x()) || !is_finite(start_m.y()))
     return ParamError{"/start", "must be two finite numbers"};
   if (!ws.contains(start_m)) return ParamError{"/start", "must lie inside the workspace"};
   if (!is_finite(speed_mps) || speed_mps < 0.0)
     return ParamError{"/speed", "must be a finite number >= 0"};
   if (headings < 1 || headings > 360) return ParamError{"/headings", "must be an integer in 1..360"};
+  if (sensor)
+    if (auto e = sensor->validate()) return e->prefixed("/sensor");
   return std::nullopt;
 }
 

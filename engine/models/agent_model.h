@@ -10,19 +10,24 @@
 // with 12 headings action 1 is "heading 90" (east), action 4 "heading 0" (north).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/param_error.h"
 #include "engine/core/state.h"
+#include "engine/models/sensor_model.h"
 #include "engine/models/workspace.h"
 
 namespace unisat {
 
 struct AgentParams {
+  std::string name = "uav1";   ///< the aircraft's name in a team (unique in the mission)
   Vec2 start_m{600.0, 600.0};  ///< start position
   double speed_mps = 10.0;     ///< ground speed
   int headings = 12;           ///< straight trajectories besides "stay"
+  /// The aircraft's own sensor; none: the mission's.
+  std::optional<SensorParams> sensor;
 
   Validation validate(const Workspace& ws) const;
 };

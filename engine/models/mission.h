@@ -30,21 +30,52 @@ struct Mission {
   double prior_survival = 1.0;
   SensorParams sensor;
   BirthParams birth;
-  AgentParams agent;
+  /// The team: one aircraft or several sharing the one belief (at least one, names unique).
+  std::vector<AgentParams> agents{AgentParams{}};
   FilterParams filter;
   int duration_steps = 500;  ///< T
   StopRule stop;             ///< none by default: the mission runs to T
 
   Validation validate() const;
+
+  int team_size() const { return static_cast<int>(agents.size()); }
+  /// The sensor of agent i: its own, or the mission's.
+  const SensorParams& sensor_of(int i) const {
+    const auto& a = agents[static_cast<std::size_t>(i)];
+    return a.sensor ? *a.sensor : sensor;
+  }
+  /// Index of the agent named `name`, -1 when none is.
+  int agent_index(const std::string& name) const;
+
+  static constexpr int kMaxAgents = 8;
 };
 
-/// One scan: the agent position at time step t and the detections (positions, metres).
+/// One scan: the position of agent `agent` (index into Mission::agents) at time step t and
+/// the detections of its sensor (positions, metres).
 struct Scan {
   int t = 0;
+  int agent = 0;
   Vec2 agent_m = Vec2::Zero();
   std::vector<Vec2> detections_m;
 
   Validation validate() const;
 };
+
+/// The scans of one time step: one per agent that scanned (a subset of the team, each agent
+/// at most once, in ascending agent order), all at the same t.
+struct TeamScan {
+  int t = 0;
+  std::vector<Scan> scans;
+
+  /// A team scan of the one scan `s`.
+  static TeamScan of(const Scan& s) { return TeamScan{s.t, {s}}; }
+  /// Checks the scans against a team of `team_size` agents; pointers are into
+  /// {"t", "scans": [...]}.
+  Validation validate(int team_size) const;
+};
+
+/// An error of the team scan TeamScan::of(s) with the pointers of the one scan s
+/// ("/scans/0/detections" -> "/detections"): for callers that were given a scan line.
+ParamError as_scan_error(ParamError e);
 
 }  // namespace unisat

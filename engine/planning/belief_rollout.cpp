@@ -61,12 +61,12 @@ void BeliefRollout::set_cloud(Component& c, std::shared_ptr<const ParticleCloud>
   }
 }
 
-ParticlesInView BeliefRollout::in_view(const Component& c, const Vec2& agent) const {
-  const double R = sensor_->params().r_out;
+ParticlesInView BeliefRollout::in_view(const Component& c, const Vec2& agent, const SensorModel& sensor) const {
+  const double R = sensor.params().r_out;
   if (!c.cloud || agent.x() + R < c.box[0] || agent.x() - R > c.box[1] || agent.y() + R < c.box[2] ||
       agent.y() - R > c.box[3])
     return {};
-  return particles_in_view(*c.cloud, agent, *sensor_);
+  return particles_in_view(*c.cloud, agent, sensor);
 }
 
 void BeliefRollout::refresh_gm(Component& c) const {
@@ -138,13 +138,14 @@ void BeliefRollout::predict(int steps) {
   }
 }
 
-double BeliefRollout::observe_ideal(const Vec2& agent) {
-  const SensorModel& s = *sensor_;
+double BeliefRollout::observe_ideal(const Vec2& agent) { return observe_ideal(agent, *sensor_); }
+
+double BeliefRollout::observe_ideal(const Vec2& agent, const SensorModel& s) {
   double reduction = 0.0;
   for (auto& c : comps_) {
     const Vec2 z = c.est_state.head<2>();
     const bool detect = c.estimated && s.p_d(agent, z.x(), z.y()) > 0.0;
-    const ParticlesInView seen = in_view(c, agent);
+    const ParticlesInView seen = in_view(c, agent, s);
     bool gm_in_view = false;
     std::vector<double> gm_pd(c.gm.size());
     for (std::size_t k = 0; k < c.gm.size(); ++k) {

@@ -45,6 +45,8 @@ class BeliefRollout {
   void predict(int steps);
   /// PIMS update for an agent at `agent_m`; returns the entropy reduction h(before) - h(after).
   double observe_ideal(const Vec2& agent_m);
+  /// The same with another sensor (a team member's own).
+  double observe_ideal(const Vec2& agent_m, const SensorModel& sensor);
 
   struct Component {
     Label label;
@@ -71,7 +73,7 @@ class BeliefRollout {
 
  private:
   void set_cloud(Component& c, std::shared_ptr<const ParticleCloud> cloud) const;
-  ParticlesInView in_view(const Component& c, const Vec2& agent_m) const;
+  ParticlesInView in_view(const Component& c, const Vec2& agent_m, const SensorModel& sensor) const;
   void refresh_gm(Component& c) const;
   void refresh_h(Component& c) const;
   void fresh(Component& c) const;  ///< recomputes a stale component's entropies

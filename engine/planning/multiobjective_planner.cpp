@@ -29,24 +29,41 @@ std::vector<double> global_criterion(const std::vector<std::vector<double>>& obj
 MultiObjectivePlanner::MultiObjectivePlanner(const Mission& mission, const PlannerParams& params, bool informed)
     : mission_(mission),
       params_(params),
-      agent_(mission.agent, mission.workspace, mission.motion.dt),
+      agents_(agent_models(mission)),
       motion_(mission.motion),
-      sensor_(mission.sensor),
+      sensors_(sensor_models(mission)),
       informed_(informed),
       grid_(mission.workspace, mission.prior, params.grid_cell_m,
             informed ? OccupancyGrid::Start::Informed : OccupancyGrid::Start::Uniform) {}
 
-void MultiObjectivePlanner::observe(const Scan& scan) { grid_.observe(scan.agent_m, sensor_); }
+void MultiObjectivePlanner::observe(const Scan& scan) {
+  grid_.observe(scan.agent_m, sensors_[static_cast<std::size_t>(scan.agent)]);
+}
 
 PlanResult MultiObjectivePlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
-  const BeliefRollout start = rollout_from(req, mission_, motion_, sensor_);
-  PlanResult res = evaluate_trajectories(agent_, params_, req.agent_m, cancel, [&]() -> PointEvaluator {
-    return [this, grid = grid_, b = start, search = 0.0, track = 0.0](PlanCandidate& c, const Vec2& u,
-                                                                      int steps) mutable {
-      search += grid.discovery(u, sensor_);
-      grid.observe(u, sensor_);
+  const auto self = static_cast<std::size_t>(req.agent);
+  const BeliefRollout start = rollout_from(req, mission_, motion_, sensors_[self]);
+  PlanResult res = evaluate_trajectories(agents_[self], params_, req.agent_m, cancel, [&]() -> PointEvaluator {
+    return [&, grid = grid_, b = start, search = 0.0, track = 0.0](PlanCandidate& c, const Vec2& u, int steps,
+                                                                   int at) mutable {
+      // The grid seen by the team at this point, in agent order (the planned one at u).
+      const auto look = [&](int agent, const Vec2& p) {
+        const SensorModel& s = sensors_[static_cast<std::size_t>(agent)];
+        search += grid.discovery(p, s);
+        grid.observe(p, s);
+      };
+      bool own_done = false;
+      for (const TeamPath& tp : req.team) {
+        if (tp.path->empty()) continue;
+        if (!own_done && tp.agent > req.agent) {
+          look(req.agent, u);
+          own_done = true;
+        }
+        look(tp.agent, team_position(tp, at));
+      }
+      if (!own_done) look(req.agent, u);
       b.predict(steps);
-      track += b.observe_ideal(u);
+      track += observe_team(b, req, u, at, sensors_);
       c.objectives = {search, track};
     };
   });

@@ -11,6 +11,11 @@
 // combined by the global criterion method: each objective is normalised between its worst
 // and best value over the candidates, and the action nearest (Euclidean) to the utopia
 // point (1, 1) wins. The value reported is minus that distance.
+//
+// A team is planned as Nguyen et al. plan their agents: each agent's candidates are scored
+// with the other agents' chosen trajectories flown alongside (team_planner.h), both objectives
+// the team's (the grid seen by every agent at a sample point, in agent order; the tracks'
+// information from all of them), and the grid takes every agent's scan.
 #pragma once
 
 #include "engine/planning/occupancy_grid.h"
@@ -33,9 +38,9 @@ class MultiObjectivePlanner : public Planner {
  private:
   Mission mission_;
   PlannerParams params_;
-  AgentModel agent_;
+  std::vector<AgentModel> agents_;
   MotionModel motion_;
-  SensorModel sensor_;
+  std::vector<SensorModel> sensors_;
   bool informed_;
   OccupancyGrid grid_;
 };

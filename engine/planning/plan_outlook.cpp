@@ -19,18 +19,24 @@ Lmb existence_of(const std::vector<BeliefRollout::Component>& comps) {
 
 }  // namespace
 
-PlanOutlook plan_outlook(const PlanRequest& req, const std::vector<Vec2>& path, const Mission& mission,
+PlanOutlook plan_outlook(const PlanRequest& req, const std::vector<std::vector<Vec2>>& paths, const Mission& mission,
                          const PlannerParams& params) {
   const MotionModel motion(mission.motion);
-  const SensorModel sensor(mission.sensor);
-  BeliefRollout b = rollout_from(req, mission, motion, sensor);
+  const std::vector<SensorModel> sensors = sensor_models(mission);
+  BeliefRollout b = rollout_from(req, mission, motion, sensors.front());
   PlanOutlook o;
   o.now = search_status(*req.lmb, mission.prior);
-  const int horizon = std::min(params.horizon, static_cast<int>(path.size()));
+  std::size_t longest = 0;
+  for (const auto& p : paths) longest = std::max(longest, p.size());
+  const int horizon = std::min(params.horizon, static_cast<int>(longest));
   int last = 0;
   for (int j = params.sample_interval; j <= horizon; j += params.sample_interval) {
     b.predict(j - last);
-    b.observe_ideal(path[static_cast<std::size_t>(j - 1)]);
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      if (paths[i].empty()) continue;
+      const TeamPath tp{static_cast<int>(i), &paths[i]};
+      b.observe_ideal(team_position(tp, j), sensors[i]);
+    }
     last = j;
   }
   o.horizon = last;

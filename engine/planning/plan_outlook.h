@@ -19,10 +19,11 @@ struct PlanOutlook {
   SearchStatus end;    ///< predicted at the end of the horizon
 };
 
-/// The outlook of flying `path` (the agent's positions after each step, as
-/// PlanCandidate::path) from the belief of `req`; `path` shorter than the horizon is
-/// rolled out as far as it goes.
-PlanOutlook plan_outlook(const PlanRequest& req, const std::vector<Vec2>& path, const Mission& mission,
+/// The outlook of the team flying `paths` (per agent, its positions after each step, as
+/// PlanCandidate::path; every agent observes at each sample point, in agent order, with its
+/// own sensor) from the belief of `req`; paths shorter than the horizon are rolled out as far
+/// as the longest goes (a shorter one held at its end), empty ones not at all.
+PlanOutlook plan_outlook(const PlanRequest& req, const std::vector<std::vector<Vec2>>& paths, const Mission& mission,
                          const PlannerParams& params);
 
 }  // namespace unisat

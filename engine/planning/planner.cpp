@@ -19,6 +19,7 @@ Validation PlannerParams::validate() const {
   if (replan_interval < 1 || replan_interval > 10000)
     return ParamError{"/replan_interval", "must be an integer in 1..10000"};
   if (threads < 0 || threads > 256) return ParamError{"/threads", "must be an integer in 0..256"};
+  if (team_rounds < 1 || team_rounds > 20) return ParamError{"/team_rounds", "must be an integer in 1..20"};
   if (!is_finite(grid_cell_m) || grid_cell_m < 1.0) return ParamError{"/grid_cell", "must be a number >= 1"};
   if (!is_finite(lane_spacing_m) || lane_spacing_m < 0.0)
     return ParamError{"/lane_spacing", "must be a number >= 0"};
@@ -33,11 +34,13 @@ Validation PlannerParams::validate_for(const std::string& planner, const Mission
                                           " occupancy cells over the workspace; at most 4000000 (a larger cell)"};
   }
   if (planner != "lawnmower") return std::nullopt;
-  const double spacing = lane_spacing_m > 0 ? lane_spacing_m : 2.0 * m.sensor.r_in;
-  if (!(spacing > 0))
-    return ParamError{"/lane_spacing", "must be > 0 when the sensor's r_in is 0 (the default is 2 r_in)"};
-  if (!(std::ceil(m.workspace.height_m / spacing) <= kMaxLanes))
-    return ParamError{"/lane_spacing", "gives more than 100000 lawnmower lanes over the workspace's height"};
+  for (int i = 0; i < m.team_size(); ++i) {
+    const double spacing = lane_spacing_m > 0 ? lane_spacing_m : 2.0 * m.sensor_of(i).r_in;
+    if (!(spacing > 0))
+      return ParamError{"/lane_spacing", "must be > 0 when the sensor's r_in is 0 (the default is 2 r_in)"};
+    if (!(std::ceil(m.workspace.height_m / spacing) <= kMaxLanes))
+      return ParamError{"/lane_spacing", "gives more than 100000 lawnmower lanes over the workspace's height"};
+  }
   return std::nullopt;
 }
 
@@ -83,12 +86,40 @@ PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& p
         stopped = true;
         return;
       }
-      eval(c, c.path[static_cast<std::size_t>(j - 1)], j - last);
+      eval(c, c.path[static_cast<std::size_t>(j - 1)], j - last, j);
       last = j;
     }
   });
   res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
   return res;
+}
+
+std::vector<AgentModel> agent_models(const Mission& mission) {
+  std::vector<AgentModel> out;
+  for (const auto& a : mission.agents) out.emplace_back(a, mission.workspace, mission.motion.dt);
+  return out;
+}
+
+std::vector<SensorModel> sensor_models(const Mission& mission) {
+  std::vector<SensorModel> out;
+  for (int i = 0; i < mission.team_size(); ++i) out.emplace_back(mission.sensor_of(i));
+  return out;
+}
+
+double observe_team(BeliefRollout& b, const PlanRequest& req, const Vec2& own_m, int at,
+                    const std::vector<SensorModel>& sensors) {
+  double reduction = 0.0;
+  bool own_done = false;
+  for (const TeamPath& p : req.team) {
+    if (p.path->empty()) continue;
+    if (!own_done && p.agent > req.agent) {
+      reduction += b.observe_ideal(own_m, sensors[static_cast<std::size_t>(req.agent)]);
+      own_done = true;
+    }
+    reduction += b.observe_ideal(team_position(p, at), sensors[static_cast<std::size_t>(p.agent)]);
+  }
+  if (!own_done) reduction += b.observe_ideal(own_m, sensors[static_cast<std::size_t>(req.agent)]);
+  return reduction;
 }
 
 BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const MotionModel& motion,

@@ -35,6 +35,7 @@ struct PlannerParams {
   double grid_cell_m = 20.0;  ///< occupancy grid cell of the multi-objective baseline
   double lane_spacing_m = 0;  ///< lawnmower lane spacing; 0 = 2 r_in
   UnisatReward reward = UnisatReward::Information;  ///< UniSaT's value
+  int team_rounds = 3;        ///< a team's plan: at most this many rounds over the agents (team_planner.h)
 
   Validation validate() const;
   /// What `planner` would build over `m`'s workspace stays bounded: the multi-objective grid
@@ -61,12 +62,23 @@ struct PlanResult {
   std::vector<PlanCandidate> candidates;  ///< in action order
 };
 
+/// Another team member's chosen trajectory: its positions after each step over the horizon
+/// (as PlanCandidate::path), which the planned agent's rollout sees it fly.
+struct TeamPath {
+  int agent = 0;                          ///< index into Mission::agents
+  const std::vector<Vec2>* path = nullptr;
+};
+
 /// What a planner sees at planning time.
 struct PlanRequest {
   int t = 0;
-  Vec2 agent_m = Vec2::Zero();
+  int agent = 0;                 ///< the agent planned for (index into Mission::agents)
+  Vec2 agent_m = Vec2::Zero();   ///< its position
   const Lmb* lmb = nullptr;                       ///< LMB of the filter's belief
   const std::vector<Estimate>* estimates = nullptr;  ///< the filter's estimate
+  /// The other agents' chosen trajectories, ascending by agent (empty for a team of one, and
+  /// for the first agent of the first round of a team's plan: team_planner.h).
+  std::vector<TeamPath> team;
 };
 
 class Planner {
@@ -79,6 +91,9 @@ class Planner {
   /// state, such as the baseline's occupancy grid, update it here).
   virtual void observe(const Scan& /*scan*/) {}
   virtual PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) = 0;
+  /// Whether the plan depends on the other agents' paths (PlanRequest::team). A team plan
+  /// repeats rounds only for a planner that does; the others plan each agent once.
+  virtual bool cooperative() const { return true; }
 };
 
 /// Names accepted by make_planner.
@@ -107,8 +122,9 @@ void parallel_for(int n, int threads, const std::function<void(int)>& evaluate);
 int argmax(const std::vector<PlanCandidate>& c);
 
 /// Per-candidate evaluation along a trajectory: called at every sample point in order, with
-/// the agent position there and the steps since the previous point. Holds its own state.
-using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m, int steps)>;
+/// the agent position there, the steps since the previous point and since the start (the
+/// index + 1 of the point in the path). Holds its own state.
+using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m, int steps, int at)>;
 
 /// Evaluates every action of `agent` along its straight trajectory from `start_m` over the
 /// horizon: each candidate gets its path and a fresh evaluator from `make_evaluator`, which
@@ -117,6 +133,22 @@ using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m,
 /// caller sets the values' meaning and picks `best`.
 PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
                                  const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator);
+
+/// The agents' models of a mission, and their sensors (Mission::sensor_of), by agent index.
+std::vector<AgentModel> agent_models(const Mission& mission);
+std::vector<SensorModel> sensor_models(const Mission& mission);
+
+/// The team's ideal observations at one sample point, `at` steps after planning: every agent
+/// in index order at its position there, the planned one (req.agent) at `own_m`, the others
+/// of req.team on their paths (held at a path's last point past its end). Returns the summed
+/// entropy reduction: the team's information at the point, counted once.
+double observe_team(BeliefRollout& b, const PlanRequest& req, const Vec2& own_m, int at,
+                    const std::vector<SensorModel>& sensors);
+
+/// Position of a team path `at` steps after planning (its last point past its end).
+inline const Vec2& team_position(const TeamPath& p, int at) {
+  return (*p.path)[static_cast<std::size_t>(std::min<int>(at, static_cast<int>(p.path->size())) - 1)];
+}
 
 /// The LMB rollout a planner starts from: the request's LMB, with the labels of its estimate
 /// as the ones the PIMS detects, and the mission's models.

@@ -9,27 +9,30 @@
 namespace unisat {
 
 LawnmowerPlanner::LawnmowerPlanner(const Mission& mission, const PlannerParams& params)
-    : mission_(mission), params_(params), agent_(mission.agent, mission.workspace, mission.motion.dt) {}
+    : mission_(mission), params_(params), agents_(agent_models(mission)), sweeps_(mission.agents.size()) {}
 
 PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool>* /*cancel*/) {
   const Workspace& ws = mission_.workspace;
-  if (!started_) {
+  const AgentModel& agent = agents_[static_cast<std::size_t>(req.agent)];
+  Sweep& sw = sweeps_[static_cast<std::size_t>(req.agent)];
+  if (!sw.started) {
     // Lanes parallel to x, 2 r_in apart by default, from the lane nearest the start.
-    const double spacing = params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor.r_in;
-    waypoints_ = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lawnmower_lanes(ws, spacing));
-    if (waypoints_.empty()) waypoints_.push_back(req.agent_m);
-    started_ = true;
+    const double spacing =
+        params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor_of(req.agent).r_in;
+    sw.waypoints = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lawnmower_lanes(ws, spacing));
+    if (sw.waypoints.empty()) sw.waypoints.push_back(req.agent_m);
+    sw.started = true;
   }
-  const double step = mission_.agent.speed_mps * mission_.motion.dt;
-  while (next_ + 1 < waypoints_.size() && (waypoints_[next_] - req.agent_m).norm() <= 0.5 * step) ++next_;
-  const Vec2 d = waypoints_[next_] - req.agent_m;
+  const double step = agent.params().speed_mps * mission_.motion.dt;
+  while (sw.next + 1 < sw.waypoints.size() && (sw.waypoints[sw.next] - req.agent_m).norm() <= 0.5 * step) ++sw.next;
+  const Vec2 d = sw.waypoints[sw.next] - req.agent_m;
   PlanResult res;
-  for (Action a = 0; a < agent_.num_actions(); ++a) {
+  for (Action a = 0; a < agent.num_actions(); ++a) {
     PlanCandidate c;
     c.action = a;
-    c.path = agent_.trajectory(req.agent_m, a, params_.horizon);
+    c.path = agent.trajectory(req.agent_m, a, params_.horizon);
     // Value: how much one step of the action closes the distance to the waypoint.
-    c.value = d.norm() - (waypoints_[next_] - agent_.step(req.agent_m, a)).norm();
+    c.value = d.norm() - (sw.waypoints[sw.next] - agent.step(req.agent_m, a)).norm();
     res.candidates.push_back(std::move(c));
   }
   res.best = argmax(res.candidates);
@@ -37,17 +40,18 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
 }
 
 RandomPlanner::RandomPlanner(const Mission& mission, const PlannerParams& params, std::uint64_t seed)
-    : params_(params), agent_(mission.agent, mission.workspace, mission.motion.dt), rng_(seed) {}
+    : params_(params), agents_(agent_models(mission)), rng_(seed) {}
 
 PlanResult RandomPlanner::plan(const PlanRequest& req, const std::atomic<bool>* /*cancel*/) {
+  const AgentModel& agent = agents_[static_cast<std::size_t>(req.agent)];
   PlanResult res;
-  for (Action a = 0; a < agent_.num_actions(); ++a) {
+  for (Action a = 0; a < agent.num_actions(); ++a) {
     PlanCandidate c;
     c.action = a;
-    c.path = agent_.trajectory(req.agent_m, a, params_.horizon);
+    c.path = agent.trajectory(req.agent_m, a, params_.horizon);
     res.candidates.push_back(std::move(c));
   }
-  res.best = static_cast<Action>(rng_.below(static_cast<std::uint64_t>(agent_.num_actions())));
+  res.best = static_cast<Action>(rng_.below(static_cast<std::uint64_t>(agent.num_actions())));
   res.candidates[static_cast<std::size_t>(res.best)].value = 1.0;
   return res;
 }

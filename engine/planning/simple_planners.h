@@ -1,6 +1,7 @@
 // Two sanity planners on the same action set: a lawnmower coverage pattern (the action
 // whose heading points closest to the next waypoint of a boustrophedon path, replanned every
-// step) and a uniformly random action (seeded).
+// step) and a uniformly random action (seeded). Neither looks at the other agents of a team:
+// each agent sweeps (or wanders) on its own, from its own start.
 #pragma once
 
 #include "engine/planning/planner.h"
@@ -13,14 +14,18 @@ class LawnmowerPlanner : public Planner {
   std::string name() const override { return "lawnmower"; }
   int replan_interval() const override { return 1; }
   PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) override;
+  bool cooperative() const override { return false; }
 
  private:
+  struct Sweep {
+    std::vector<Vec2> waypoints;
+    std::size_t next = 0;
+    bool started = false;
+  };
   Mission mission_;
   PlannerParams params_;
-  AgentModel agent_;
-  std::vector<Vec2> waypoints_;
-  std::size_t next_ = 0;
-  bool started_ = false;
+  std::vector<AgentModel> agents_;
+  std::vector<Sweep> sweeps_;  ///< per agent
 };
 
 class RandomPlanner : public Planner {
@@ -29,10 +34,11 @@ class RandomPlanner : public Planner {
   std::string name() const override { return "random"; }
   int replan_interval() const override { return params_.replan_interval; }
   PlanResult plan(const PlanRequest& req, const std::atomic<bool>* cancel) override;
+  bool cooperative() const override { return false; }
 
  private:
   PlannerParams params_;
-  AgentModel agent_;
+  std::vector<AgentModel> agents_;
   Rng rng_;
 };
 

@@ -6,17 +6,18 @@ namespace unisat {
 UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params)
     : mission_(mission),
       params_(params),
-      agent_(mission.agent, mission.workspace, mission.motion.dt),
+      agents_(agent_models(mission)),
       motion_(mission.motion),
-      sensor_(mission.sensor) {}
+      sensors_(sensor_models(mission)) {}
 
 PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
-  const BeliefRollout start = rollout_from(req, mission_, motion_, sensor_);
-  PlanResult res = evaluate_trajectories(agent_, params_, req.agent_m, cancel, [&]() -> PointEvaluator {
-    return [b = start, posterior = params_.reward == UnisatReward::PosteriorEntropy](PlanCandidate& c, const Vec2& u,
-                                                                                      int steps) mutable {
+  const auto self = static_cast<std::size_t>(req.agent);
+  const BeliefRollout start = rollout_from(req, mission_, motion_, sensors_[self]);
+  PlanResult res = evaluate_trajectories(agents_[self], params_, req.agent_m, cancel, [&]() -> PointEvaluator {
+    return [&, b = start, posterior = params_.reward == UnisatReward::PosteriorEntropy](
+               PlanCandidate& c, const Vec2& u, int steps, int at) mutable {
       b.predict(steps);
-      const double reduction = b.observe_ideal(u);
+      const double reduction = observe_team(b, req, u, at, sensors_);
       c.value += posterior ? -b.entropy() : reduction;
     };
   });

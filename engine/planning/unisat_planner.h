@@ -11,7 +11,12 @@
 // for the first point only: h(X_j) for j > 1 is the prediction of a belief the earlier points
 // of this trajectory updated. PlannerParams::reward = PosteriorEntropy plans with that form.
 //
-// which balances search (SMC labels that could be found, or ruled out by negative
+// For a team, the rollout of the planned agent's candidate also holds the other agents'
+// chosen trajectories (PlanRequest::team), observed at every sample point in agent order, and
+// the value is the team's information: the agent is rewarded for what the team learns with
+// it, not for what another aircraft learns anyway.
+//
+// The value balances search (SMC labels that could be found, or ruled out by negative
 // observations) and track (GM covariances shrunk by a new measurement) with no weight.
 #pragma once
 
@@ -29,9 +34,9 @@ class UnisatPlanner : public Planner {
  private:
   Mission mission_;
   PlannerParams params_;
-  AgentModel agent_;
+  std::vector<AgentModel> agents_;
   MotionModel motion_;
-  SensorModel sensor_;
+  std::vector<SensorModel> sensors_;
 };
 
 }  // namespace unisat

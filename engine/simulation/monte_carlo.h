@@ -44,6 +44,9 @@ struct Aggregate {
   /// it, and how many did (the others never did within T).
   double t_all_found_90_mean = 0.0, t_all_found_95_mean = 0.0;
   int reached_90 = 0, reached_95 = 0;
+  /// Time until P(all found) first reached 0.95 over every run, a run that never did counted at
+  /// its number of steps (censored at T: a lower bound of its time), with its 95% margin.
+  double t_all_found_95_censored_mean = 0.0, t_all_found_95_censored_ci95 = 0.0;
   std::vector<double> ospa2_curve_mean;
   std::vector<double> ospa2_curve_ci95;
 };

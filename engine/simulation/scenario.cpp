@@ -48,4 +48,13 @@ Validation Scenario::validate() const {
   return std::nullopt;
 }
 
+Scenario with_team(Scenario s, int n) {
+  if (n <= 1) return s;
+  const AgentParams lead = s.mission.agents.front();
+  s.mission.agents.assign(static_cast<std::size_t>(n), lead);
+  for (int i = 0; i < n; ++i) s.mission.agents[static_cast<std::size_t>(i)].name = std::string("uav").append(std::to_string(i + 1));
+  s.name.append("/").append(std::to_string(n)).append(" agents");
+  return s;
+}
+
 }  // namespace unisat

@@ -40,4 +40,9 @@ struct Scenario {
   Validation validate() const;
 };
 
+/// The scenario flown by a team of `n` >= 1 agents: the first agent of `s` and n - 1 copies of
+/// it (same start, speed, headings and sensor), named "uav1".."uav<n>" (a team of one keeps
+/// its agent as it is). Its name gets "/<n> agents" for n > 1.
+Scenario with_team(Scenario s, int n);
+
 }  // namespace unisat

@@ -27,8 +27,10 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
     truth = s.scenario.truth;
   }
   if (s.scenario.random_start) {
-    Rng r = root.split(4);
-    m.agent.start_m = m.workspace.sample_uniform(r);
+    for (std::size_t i = 0; i < m.agents.size(); ++i) {
+      Rng r = i == 0 ? root.split(4) : root.split(4).split(i);
+      m.agents[i].start_m = m.workspace.sample_uniform(r);
+    }
   }
   return m;
 }
@@ -39,15 +41,18 @@ Simulation::Simulation(const SimulationSetup& setup)
     : setup_(setup),
       mission_(resolve_mission(setup, truth_prior_)),
       motion_(mission_.motion),
-      sensor_(mission_.sensor),
-      agent_(mission_.agent, mission_.workspace, mission_.motion.dt),
+      sensors_(sensor_models(mission_)),
+      agents_(unisat::agent_models(mission_)),
       truth_rng_(Rng(setup.seed).split(0)),
-      sensor_rng_(Rng(setup.seed).split(1)),
-      agent_pos_(mission_.agent.start_m),
       duration_(mission_.duration_steps),
       ospa_(setup.ospa),
       ospa_other_(setup.ospa) {
   assert(!setup.validate());
+  for (std::size_t i = 0; i < mission_.agents.size(); ++i) {
+    sensor_rngs_.push_back(i == 0 ? Rng(setup.seed).split(1) : Rng(setup.seed).split(1).split(i));
+    positions_.push_back(mission_.agents[i].start_m);
+  }
+  actions_.assign(mission_.agents.size(), 0);
   engine_ = std::make_unique<MissionEngine>(mission_, setup.planner, setup.planner_params, setup.seed);
   objects_ = draw_truth(truth_prior_, motion_, mission_.workspace, truth_rng_);
 }
@@ -58,20 +63,24 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
   rec.t = t_;
   if (t_ > 0) {
     move_truth(objects_, motion_, mission_.workspace, truth_rng_);
-    agent_pos_ = agent_.step(agent_pos_, action_);
+    for (std::size_t i = 0; i < agents_.size(); ++i) positions_[i] = agents_[i].step(positions_[i], actions_[i]);
   }
-  rec.agent_m = agent_pos_;
-  rec.scan = simulate_scan(t_, agent_pos_, positions(objects_), sensor_, sensor_rng_).scan;
-  [[maybe_unused]] const auto err = engine_->step(rec.scan, engine_step_, cancel);
+  rec.scans.t = t_;
+  const std::vector<Vec2> truth_m = positions(objects_);
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Scan s = simulate_scan(t_, positions_[i], truth_m, sensors_[i], sensor_rngs_[i]).scan;
+    s.agent = static_cast<int>(i);
+    rec.scans.scans.push_back(std::move(s));
+  }
+  [[maybe_unused]] const auto err = engine_->step(rec.scans, engine_step_, cancel);
   assert(!err);
   rec.estimates = engine_step_.estimates;
   rec.cardinality = engine_step_.cardinality;
   rec.entropy = engine_step_.entropy;
   rec.hypotheses = engine_step_.hypotheses;
   rec.replanned = engine_step_.replanned;
-  action_ = engine_step_.action;
-  rec.action = action_;
-  rec.plan = engine_step_.plan;
+  rec.agents = engine_step_.agents;
+  for (std::size_t i = 0; i < agents_.size(); ++i) actions_[i] = rec.agents[i].action;
   rec.truth = objects_;
   rec.search = engine_step_.search;
   if (t90_ < 0 && rec.search.p_all_found >= 0.9) t90_ = t_;
@@ -80,7 +89,7 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
 
   if (rec.replanned) {
     ++plans_;
-    stays_ += rec.action == 0 ? 1 : 0;
+    for (const auto& a : rec.agents) stays_ += a.action == 0 ? 1 : 0;
   }
 
   std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts, other_pts;
@@ -117,7 +126,7 @@ SimulationSummary Simulation::summary() const {
   s.t_all_found_90 = t90_;
   s.t_all_found_95 = t95_;
   s.stop = stop_;
-  s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / plans_ : 0.0;
+  s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / (plans_ * static_cast<double>(agents_.size())) : 0.0;
   for (const auto& e : last_.estimates) s.found += e.kind == TrackKind::Gm ? 1 : 0;
   s.truth = static_cast<int>(objects_.size());
   return s;

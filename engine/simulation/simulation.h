@@ -4,7 +4,9 @@
 //
 // Every random stream is derived from the one seed and kept apart, so that the same seed
 // gives the same world (truth, agent start, random clusters) whichever planner flies it:
-// streams 0 truth, 1 sensor, 2 filter, 3 planner, 4 agent start, 5 random clusters.
+// streams 0 truth, 1 sensor, 2 filter, 3 planner, 4 agent start, 5 random clusters. A team's
+// agent i > 0 draws its sensor from stream 1's split(i) and its random start from stream 4's
+// split(i), so agent 0 flies the same world with the same draws whatever the team's size.
 #pragma once
 
 #include <atomic>
@@ -43,11 +45,11 @@ struct SimulationSetup {
 /// What one step did.
 struct StepRecord {
   int t = 0;
-  Vec2 agent_m = Vec2::Zero();
-  Action action = 0;              ///< the action flown from this step to the next
+  /// The team, by agent index: position, the action flown from this step to the next, the
+  /// plan in force (fresh when replanned).
+  std::vector<AgentStep> agents;
   bool replanned = false;
-  PlanResult plan;                ///< the plan in force (fresh when replanned)
-  Scan scan;
+  TeamScan scans;                 ///< every agent's scan
   std::vector<Estimate> estimates;
   std::vector<TruthObject> truth;
   std::vector<double> cardinality;
@@ -63,7 +65,7 @@ struct SimulationSummary {
   double ospa2_all_final = 0.0;    ///< final OSPA(2) on every estimated track
   double ospa2_found_final = 0.0;  ///< final OSPA(2) on the found (GM) tracks only
   int plans = 0;                   ///< planning steps
-  double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
+  double stay_fraction = 0.0;      ///< share of the agents' plans that chose "stay"
   /// First time step at which P(all found) (the search readout) reached 0.9 and 0.95; -1
   /// when it never did.
   int t_all_found_90 = -1, t_all_found_95 = -1;
@@ -90,7 +92,8 @@ class Simulation {
   SimulationSummary summary() const;
 
   const Mission& mission() const { return mission_; }
-  const AgentModel& agent_model() const { return agent_; }
+  /// The team's models, by agent index.
+  const std::vector<AgentModel>& agent_models() const { return agents_; }
   const GlmbFilter& filter() const { return engine_->filter(); }
   /// The last step's LMB and the rest of what the engine computed for it.
   const EngineStep& engine_step() const { return engine_step_; }
@@ -101,14 +104,15 @@ class Simulation {
   PopulationPrior truth_prior_;  // before mission_: the constructor fills both together
   Mission mission_;
   MotionModel motion_;
-  SensorModel sensor_;
-  AgentModel agent_;
-  Rng truth_rng_, sensor_rng_;
+  std::vector<SensorModel> sensors_;
+  std::vector<AgentModel> agents_;
+  Rng truth_rng_;
+  std::vector<Rng> sensor_rngs_;
   std::unique_ptr<MissionEngine> engine_;
   EngineStep engine_step_;
   std::vector<TruthObject> objects_;
-  Vec2 agent_pos_;
-  Action action_ = 0;
+  std::vector<Vec2> positions_;
+  std::vector<Action> actions_;
   int t_ = 0;
   int duration_ = 0;
   Ospa2Accumulator ospa_;

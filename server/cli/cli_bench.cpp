@@ -25,7 +25,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: unisat bench --scenario FILE|NAME... --planners unisat,multiobjective --runs N --seed S\n"
     "                    [--jobs J] [--shard i/n] [--steps T] [--ospa-tracks found|all]\n"
-    "                    [--smc-entropy weights|histogram] [--planner-params JSON]\n"
+    "                    [--smc-entropy weights|histogram] [--planner-params JSON] [--team 1,2,3]\n"
     "                    [--out results.json] [--svg plot.svg]\n"
     "       unisat bench merge SHARD.json... --out results.json [--svg plot.svg]\n"
     "  Runs the Monte Carlo study: run r of every scenario uses seed S + r for every planner (the\n"
@@ -37,6 +37,9 @@ constexpr const char* kUsage =
     "  table and the results give both metrics' final values either way. --smc-entropy sets every\n"
     "  scenario's filter.smc_entropy (the SMC entropy estimator of UniSaT's belief and reward);\n"
     "  --planner-params '{\"horizon\": 80}' sets planner parameters as a mission's planner_params.\n"
+    "  --team 1,2,3 flies every scenario by teams of those sizes (the scenario's agent and copies\n"
+    "  of it, one belief: engine/simulation/scenario.h with_team), the same worlds and seeds, each\n"
+    "  team size a scenario of its own (\"base/2 agents\").\n"
     "  Every scenario and planner is checked against the cost budget first, as the server checks\n"
     "  a mission: [--max-particles N] [--max-hypotheses N] [--max-plan-work N] [--max-tick-kb N].";
 
@@ -56,6 +59,7 @@ struct Config {
   PlannerParams planner_params;
   nlohmann::json planner_params_json;
   std::string out, svg;
+  std::vector<int> teams{1};
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -96,14 +100,16 @@ std::string reached(double mean, int n) {
 }
 
 void print_table(const std::vector<Aggregate>& aggs) {
-  std::printf("%-16s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s  %-14s %-14s\n", "scenario", "planner", "runs",
-              "final OSPA(2) (m)", "all tracks", "found tracks", "found", "truth", "stay", "P(all)>=.9 t", "P(all)>=.95 t");
+  std::printf("%-24s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s  %-14s %-14s %-16s\n", "scenario", "planner", "runs",
+              "final OSPA(2) (m)", "all tracks", "found tracks", "found", "truth", "stay", "P(all)>=.9 t", "P(all)>=.95 t",
+              ".95 t censored");
   for (const auto& a : aggs)
-    std::printf("%-16s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f  %-14s %-14s\n",
+    std::printf("%-24s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f  %-14s %-14s %5.1f +- %-6.1f\n",
                 a.scenario.c_str(), a.planner.c_str(), a.runs, a.ospa2_final_mean, a.ospa2_final_ci95,
                 a.ospa2_all_final_mean, a.ospa2_all_final_ci95, a.ospa2_found_final_mean, a.ospa2_found_final_ci95,
                 a.found_mean, a.truth_mean, a.stay_fraction_mean, reached(a.t_all_found_90_mean, a.reached_90).c_str(),
-                reached(a.t_all_found_95_mean, a.reached_95).c_str());
+                reached(a.t_all_found_95_mean, a.reached_95).c_str(), a.t_all_found_95_censored_mean,
+                a.t_all_found_95_censored_ci95);
   std::fflush(stdout);
 }
 
@@ -240,6 +246,15 @@ int run_bench(const std::vector<std::string>& argv) {
       Args one;
       one.values[f] = v;
       if (auto e = read_budget(one, cfg.budget)) return fail(*e);
+    } else if (f == "--team") {
+      cfg.teams.clear();
+      for (const auto& part : split(v, ',')) {
+        auto n = parse_int(part, 1, Mission::kMaxAgents);
+        if (!n) return fail("--team must be team sizes in 1.." + std::to_string(Mission::kMaxAgents) + ", got '" + v + "'");
+        if (std::find(cfg.teams.begin(), cfg.teams.end(), *n) != cfg.teams.end())
+          return fail("--team: " + part + " is given twice");
+        cfg.teams.push_back(*n);
+      }
     } else if (f == "--out") {
       cfg.out = v;
     } else if (f == "--svg") {
@@ -265,8 +280,11 @@ int run_bench(const std::vector<std::string>& argv) {
     if (cfg.smc_entropy) sc.mission.filter.smc_entropy = *cfg.smc_entropy;
     if (std::find(scenario_names.begin(), scenario_names.end(), sc.name) != scenario_names.end())
       return fail("--scenario: '" + sc.name + "' is given twice");
-    scenario_names.push_back(sc.name);
-    scenarios.push_back(std::move(sc));
+    for (int team : cfg.teams) {
+      Scenario flown = with_team(sc, team);
+      scenario_names.push_back(flown.name);
+      scenarios.push_back(std::move(flown));
+    }
   }
 
   struct Task {

@@ -103,10 +103,15 @@ int run_filter(const std::vector<std::string>& argv) {
     const std::string where = *scans_path + ":" + std::to_string(line_no);
     nlohmann::json sj = nlohmann::json::parse(line, nullptr, false);
     if (sj.is_discarded()) return fail(where + ": not valid JSON");
-    auto scan = api::scan_from_json(sj);
+    // A scan line of a team of one, or a team's {"t", "scans": [...]} (api/mission_json.h).
+    auto scan = api::team_scan_from_json(sj, mission);
     if (auto* e = std::get_if<ParamError>(&scan)) return fail(where + ": " + e->field + ": " + e->reason);
     StepSummary summary;
-    if (auto e = filter.step(std::get<Scan>(scan), &summary)) return fail(where + ": " + e->field + ": " + e->reason);
+    if (auto e = filter.step(std::get<TeamScan>(scan), &summary)) {
+      // A team of one's scan line gets the line's pointers ("/detections"), as before teams.
+      const ParamError shown = sj.contains("scans") ? *e : as_scan_error(*e);
+      return fail(where + ": " + shown.field + ": " + shown.reason);
+    }
     const FactoredGlmb& g = filter.belief();
     const Lmb lmb = to_lmb(g);
     const auto est = estimate(g, lmb);

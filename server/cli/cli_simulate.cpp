@@ -71,7 +71,7 @@ int run_simulate(const std::vector<std::string>& argv) {
   Simulation sim(setup);
   spdlog::info("simulate: scenario '{}', planner {}, seed {}, {} steps, {} true objects", setup.scenario.name,
                setup.planner, setup.seed, setup.scenario.mission.duration_steps, sim.summary().truth);
-  while (!sim.done()) print_line(api::step_json(sim.step(), sim.agent_model()));
+  while (!sim.done()) print_line(api::step_json(sim.step(), sim.agent_models()));
   print_line(api::summary_json(sim.summary()));
   std::fflush(stdout);
   return 0;

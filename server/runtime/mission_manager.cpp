@@ -303,11 +303,11 @@ api::JsonResult MissionManager::particles(const std::string& id, std::optional<i
   return stored_particle_frame(store_, id, *row, max);
 }
 
-void MissionManager::post_scan(const std::string& id, const Scan& scan, api::JsonDone done) {
+void MissionManager::post_scan(const std::string& id, const nlohmann::json& body, api::JsonDone done) {
   ApiError err;
   auto s = find(id, err);
   if (!s) return done(err);
-  s->post_scan(scan, std::move(done));
+  s->post_scan(body, std::move(done));
 }
 
 api::WsUpgrade MissionManager::stream(const std::string& id, std::size_t particles) {

@@ -65,7 +65,7 @@ class MissionManager : public api::MissionService {
   api::Result<std::string> view(const std::string& id, api::MissionView v) override;
   api::JsonResult ticks(const std::string& id, int from, int to, int limit) override;
   api::JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) override;
-  void post_scan(const std::string& id, const Scan& scan, api::JsonDone done) override;
+  void post_scan(const std::string& id, const nlohmann::json& body, api::JsonDone done) override;
   api::WsUpgrade stream(const std::string& id, std::size_t particles) override;
   api::WsUpgrade replay(const std::string& id, const api::ReplayQuery& q) override;
   api::JsonResult rerun(const std::string& id, const nlohmann::json& overrides) override;

@@ -217,10 +217,10 @@ bool MissionSession::ensure_engine(std::string& error) {
         return false;
       }
       sim_ = std::make_unique<Simulation>(setup);
-      agent_ = std::make_unique<AgentModel>(sim_->agent_model());
+      agents_ = sim_->agent_models();
     } else {
       live_ = std::make_unique<MissionEngine>(m, req_.planner, req_.planner_params, req_.seed);
-      agent_ = std::make_unique<AgentModel>(m.agent, m.workspace, m.motion.dt);
+      agents_ = agent_models(m);
     }
     return true;
   } catch (const std::bad_alloc&) {
@@ -272,7 +272,7 @@ bool MissionSession::replay_stored(std::string& error) {
   if (!ensure_engine(error)) return false;
   const auto t0 = std::chrono::steady_clock::now();
   const int n = ticks();
-  const api::TickContext ctx{*agent_, req_.planner_params.sample_interval};
+  const api::TickContext ctx{agents_, req_.planner_params.sample_interval};
   auto differs = [&](int t, const json& regenerated, const std::string& stored) {
     if (regenerated.dump() == stored) return false;
     error = "tick " + std::to_string(t) +
@@ -293,7 +293,7 @@ bool MissionSession::replay_stored(std::string& error) {
         return ok = false;
       }
       const StepRecord& rec = sim_->step(&stopping_);
-      return ok = !differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2), row.json);
+      return ok = !differs(rec.t, api::tick_json(ctx, sim_->engine_step(), rec.scans, &rec.truth, rec.ospa2), row.json);
     });
     if (!ok) return give_up();
     if (sim_->t() != n) {
@@ -303,18 +303,19 @@ bool MissionSession::replay_stored(std::string& error) {
   } else {
     for (const auto& sr : store_.scans(id_)) {
       const json sj = json::parse(sr.json, nullptr, false);
-      auto scan = sj.is_discarded() ? std::variant<Scan, ParamError>(ParamError{"", "is not JSON"}) : api::scan_from_json(sj);
+      auto scan = sj.is_discarded() ? std::variant<TeamScan, ParamError>(ParamError{"", "is not JSON"})
+                                    : api::team_scan_from_json(sj, req_.scenario.mission);
       const auto row = store_.tick(id_, sr.t);
       if (std::holds_alternative<ParamError>(scan) || !row) {
         error = "stored scan " + std::to_string(sr.t) + " cannot be read or has no tick";
         return give_up();
       }
       EngineStep out;
-      if (auto e = live_->step(std::get<Scan>(scan), out, &stopping_)) {
+      if (auto e = live_->step(std::get<TeamScan>(scan), out, &stopping_)) {
         error = "stored scan " + std::to_string(sr.t) + " is refused by the engine: " + e->field + " " + e->reason;
         return give_up();
       }
-      if (differs(out.t, api::tick_json(ctx, out, std::get<Scan>(scan), nullptr, std::nullopt), row->json))
+      if (differs(out.t, api::tick_json(ctx, out, std::get<TeamScan>(scan), nullptr, std::nullopt), row->json))
         return give_up();
     }
   }
@@ -534,7 +535,7 @@ bool MissionSession::tick_simulated() {
     return false;
   const StepRecord& rec = *done;
   metrics_.engine_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  if (!publish(sim_->engine_step(), rec.scan, &rec.truth, rec.ospa2)) return false;
+  if (!publish(sim_->engine_step(), rec.scans, &rec.truth, rec.ospa2)) return false;
   metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   finish_if_done();
   return state() == "running" || state() == "paused";
@@ -548,24 +549,25 @@ void MissionSession::finish_if_done() {
   live_.reset();
 }
 
-bool MissionSession::publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
+bool MissionSession::publish(const EngineStep& step, const TeamScan& scan, const std::vector<TruthObject>* truth,
                              std::optional<double> ospa2, json* tick_out) {
   metrics_.filter_seconds.observe(step.filter_seconds);
   if (step.plan_seconds > 0) metrics_.plan_seconds.observe(step.plan_seconds);
-  const api::TickContext ctx{*agent_, req_.planner_params.sample_interval};
+  const api::TickContext ctx{agents_, req_.planner_params.sample_interval};
   const json tj = api::tick_json(ctx, step, scan, truth, ospa2);
   db::TickWrite w;
   w.mission_id = id_;
   w.tick.t = step.t;
   w.tick.at_ms = now_ms();
-  w.tick.agent_x = step.agent_m.x();
-  w.tick.agent_y = step.agent_m.y();
-  w.tick.action = step.action;
+  // The row's agent columns hold the first agent's (the tick's JSON holds the team).
+  w.tick.agent_x = step.agents.front().agent_m.x();
+  w.tick.agent_y = step.agents.front().agent_m.y();
+  w.tick.action = step.agents.front().action;
   w.tick.entropy = step.entropy;
   w.tick.ospa2 = ospa2;
   w.tick.estimates = static_cast<int>(step.estimates.size());
   w.tick.json = tj.dump();
-  w.scan = db::ScanRow{scan.t, api::scan_to_json(scan).dump()};
+  w.scan = db::ScanRow{scan.t, api::team_scan_to_json(scan, req_.scenario.mission).dump()};
   auto samples = api::sample_particles(step.lmb, limits_.stored_particles);
   for (const auto& s : samples) w.particles.push_back(db::ParticleRow{s.label, s.count, s.blob});
 
@@ -615,11 +617,15 @@ void MissionSession::broadcast_event(const std::string& text) {
   for (const auto& s : subs_) s.conn->send_event(text);
 }
 
-void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
-  asio::post(strand_, carrying_request_id([self = shared_from_this(), scan, done = std::move(done)] {
+void MissionSession::post_scan(const json& body, api::JsonDone done) {
+  asio::post(strand_, carrying_request_id([self = shared_from_this(), body, done = std::move(done)] {
     if (self->shutting_down_) return done(ApiError{503, "the server is shutting down", ""});
+    // The body is checked first (a bad scan is a 422 whatever the mission's state).
+    auto parsed = api::team_scan_from_json(body, self->req_.scenario.mission);
+    if (auto* e = std::get_if<ParamError>(&parsed)) return done(ApiError{422, e->field + " " + e->reason, e->field});
     if (self->req_.source != MissionSource::Live)
       return done(conflict("scans are posted to live missions; this mission is simulated"));
+    const TeamScan& scan = std::get<TeamScan>(parsed);
     const std::string st = self->state();
     if (st != "running") return done(conflict("the mission is " + st + ": scans are accepted while it is running"));
     std::string err;
@@ -639,7 +645,11 @@ void MissionSession::post_scan(const Scan& scan, api::JsonDone done) {
     if (self->guarded_tick(scan.t, [&](const std::atomic<bool>* cancel) { invalid = self->live_->step(scan, out, cancel); }) !=
         TickEnd::Done)
       return done(*self->tick_error_);
-    if (auto& e = invalid) return done(ApiError{422, e->field + " " + e->reason, e->field});
+    if (invalid) {
+      // A team of one's scan line gets the line's pointers ("/detections"), as before teams.
+      const ParamError e = body.contains("scans") ? *invalid : as_scan_error(*invalid);
+      return done(ApiError{422, e.field + " " + e.reason, e.field});
+    }
     self->metrics_.engine_seconds.observe(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     json tick;

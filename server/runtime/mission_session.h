@@ -72,7 +72,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   const api::MissionRequest& request() const { return req_; }
 
   void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
-  void post_scan(const Scan& scan, api::JsonDone done);
+  void post_scan(const nlohmann::json& body, api::JsonDone done);
   api::WsUpgrade stream(std::size_t particles);
   /// The latest tick's view; 404-free: a mission without ticks gives {"t": null, ...}.
   std::string view(api::MissionView v) const;
@@ -130,7 +130,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   TickEnd guarded_tick(int t, const std::function<void(const std::atomic<bool>*)>& work);
   /// Stores and publishes a tick; false (mission failed) when storing failed. `tick_out`
   /// gets the tick message for a caller that answers with it.
-  bool publish(const EngineStep& step, const Scan& scan, const std::vector<TruthObject>* truth,
+  bool publish(const EngineStep& step, const TeamScan& scans, const std::vector<TruthObject>* truth,
                std::optional<double> ospa2, nlohmann::json* tick_out = nullptr);
   void broadcast_event(const std::string& text);
   /// Finishes the mission (done_reason()) once engine_done().
@@ -150,7 +150,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   // Engine, only touched on the strand.
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<MissionEngine> live_;
-  std::unique_ptr<AgentModel> agent_;
+  std::vector<AgentModel> agents_;  ///< the team's models (action names), with the engine
   std::chrono::steady_clock::time_point next_due_;
   std::uint64_t pacing_epoch_ = 0;  ///< bumps when pacing restarts, so a stale timer does nothing
   bool shutting_down_ = false;

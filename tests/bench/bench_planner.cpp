@@ -1,6 +1,6 @@
 // Planning and mission benchmarks: one planning step (13 candidates, 4 sample points) on
 // base-config beliefs along a recorded scene, on one thread and on all cores; and the wall
-// time of full simulated missions.
+// time of full simulated missions, flown by one, two and three aircraft.
 //
 // usage: bench_planner MISSION.json REPORT.json
 #include <algorithm>
@@ -72,25 +72,50 @@ int main(int argc, char** argv) {
     report["plan_step"][k] = {{"median_ms", median(v)}, {"max_ms", *std::max_element(v.begin(), v.end())}, {"samples", v.size()}};
   }
 
-  // Full 500-step simulated missions, base config, planner threads = all cores.
-  std::printf("%-28s %12s %12s\n", "full mission (500 steps)", "median s", "max s");
-  for (const char* name : {"unisat", "multiobjective"}) {
-    std::vector<double> secs;
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      SimulationSetup su;
-      su.scenario.name = "base";
-      su.scenario.mission = m;
-      su.scenario.truth = m.prior;
-      su.planner = name;
-      su.seed = seed;
-      const auto t0 = std::chrono::steady_clock::now();
-      Simulation sim(su);
-      while (!sim.done()) sim.step();
-      secs.push_back(ms_since(t0) / 1000.0);
+  // Full 500-step simulated missions, base config, planner threads = all cores, flown by a team
+  // of 1, 2 and 3 aircraft (issue 23's bar: a two-agent mission under 1 s).
+  std::printf("%-28s %12s %12s %12s %12s %12s\n", "full mission (500 steps)", "median s", "max s", "plan rounds",
+              "filter ms", "plan ms");
+  for (int team : {1, 2, 3})
+    for (const char* name : {"unisat", "multiobjective"}) {
+      std::vector<double> secs;
+      double rounds = 0, plans = 0, filter_s = 0, plan_s = 0, steps = 0;
+      for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+        SimulationSetup su;
+        su.scenario.name = "base";
+        su.scenario.mission = m;
+        su.scenario.truth = m.prior;
+        su.scenario = with_team(su.scenario, team);
+        su.planner = name;
+        su.seed = seed;
+        const auto t0 = std::chrono::steady_clock::now();
+        Simulation sim(su);
+        while (!sim.done()) {
+          sim.step();
+          const EngineStep& es = sim.engine_step();
+          filter_s += es.filter_seconds;
+          ++steps;
+          if (es.replanned) {
+            rounds += es.plan_rounds;
+            plan_s += es.plan_seconds;
+            ++plans;
+          }
+        }
+        secs.push_back(ms_since(t0) / 1000.0);
+      }
+      const std::string key = std::string(name) + (team > 1 ? "/" + std::to_string(team) + " agents" : "");
+      const double mean_rounds = plans > 0 ? rounds / plans : 0.0;
+      const double filter_ms = steps > 0 ? 1e3 * filter_s / steps : 0.0, plan_ms = plans > 0 ? 1e3 * plan_s / plans : 0.0;
+      std::printf("%-28s %12.3f %12.3f %12.2f %12.3f %12.3f\n", key.c_str(), median(secs),
+                  *std::max_element(secs.begin(), secs.end()), mean_rounds, filter_ms, plan_ms);
+      report["mission"][key] = {{"median_s", median(secs)},
+                                {"max_s", *std::max_element(secs.begin(), secs.end())},
+                                {"runs", 5},
+                                {"agents", team},
+                                {"mean_plan_rounds", mean_rounds},
+                                {"filter_ms_per_step", filter_ms},
+                                {"plan_ms_per_plan", plan_ms}};
     }
-    std::printf("%-28s %12.3f %12.3f\n", name, median(secs), *std::max_element(secs.begin(), secs.end()));
-    report["mission"][name] = {{"median_s", median(secs)}, {"max_s", *std::max_element(secs.begin(), secs.end())}, {"runs", 5}};
-  }
   report["cores"] = cores;
   std::ofstream(argv[2]) << report.dump(2) << "\n";
   return 0;

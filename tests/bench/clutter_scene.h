@@ -41,7 +41,7 @@ inline Mission clutter_mission(double clutter_rate) {
   m.sensor.r_out = 1500.0;
   m.sensor.sigma = 5.0;
   m.sensor.clutter_rate = std::max(clutter_rate, 1e-6);  // the model needs kappa > 0; "0" draws none
-  m.agent.start_m = Vec2(1000, 1000);
+  m.agents[0].start_m = Vec2(1000, 1000);
   return m;
 }
 

@@ -45,7 +45,7 @@ inline RecordedScene record_scene(const Mission& m, int steps, std::uint64_t see
   const MotionModel motion(m.motion);
   const SensorModel sensor(m.sensor);
   auto objects = draw_truth(m.prior, motion, m.workspace, rng);
-  const auto path = lawnmower_path(m.workspace, m.agent.start_m, 160.0, m.agent.speed_mps * m.motion.dt, steps);
+  const auto path = lawnmower_path(m.workspace, m.agents[0].start_m, 160.0, m.agents[0].speed_mps * m.motion.dt, steps);
   for (int t = 0; t < steps; ++t) {
     if (t > 0) move_truth(objects, motion, m.workspace, rng);
     out.truth.push_back(objects);

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Team sizes against each other in a study run with `unisat bench --team 1,2,3`.
+
+    python3 scripts/study_teams.py RESULTS.json [PLANNER]
+
+For each scenario and each team size n > 1 against n - 1 (and 1): the paired difference
+(same seed, same world) of the final OSPA(2) on all tracks and of the time until P(all found)
+first reached 0.95, a run that never did counted at its number of steps (censored: the
+difference is then a bound, and the count of runs that reached 0.95 is printed), each with
+its 95% margin (Student's t). Then the same pooled over every scenario. A margin that does not
+reach 0 separates the two team sizes on the same worlds.
+"""
+import json
+import math
+import re
+import sys
+from collections import defaultdict
+
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 10: 2.228, 20: 2.086, 30: 2.042, 60: 2.000, 120: 1.980}
+
+
+def t975(dof):
+    for k in sorted(T975):
+        if dof <= k:
+            return T975[k]
+    return 1.960
+
+
+def mean_ci(d):
+    n = len(d)
+    m = sum(d) / n
+    sd = math.sqrt(sum((x - m) ** 2 for x in d) / (n - 1)) if n > 1 else 0.0
+    return m, t975(n - 1) * sd / math.sqrt(n)
+
+
+def t95(r):
+    return r["t_all_found_95"] if r["t_all_found_95"] >= 0 else len(r["ospa2_curve"])
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.exit(__doc__)
+    data = json.load(open(argv[1]))
+    me = argv[2] if len(argv) > 2 else "unisat"
+    runs = defaultdict(dict)  # (base scenario, team) -> run -> result
+    bases = []
+    for r in data["runs"]:
+        if r["planner"] != me:
+            continue
+        m = re.fullmatch(r"(.*)/(\d+) agents", r["scenario"])
+        base, team = (m.group(1), int(m.group(2))) if m else (r["scenario"], 1)
+        runs[(base, team)][r["run"]] = r
+        if base not in bases:
+            bases.append(base)
+    teams = sorted({t for (_, t) in runs})
+    pairs = [(n, k) for n in teams for k in teams if k < n and (k == n - 1 or k == 1)]
+    print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=.95, paired':>26s} {'reached':>9s}")
+    pooled = defaultdict(lambda: ([], []))
+    for base in bases + ["(pooled)"]:
+        for n, k in pairs:
+            if base == "(pooled)":
+                d_ospa, d_t = pooled[(n, k)]
+                reached = ""
+            else:
+                a, b = runs.get((base, n), {}), runs.get((base, k), {})
+                common = sorted(set(a) & set(b))
+                if len(common) < 2:
+                    continue
+                d_ospa = [a[i]["ospa2_all_final"] - b[i]["ospa2_all_final"] for i in common]
+                d_t = [t95(a[i]) - t95(b[i]) for i in common]
+                pooled[(n, k)][0].extend(d_ospa)
+                pooled[(n, k)][1].extend(d_t)
+                reached = f"{sum(a[i]['t_all_found_95'] >= 0 for i in common)}/{sum(b[i]['t_all_found_95'] >= 0 for i in common)}"
+            if len(d_ospa) < 2:
+                continue
+            mo, co = mean_ci(d_ospa)
+            mt, ct = mean_ci(d_t)
+            print(f"{base:16s} {n} vs {k}  {mo:+12.2f} +- {co:5.2f}    {mt:+14.1f} +- {ct:6.1f}   {reached:>9s}")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
