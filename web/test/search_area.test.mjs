@@ -211,5 +211,16 @@ test('a stored definition with a search area loads into the editor; a vertex dra
   assert.equal(await page.locator('[data-testid=search-area]').count(), 0);
   assert.equal(await page.textContent('[data-testid=search-area-summary]'), 'none (the whole rectangle)');
   assert.ok(await page.locator('[data-action=clear-area]').isDisabled(), 'nothing left to clear');
+
+  // Typed in the panel (metres, without an origin): the polygon and a self-intersecting one refused.
+  const text = page.locator('[data-testid=search-area-vertices]');
+  await text.fill('100 100; 900 100; 900 700; 100 700');
+  await text.dispatchEvent('change');
+  assert.deepEqual(await page.evaluate(() => window.__unisatEditor.boundary()), [[100, 100], [900, 100], [900, 700], [100, 700]]);
+  assert.equal(await page.locator('[data-testid=search-area]').getAttribute('data-vertices'), '4', 'drawn');
+  await text.fill('100 100; 900 700; 900 100; 100 700');
+  await text.dispatchEvent('change');
+  assert.match(await page.textContent('.area-error'), /^Search-area vertices: the polygon intersects itself\.$/);
+  assert.deepEqual(await page.evaluate(() => window.__unisatEditor.boundary()), [[100, 100], [900, 100], [900, 700], [100, 700]], 'unchanged');
   assert.deepEqual(errors, []);
 });

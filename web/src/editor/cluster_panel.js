@@ -9,6 +9,7 @@ import { el } from '../dom.js';
 import { polygonArea, polygonProblem } from './geometry.js';
 import { expected, hasRandomClusters, isLive, setAxes } from './model.js';
 import { mountCardinalityEditor } from './cardinality_editor.js';
+import { formatLatLonVertices, latLonField, latLonMode, parseLatLonVertices } from './positions.js';
 
 const TYPE_LABEL = { gaussian: 'Gaussian', uniform_polygon: 'polygon', grid: 'grid', mixture: 'mixture' };
 const deg = (r) => +((r * 180) / Math.PI).toFixed(1);
@@ -105,25 +106,49 @@ export function createClusterPanel(ctx) {
       const s2 = numberField('Sigma 2 (m)', cov, c.axes.s2, (v) => { if (v > 0) { setAxes(c, { ...c.axes, s2: v }); changed('geometry', cov); } }, { min: 0, step: 1, dataset: { part: 'sigma2' } });
       const an = numberField('Rotation (\u00b0)', cov, deg(c.axes.angle), (v) => { setAxes(c, { ...c.axes, angle: (v * Math.PI) / 180 }); changed('geometry', cov); }, { step: 1, dataset: { part: 'angle' } });
       geomInputs = [[mx.input, () => sp.mean[0]], [my.input, () => sp.mean[1]], [s1.input, () => c.axes.s1], [s2.input, () => c.axes.s2], [an.input, () => deg(c.axes.angle)]];
+      // with an origin: the mean as latitude and longitude (positions.js), unless switched to metres
+      const geo = latLonMode(ctx.model());
+      const meanLatLon = geo ? latLonField({
+        label: 'Mean', ptr: `${base}/spatial/mean`, testid: 'latlon-mean',
+        origin: () => ctx.model().def.origin,
+        get: () => sp.mean,
+        set: (p) => { sp.mean = p; changed('geometry', `${base}/spatial/mean`); },
+      }) : null;
+      if (geo) geomInputs = [[null, meanLatLon.refresh], ...geomInputs.slice(2)];
       const covText = el('div', { class: 'muted cov-text', 'data-testid': 'cov-text' });
       const covLine = () => `cov [[${sp.cov[0][0]}, ${sp.cov[0][1]}], [${sp.cov[1][0]}, ${sp.cov[1][1]}]] m\u00b2`;
       covText.textContent = covLine();
       geomInputs.push([covText, covLine]);
-      rows.push(el('div', { class: 'geom-grid' },
+      rows.push(geo ? el('div', { class: 'block' }, el('span', { class: 'muted' }, 'Mean'), meanLatLon.element) : el('div', { class: 'geom-grid' },
         el('label', {}, 'Mean x', mx.input), el('label', {}, 'Mean y', my.input)),
       el('div', { class: 'geom-grid three field-group', 'data-pointer': cov, title: 'Covariance R diag(s1\u00b2, s2\u00b2) R\u1d40; the map shows the 1- and 2-sigma ellipses' },
         el('label', {}, '\u03c3\u2081 (m)', s1.input), el('label', {}, '\u03c3\u2082 (m)', s2.input), el('label', {}, 'rot. (\u00b0)', an.input)),
       covText);
     } else if (sp.type === 'uniform_polygon') {
       const ptr = `${base}/spatial/vertices`;
-      const text = el('textarea', { rows: 2, 'data-pointer': ptr, 'aria-label': 'Vertices: x y; x y; ...', spellcheck: 'false', class: 'vertices' });
+      // with an origin: "lat lon; ..." (positions.js), unless switched to metres
+      const geo = latLonMode(ctx.model());
+      const origin = () => ctx.model().def.origin;
+      const text = el('textarea', { rows: 2, 'data-pointer': ptr, 'aria-label': geo ? 'Vertices: lat lon; lat lon; ...' : 'Vertices: x y; x y; ...', spellcheck: 'false', class: 'vertices' });
       const info = el('div', { class: 'muted' });
+      const error = el('div', { class: 'field-error vertices-error', role: 'alert', hidden: true });
       const fill = () => {
-        if (document.activeElement !== text) text.value = sp.vertices.map((v) => `${+v[0].toFixed(1)} ${+v[1].toFixed(1)}`).join('; ');
+        if (document.activeElement !== text) {
+          text.value = geo ? formatLatLonVertices(sp.vertices, origin()) : sp.vertices.map((v) => `${+v[0].toFixed(1)} ${+v[1].toFixed(1)}`).join('; ');
+        }
         info.textContent = `${sp.vertices.length} vertices, area ${Math.round(Math.abs(polygonArea(sp.vertices)))} m\u00b2`;
       };
       text.addEventListener('change', () => {
-        const vs = text.value.split(';').map((p) => p.trim()).filter(Boolean).map((p) => p.split(/[\s,]+/).map(Number));
+        let vs;
+        if (geo) {
+          const r = parseLatLonVertices(text.value, origin());
+          error.textContent = r.error ? `Vertices: ${r.error}.` : '';
+          error.hidden = !r.error;
+          if (r.error) return;
+          vs = r.value;
+        } else {
+          vs = text.value.split(';').map((p) => p.trim()).filter(Boolean).map((p) => p.split(/[\s,]+/).map(Number));
+        }
         if (vs.some((v) => v.length !== 2 || v.some((x) => !Number.isFinite(x)))) {
           info.textContent = 'Give the vertices as "x y; x y; ..." (metres).';
           return;
@@ -136,7 +161,7 @@ export function createClusterPanel(ctx) {
       });
       geomInputs = [[null, fill]];
       fill();
-      rows.push(el('label', { class: 'block' }, 'Vertices (x y; ...)', text), info);
+      rows.push(el('label', { class: 'block' }, geo ? 'Vertices (lat lon; ...)' : 'Vertices (x y; ...)', text), error, info);
     } else {
       rows.push(el('p', { class: 'muted' }, `A ${sp.type} density: drawn on the map and kept as it is (not editable here).`));
     }

@@ -5,11 +5,14 @@
 // file and what is wrong; planImport() throws too, and only applyImport() changes the model,
 // so a bad file creates nothing.
 //
-// What becomes what: a Polygon (or each polygon of a MultiPolygon; holes are ignored) and a
+// What becomes what: a Polygon (or each polygon of a MultiPolygon) and a
 // closed LineString (a GPX track or route that ends where it starts, within 1 m) are areas: the
 // first the search area and the rest uniform-polygon clusters (polygons = 'area'), or all of
 // them uniform-polygon clusters (polygons = 'clusters'); a Point (a GPX waypoint, a KML
 // placemark) is a Gaussian cluster's mean (50 m 1-sigma). Open lines are left out (counted).
+// A polygon's holes (inner rings) cannot be kept, the mission format has none: its outer ring
+// is used and the holes are counted (plan.holes, per area in plan.holesIn) so that the screen
+// says so, naming the file.
 // The origin: the mission's when it has one (every position must then lie north and east of
 // it, as the workspace is anchored there); otherwise the south-west corner of the file's
 // bounding box in its tangent plane, so every position has x, y >= 0. The workspace grows to
@@ -18,6 +21,7 @@ import { gpx, kml } from '@tmcw/togeojson';
 import { enuFrame } from '../geo/enu.js';
 import { freshName, newGaussian, newPolygon } from './model.js';
 import { polygonArea, polygonProblem } from './geometry.js';
+import { aircraftCount, aircraftParams } from './team.js';
 
 const MAX_RANGE_M = 100000; // the server's limit for a search area about its origin
 const MAX_VERTICES = 10000;
@@ -89,7 +93,7 @@ function collect(name, fc) {
       case 'Polygon': {
         const ring = (g.coordinates?.[0] ?? []).map((p) => position(name, where, p));
         if (ring.length < 4) fail(name, `${where}: a polygon needs at least 3 distinct vertices`);
-        areas.push({ name: label, ring: ring.slice(0, -1) });
+        areas.push({ name: label, ring: ring.slice(0, -1), holes: Math.max(0, (g.coordinates?.length ?? 1) - 1) });
         break;
       }
       case 'MultiPolygon':
@@ -98,7 +102,7 @@ function collect(name, fc) {
       case 'LineString': {
         const line = (g.coordinates ?? []).map((p) => position(name, where, p));
         const closed = line.length >= 4 && Math.abs(line[0][0] - line.at(-1)[0]) < 1e-5 && Math.abs(line[0][1] - line.at(-1)[1]) < 1e-5;
-        if (closed) areas.push({ name: label, ring: line.slice(0, -1) });
+        if (closed) areas.push({ name: label, ring: line.slice(0, -1), holes: 0 });
         else lines += 1;
         break;
       }
@@ -153,7 +157,9 @@ export function planImport(name, fc, model, polygons) {
   });
   const means = points.map((p, i) => ({ name: p.name, mean: local(p.at, `point ${i + 1}${p.name ? ` (${p.name})` : ''}`) }));
   const searchArea = polygons === 'area' && rings.length ? rings[0] : null;
-  return { origin, originFromFile: !given, pad, searchArea, polygons: searchArea ? rings.slice(1) : rings, points: means, lines };
+  const holesIn = areas.map((a, i) => ({ area: i + 1, name: a.name, holes: a.holes })).filter((a) => a.holes > 0);
+  const holes = holesIn.reduce((n, a) => n + a.holes, 0);
+  return { origin, originFromFile: !given, pad, searchArea, polygons: searchArea ? rings.slice(1) : rings, points: means, lines, holes, holesIn };
 }
 
 function inside([x, y], vs) {
@@ -165,9 +171,26 @@ function inside([x, y], vs) {
   return c;
 }
 
+// Where aircraft that must move go: the place given, or beside it (50 m steps east and west,
+// then north and south) when another moved aircraft is already there, as long as the spot is
+// inside (`ok`); else the place itself. Rounded to the millimetre.
+function spread(place, taken, ok) {
+  const round = (p) => [Math.round(p[0] * 1000) / 1000, Math.round(p[1] * 1000) / 1000];
+  const free = (p) => !taken.some((q) => Math.hypot(q[0] - p[0], q[1] - p[1]) < 1);
+  for (let k = 0; k <= 8; ++k) {
+    const d = 50 * Math.ceil(k / 2) * (k % 2 ? 1 : -1);
+    for (const p of k ? [[place[0] + d, place[1]], [place[0], place[1] + d]] : [place]) {
+      const q = round(p);
+      if (ok(q) && free(q)) return q;
+    }
+  }
+  return round(place);
+}
+
 // Applies a plan to the model (the prior clusters, the search area, the origin, the
-// workspace and, when the agent's start is outside the new search area (or, without one, the
-// workspace), the start).
+// workspace and, for each aircraft of the team (team.js; the one agent's is def.agent) whose
+// start is outside the new search area (or, without one, the workspace), the start: the
+// area's centroid (the workspace's centre), the aircraft moved side by side).
 export function applyImport(plan, model) {
   const def = model.def;
   if (plan.originFromFile) def.origin = plan.origin;
@@ -179,30 +202,44 @@ export function applyImport(plan, model) {
   const names = (c, stem) => (c.name && !model.prior.some((x) => x.name === c.name) ? c.name : freshName(model.prior, stem));
   for (const p of plan.polygons) model.prior.push(newPolygon(names(p, 'area'), p.vertices));
   for (const p of plan.points) model.prior.push(newGaussian(names(p, 'point'), p.mean, POINT_SIGMA_M, POINT_SIGMA_M, 0));
-  const st = def.agent?.start;
-  if (!plan.searchArea && (!st || !(st[0] >= 0 && st[0] <= ws.width && st[1] >= 0 && st[1] <= ws.height))) {
-    // the agent's start in the workspace: its centre
-    def.agent = { ...(def.agent ?? {}), start: [Math.round(ws.width * 500) / 1000, Math.round(ws.height * 500) / 1000] };
-  }
+  let ok;
+  let place;
   if (plan.searchArea) {
     const vs = plan.searchArea.vertices;
     ws.boundary = vs.map((v) => [...v]);
-    const start = def.agent?.start;
-    if (!start || !inside(start, vs)) {
-      // the area's centroid when inside it, else the middle of its first edge, nudged inwards
-      const a = polygonArea(vs);
-      let cx = 0, cy = 0;
-      for (let i = 0; i < vs.length; ++i) {
-        const [x0, y0] = vs[i], [x1, y1] = vs[(i + 1) % vs.length];
-        const k = x0 * y1 - x1 * y0;
-        cx += (x0 + x1) * k;
-        cy += (y0 + y1) * k;
-      }
-      let c = [cx / (6 * a), cy / (6 * a)];
-      if (!inside(c, vs)) c = [(vs[0][0] + vs[1][0] + vs[2][0]) / 3, (vs[0][1] + vs[1][1] + vs[2][1]) / 3];
-      def.agent = { ...(def.agent ?? {}), start: [Math.round(c[0] * 1000) / 1000, Math.round(c[1] * 1000) / 1000] };
+    ok = (p) => inside(p, vs);
+    // the area's centroid when inside it, else the middle of its first edge, nudged inwards
+    const a = polygonArea(vs);
+    let cx = 0, cy = 0;
+    for (let i = 0; i < vs.length; ++i) {
+      const [x0, y0] = vs[i], [x1, y1] = vs[(i + 1) % vs.length];
+      const k = x0 * y1 - x1 * y0;
+      cx += (x0 + x1) * k;
+      cy += (y0 + y1) * k;
     }
+    place = [cx / (6 * a), cy / (6 * a)];
+    if (!inside(place, vs)) place = [(vs[0][0] + vs[1][0] + vs[2][0]) / 3, (vs[0][1] + vs[1][1] + vs[2][1]) / 3];
+  } else {
+    ok = (p) => p[0] >= 0 && p[0] <= ws.width && p[1] >= 0 && p[1] <= ws.height;
+    place = [ws.width / 2, ws.height / 2];
   }
+  const taken = [];
+  for (let i = 0; i < aircraftCount(model); ++i) {
+    const a = aircraftParams(model, i);
+    const st = a.start;
+    if (st && Number.isFinite(st[0]) && Number.isFinite(st[1]) && ok(st)) continue;
+    a.start = spread(place, taken, ok);
+    taken.push(a.start);
+  }
+}
+
+// The notice for a file whose polygons had holes, or null: "valley.kml: its 2 holes were not
+// used (area 1 (valley floor): 2): the mission format has no holes, so the areas include them."
+export function describeHoles(name, plan) {
+  if (!plan.holes) return null;
+  const where = plan.holesIn.map((a) => `area ${a.area}${a.name ? ` (${a.name})` : ''}: ${a.holes}`).join(', ');
+  return `${name}: its ${plan.holes} hole${plan.holes === 1 ? ' was' : 's were'} not used (${where}): the mission format has no holes, so ` +
+    'the search area and clusters cover them. Draw the area around them, or split it, if they must not be searched.';
 }
 
 // "2 areas (the search area and 1 uniform cluster), 3 points, origin set from the file"
@@ -212,5 +249,6 @@ export function describeImport(name, plan) {
   if (plan.polygons.length) parts.push(`${plan.polygons.length} uniform-polygon cluster${plan.polygons.length === 1 ? '' : 's'}`);
   if (plan.points.length) parts.push(`${plan.points.length} Gaussian cluster${plan.points.length === 1 ? '' : 's'} at its points`);
   if (plan.lines) parts.push(`${plan.lines} open line${plan.lines === 1 ? '' : 's'} left out`);
+  if (plan.holes) parts.push(`${plan.holes} hole${plan.holes === 1 ? '' : 's'} not used`);
   return `${name}: ${parts.join(', ')}${plan.originFromFile ? `; origin set from the file (${plan.origin.lat.toFixed(6)}, ${plan.origin.lon.toFixed(6)})` : ''}.`;
 }

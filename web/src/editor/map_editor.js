@@ -1,18 +1,27 @@
-// The planar map of the mission editor: an SVG in metres (x east, y north) with a grid, a
-// scale bar, pan and zoom, and the drawing tools (workspace rectangle, search-area polygon,
-// Gaussian cluster, uniform polygon cluster, agent start). It edits the model it is given in
-// place and reports each change through ctx.changed(kind, index); kinds: geometry, add,
-// remove, agent, workspace (the rectangle or its search area, def.workspace.boundary).
+// The map of the mission editor: an SVG over a plane (src/geo/projection.js: the mission's
+// local metres, x east and y north, or, once the mission has a geodetic origin and the server
+// a basemap, Web Mercator metres relative to the origin with the basemap under everything)
+// with a grid of the local metres, a scale bar in ground metres, pan and zoom, and the
+// drawing tools (workspace rectangle, search-area polygon, Gaussian cluster, uniform polygon
+// cluster, agent start: the start of each aircraft of the team, team.js). The model stays in
+// local metres (what the API takes): every shape (each aircraft's marker and sensor rings
+// too) is drawn through the projection and every pointer position taken back through its
+// exact inverse. It edits the model it is given in place and reports each change through
+// ctx.changed(kind, index); kinds: geometry, add, remove, agent (index: the aircraft of the
+// team), workspace (the rectangle or its search area, def.workspace.boundary).
 //
 // ctx: {model, layer() -> 'prior'|'truth', clusters() (the layer being edited),
 //       inactive() (the other layer's clusters to draw faintly, or []), selected() -> index|null,
-//       select(index|null), changed(kind, index), clustersEditable() -> bool}
+//       select(index|null), changed(kind, index), clustersEditable() -> bool,
+//       activeAircraft() -> the aircraft the agent tool places, selectAircraft(i)}
 import { el } from '../dom.js';
 import { s } from './svg.js';
 import { createView, toLocal, toWorld, zoomAt, fitBox, resize, MIN_K, MAX_K } from './view.js';
 import { axesFromCov, boxOf, clamp, describeArea, formatMetres, niceStep, polygonProblem, snap } from './geometry.js';
 import { DEFAULTS, freshName, newGaussian, newPolygon, setAxes } from './model.js';
-import { enuFrame } from '../geo/enu.js';
+import { aircraftColor, aircraftCount, aircraftName, aircraftParams, aircraftSensor } from './team.js';
+import { projectionFor } from '../geo/projection.js';
+import { circle, covEllipse } from '../view/geometry.js';
 import { createTileSet } from '../view/tile_set.js';
 import { formatLatLon } from '../geo/lat_lon.js';
 
@@ -22,7 +31,7 @@ export const TOOLS = [
   { id: 'area', key: 'a', label: 'Search area', title: 'Search area (A): click the vertices of the polygon the agent searches and the objects stay in (x, y >= 0); double-click, Enter or a click on the first vertex closes it (it replaces any earlier search area; the workspace grows to contain it); Backspace removes the last vertex; Esc cancels; select its outline and press Delete to remove it' },
   { id: 'gaussian', key: 'g', label: 'Gaussian', title: 'Gaussian cluster (G): press at the mean and drag out the first axis of the 2-sigma ellipse; the second axis has its own handle' },
   { id: 'polygon', key: 'p', label: 'Polygon', title: 'Uniform polygon cluster (P): click the vertices; double-click, Enter or a click on the first vertex closes; Backspace removes the last; Esc cancels' },
-  { id: 'agent', key: 's', label: 'Agent', title: 'Agent start (S): click where the agent starts (inside the search area, if there is one)' },
+  { id: 'agent', key: 's', label: 'Agent', title: 'Agent start (S): click where the agent starts (inside the search area, if there is one); in a team, the aircraft chosen in the team list' },
   { id: 'pan', key: 'h', label: 'Pan', title: 'Pan (H): drag to move the map (or the middle button, or Space + drag, with any tool); wheel zooms' },
 ];
 
@@ -93,22 +102,44 @@ export function createMapEditor(ctx) {
   }
 
   const ws = () => ctx.model.def.workspace ?? { width: 1216, height: 1230 };
-  const agentStart = () => ctx.model.def.agent?.start ?? [600, 600];
+  const agentStart = (i = 0) => aircraftParams(ctx.model, i)?.start ?? [600, 600];
   const boundary = () => (ctx.model.def.workspace?.boundary?.length ? ctx.model.def.workspace.boundary : null);
 
   function localOf(e) {
     const r = svg.getBoundingClientRect();
     return [e.clientX - r.left, e.clientY - r.top];
   }
-  const worldOf = (e) => toWorld(view, localOf(e));
-  const snapped = ([x, y]) => [snap(x, view.k), snap(y, view.k)];
-  // The origin's local frame (enu.js), for the latitude and longitude read out.
-  let geo = null;
-  const geoFrame = (o) => {
-    const key = `${o.lat},${o.lon},${o.alt ?? 0}`;
-    if (geo?.key !== key) geo = { key, frame: enuFrame(o) };
-    return geo.frame;
-  };
+  // The plane: the metric one, or Web Mercator once there are an origin and a basemap. When
+  // it changes (a file sets the origin), the view keeps its centre and its ground scale.
+  let plane = { key: '', proj: projectionFor(null) };
+  function syncPlane() {
+    const o = ctx.model.def.origin;
+    const info = o ? ctx.basemap?.() ?? null : null;
+    const key = o ? `${o.lat},${o.lon},${o.alt ?? 0}|${info ? 'mercator' : 'metric'}` : '';
+    if (key === plane.key) return plane.proj;
+    const before = plane.proj;
+    const proj = projectionFor(o, Boolean(info));
+    if (view.w > 0) {
+      const centre = before.inverse(toWorld(view, [view.w / 2, view.h / 2]));
+      const kg = view.k / before.metresPerUnit(toWorld(view, [view.w / 2, view.h / 2])[1]);
+      const c = proj.forward(centre);
+      view.k = clamp(kg * proj.metresPerUnit(c[1]), MIN_K, MAX_K);
+      view.x0 = c[0] - view.w / 2 / view.k;
+      view.y0 = c[1] + view.h / 2 / view.k;
+    }
+    plane = { key, proj };
+    return proj;
+  }
+  const proj = () => plane.proj;
+  // local metres -> SVG pixels, and back (exactly, through the projection's inverse)
+  const toPx = (p) => toLocal(view, plane.proj.forward(p));
+  const fromPx = (local) => plane.proj.inverse(toWorld(view, local));
+  // an SVG path through the projected (densified) points
+  const pathD = (pts, close) => `M${plane.proj.path(close ? [...pts, pts[0]] : pts).map((p) => toLocal(view, p).join(' ')).join('L')}${close ? 'Z' : ''}`;
+  // screen pixels per ground metre at the view's centre
+  const kGround = () => view.k / plane.proj.metresPerUnit(toWorld(view, [view.w / 2, view.h / 2])[1]);
+  const worldOf = (e) => fromPx(localOf(e));
+  const snapped = ([x, y]) => [snap(x, kGround()), snap(y, kGround())];
   // The workspace is anchored at the origin ([0, width] x [0, height]), so a search-area
   // vertex west or south of it is moved onto the axis.
   const nonNegative = ([x, y]) => [Math.max(x, 0), Math.max(y, 0)];
@@ -127,12 +158,19 @@ export function createMapEditor(ctx) {
       } else if (sp?.type === 'uniform_polygon') sp.vertices.forEach(add);
     }
     boundary()?.forEach(add);
-    add(agentStart());
+    for (let i = 0; i < aircraftCount(ctx.model); ++i) add(agentStart(i));
     return b;
   }
 
+  // The bounds in the plane.
+  function planeBounds() {
+    syncPlane();
+    const [x0, y0, x1, y1] = bounds();
+    return boxOf(plane.proj.path([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]));
+  }
+
   function fit() {
-    fitBox(view, bounds());
+    fitBox(view, planeBounds());
     render();
   }
 
@@ -144,6 +182,7 @@ export function createMapEditor(ctx) {
   // ---- drawing ------------------------------------------------------------------------
 
   function gridLayer() {
+    if (proj().mercator) return projectedGrid();
     const g = s('g', { class: 'grid' });
     const step = niceStep(70 / view.k);
     const [xa, yb] = toWorld(view, [0, view.h]);
@@ -161,14 +200,40 @@ export function createMapEditor(ctx) {
     return g;
   }
 
+  // The local metric grid on the Mercator plane: its lines through the view, each a projected
+  // (slightly curved) path, labelled at the view's top and left edges.
+  function projectedGrid() {
+    const g = s('g', { class: 'grid', dataset: { plane: 'mercator' } });
+    const step = niceStep(70 / kGround());
+    const edge = [];
+    for (let i = 0; i <= 8; ++i) {
+      const f = i / 8;
+      edge.push(fromPx([f * view.w, 0]), fromPx([f * view.w, view.h]), fromPx([0, f * view.h]), fromPx([view.w, f * view.h]));
+    }
+    const [xa, ya, xb, yb] = boxOf(edge.filter((p) => Number.isFinite(p[0]) && Number.isFinite(p[1])));
+    if (!((xb - xa) / step < 400 && (yb - ya) / step < 400)) return g;
+    for (let x = Math.ceil(xa / step) * step; x <= xb; x += step) {
+      g.append(s('path', { d: pathD([[x, ya], [x, yb]]), class: Math.abs(x) < step / 2 ? 'axis' : null }));
+      const [px] = toPx([x, fromPx([toPx([x, yb])[0], 0])[1]]);
+      g.append(s('text', { x: px + 3, y: 12, class: 'grid-label' }, +x.toFixed(6)));
+    }
+    for (let y = Math.ceil(ya / step) * step; y <= yb; y += step) {
+      g.append(s('path', { d: pathD([[xa, y], [xb, y]]), class: Math.abs(y) < step / 2 ? 'axis' : null }));
+      const [, py] = toPx([fromPx([0, toPx([xa, y])[1]])[0], y]);
+      g.append(s('text', { x: 3, y: py - 3, class: 'grid-label' }, +y.toFixed(6)));
+    }
+    return g;
+  }
+
   function scaleBar() {
-    const len = niceStep(90 / view.k);
-    const px = len * view.k;
+    const kg = kGround();
+    const len = niceStep(90 / kg);
+    const px = len * kg;
     const x = 12;
     const y = view.h - 12;
     // with an origin, the latitude and longitude of the map's centre beside the bar
-    const o = ctx.model.def.origin;
-    const centre = o ? formatLatLon(geoFrame(o).fromPlane(toWorld(view, [view.w / 2, view.h / 2]))) : null;
+    const pr = proj();
+    const centre = pr.frame ? formatLatLon(pr.toLatLon(toWorld(view, [view.w / 2, view.h / 2]))) : null;
     return s('g', { class: 'scalebar', 'data-testid': 'scale-bar' },
       s('rect', { x: x - 4, y: y - 18, width: px + 8 + (centre ? 8 + 6.6 * centre.length : 0), height: 24, class: 'scalebar-bg' }),
       s('path', { d: `M${x} ${y - 6} V${y} H${x + px} V${y - 6}` }),
@@ -178,13 +243,14 @@ export function createMapEditor(ctx) {
 
   function workspaceLayer() {
     const w = ws();
-    const [x0, y0] = toLocal(view, [0, w.height]);
-    const [x1, y1] = toLocal(view, [w.width, 0]);
+    const [x0, y0] = toPx([0, w.height]);
+    const [x1, y1] = toPx([w.width, 0]);
     const g = s('g', { class: 'workspace', 'data-testid': 'workspace' },
-      s('rect', { x: Math.min(x0, x1), y: Math.min(y0, y1), width: Math.abs(x1 - x0), height: Math.abs(y1 - y0) }));
+      proj().mercator ? s('path', { d: pathD([[0, 0], [w.width, 0], [w.width, w.height], [0, w.height]], true), class: 'ws-shape' })
+        : s('rect', { x: Math.min(x0, x1), y: Math.min(y0, y1), width: Math.abs(x1 - x0), height: Math.abs(y1 - y0), class: 'ws-shape' }));
     g.append(s('text', { x: Math.min(x0, x1) + 6, y: Math.min(y0, y1) + 16, class: 'ws-label' },
       `workspace ${+(+w.width).toFixed(1)} \u00d7 ${+(+w.height).toFixed(1)} m${boundary() ? ` \u00b7 search area ${describeArea(boundary())}` : ''}${ctx.clustersEditable() ? '' : ' \u00b7 clusters drawn at random per run'}`));
-    const [ox, oy] = toLocal(view, [0, 0]);
+    const [ox, oy] = toPx([0, 0]);
     g.append(s('circle', { cx: ox, cy: oy, r: 3, class: 'origin' }));
     g.append(s('text', { x: ox + 5, y: oy + 14, class: 'ws-label' }, '(0, 0)'));
     if (tool === 'select' || tool === 'workspace') {
@@ -200,7 +266,7 @@ export function createMapEditor(ctx) {
     const b = boundary();
     if (!b) return null;
     const w = ws();
-    const ring = (pts) => `M${pts.map((p) => toLocal(view, p).join(' ')).join('L')}Z`;
+    const ring = (pts) => pathD(pts, true);
     const outline = ring(b);
     return s('g', { class: `search-area${areaSelected ? ' selected' : ''}`, dataset: { role: 'search-area' } },
       s('path', { d: ring([[0, 0], [w.width, 0], [w.width, w.height], [0, w.height]]) + outline, class: 'outside', 'fill-rule': 'evenodd' }),
@@ -211,7 +277,7 @@ export function createMapEditor(ctx) {
   function areaHandles() {
     const g = s('g', { class: 'handles area-handles' });
     boundary().forEach((v, vi) => {
-      const [x, y] = toLocal(view, v);
+      const [x, y] = toPx(v);
       g.append(s('circle', { cx: x, cy: y, r: HANDLE_R - 1, class: 'handle', dataset: { handle: 'area-vertex', vi } }, s('title', {}, `Search-area vertex ${vi}`)));
     });
     return g;
@@ -226,15 +292,22 @@ export function createMapEditor(ctx) {
     let labelAt = null;
     if (sp.type === 'gaussian') {
       const a = c.axes;
-      const [cx, cy] = toLocal(view, sp.mean);
+      const [cx, cy] = toPx(sp.mean);
       const deg = (-a.angle * 180) / Math.PI;
-      g.append(s('ellipse', { cx, cy, rx: Math.max(2 * a.s1 * view.k, 1), ry: Math.max(2 * a.s2 * view.k, 1), transform: `rotate(${deg} ${cx} ${cy})`, class: 'shape' }));
-      g.append(s('ellipse', { cx, cy, rx: Math.max(a.s1 * view.k, 0.5), ry: Math.max(a.s2 * view.k, 0.5), transform: `rotate(${deg} ${cx} ${cy})`, class: 'inner' }));
+      if (proj().mercator) {
+        // the 2- and 1-sigma ellipses of the ground, projected by their outline points
+        const cov = sp.cov ?? [[a.s1 ** 2, 0], [0, a.s2 ** 2]];
+        g.append(s('path', { d: pathD(covEllipse(sp.mean, cov, 2, 72)), class: 'shape' }));
+        g.append(s('path', { d: pathD(covEllipse(sp.mean, cov, 1, 48)), class: 'inner' }));
+      } else {
+        g.append(s('ellipse', { cx, cy, rx: Math.max(2 * a.s1 * view.k, 1), ry: Math.max(2 * a.s2 * view.k, 1), transform: `rotate(${deg} ${cx} ${cy})`, class: 'shape' }));
+        g.append(s('ellipse', { cx, cy, rx: Math.max(a.s1 * view.k, 0.5), ry: Math.max(a.s2 * view.k, 0.5), transform: `rotate(${deg} ${cx} ${cy})`, class: 'inner' }));
+      }
       g.append(s('path', { d: `M${cx - 4} ${cy}H${cx + 4}M${cx} ${cy - 4}V${cy + 4}`, class: 'cross' }));
-      labelAt = [cx, cy - 2 * Math.max(a.s1, a.s2) * view.k - 6];
+      labelAt = [cx, cy - 2 * Math.max(a.s1, a.s2) * kGround() - 6];
     } else if (sp.type === 'uniform_polygon') {
-      const pts = sp.vertices.map((v) => toLocal(view, v));
-      g.append(s('path', { d: `M${pts.map((p) => p.join(' ')).join('L')}Z`, class: 'shape' }));
+      const pts = sp.vertices.map((v) => toPx(v));
+      g.append(s('path', { d: pathD(sp.vertices, true), class: 'shape' }));
       const top = pts.reduce((m, p) => (p[1] < m[1] ? p : m), pts[0]);
       labelAt = [pts.reduce((t, p) => t + p[0], 0) / pts.length, top[1] - 6];
     } else if (sp.type === 'grid') {
@@ -242,9 +315,11 @@ export function createMapEditor(ctx) {
       const cell = sp.cell ?? 10;
       const rows = sp.weights?.length ?? 0;
       const cols = sp.weights?.[0]?.length ?? 0;
-      const [x0, y0] = toLocal(view, [o[0], o[1] + rows * cell]);
-      const [x1, y1] = toLocal(view, [o[0] + cols * cell, o[1]]);
-      g.append(s('rect', { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: 'shape' }));
+      const [x0, y0] = toPx([o[0], o[1] + rows * cell]);
+      const [x1, y1] = toPx([o[0] + cols * cell, o[1]]);
+      const [gx1, gy1] = [o[0] + cols * cell, o[1] + rows * cell];
+      g.append(proj().mercator ? s('path', { d: pathD([o, [gx1, o[1]], [gx1, gy1], [o[0], gy1]], true), class: 'shape' })
+        : s('rect', { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: 'shape' }));
       labelAt = [(x0 + x1) / 2, y0 - 6];
     } else if (sp.type === 'mixture') {
       // Drawn as its Gaussian and polygon components (not editable here).
@@ -252,7 +327,7 @@ export function createMapEditor(ctx) {
         const sub = clusterShape({ spatial: comp.spatial, axes: comp.spatial?.type === 'gaussian' ? axesFromCov(comp.spatial.cov) : undefined }, i, { active, truth, selected });
         for (const n of [...sub.childNodes]) if (n.tagName !== 'text') g.append(n);
       }
-      const [cx, cy] = toLocal(view, mixtureCentre(sp));
+      const [cx, cy] = toPx(mixtureCentre(sp));
       labelAt = [cx, cy - 10];
     }
     if (labelAt && c.name !== undefined) g.append(s('text', { x: labelAt[0], y: labelAt[1], 'text-anchor': 'middle', class: 'cl-label' }, c.name || `cluster${i}`));
@@ -267,50 +342,59 @@ export function createMapEditor(ctx) {
       const u = [Math.cos(a.angle), Math.sin(a.angle)];
       const p1 = [sp.mean[0] + 2 * a.s1 * u[0], sp.mean[1] + 2 * a.s1 * u[1]];
       const p2 = [sp.mean[0] - 2 * a.s2 * u[1], sp.mean[1] + 2 * a.s2 * u[0]];
-      const [cx, cy] = toLocal(view, sp.mean);
-      const [x1, y1] = toLocal(view, p1);
-      const [x2, y2] = toLocal(view, p2);
+      const [cx, cy] = toPx(sp.mean);
+      const [x1, y1] = toPx(p1);
+      const [x2, y2] = toPx(p2);
       g.append(s('path', { d: `M${cx} ${cy}L${x1} ${y1}M${cx} ${cy}L${x2} ${y2}`, class: 'axis-line' }));
       g.append(s('rect', { x: cx - HANDLE_R, y: cy - HANDLE_R, width: 2 * HANDLE_R, height: 2 * HANDLE_R, class: 'handle', dataset: { handle: 'center' } }, s('title', {}, 'Move the mean')));
       g.append(s('circle', { cx: x1, cy: y1, r: HANDLE_R, class: 'handle axis1', dataset: { handle: 'axis1' } }, s('title', {}, 'First axis (2 sigma): length and rotation')));
       g.append(s('circle', { cx: x2, cy: y2, r: HANDLE_R, class: 'handle axis2', dataset: { handle: 'axis2' } }, s('title', {}, 'Second axis (2 sigma)')));
     } else if (sp.type === 'uniform_polygon') {
       sp.vertices.forEach((v, vi) => {
-        const [x, y] = toLocal(view, v);
+        const [x, y] = toPx(v);
         g.append(s('circle', { cx: x, cy: y, r: HANDLE_R - 1, class: 'handle', dataset: { handle: 'vertex', vi } }, s('title', {}, `Vertex ${vi}`)));
       });
     }
     return g;
   }
 
-  function agentLayer() {
-    const start = agentStart();
-    const [x, y] = toLocal(view, start);
-    const sensor = ctx.model.def.sensor ?? {};
+  // Aircraft i's start (the one agent's for i = 0): its marker, sensor rings and label; in a
+  // team of more than one, in the aircraft's colour and named. Drawn through the projection
+  // (on the Mercator plane the rings by their outline points).
+  function agentLayer(i = 0) {
+    const start = agentStart(i);
+    const [x, y] = toPx(start);
+    const sensor = aircraftSensor(ctx.model, i);
     const random = ctx.model.def.random_start && ctx.model.def.source !== 'live';
-    const g = s('g', { class: `agent${random ? ' random' : ''}`, 'data-testid': 'agent-start', dataset: { role: 'agent' } });
+    const color = aircraftColor(ctx.model, i);
+    const g = s('g', { class: `agent${random ? ' random' : ''}`, 'data-testid': i === 0 ? 'agent-start' : 'aircraft-start', dataset: { role: 'agent', aircraft: i } });
     const rout = Number(sensor.r_out) || 0;
     const rin = Number(sensor.r_in) || 0;
-    if (rout > 0) g.append(s('circle', { cx: x, cy: y, r: rout * view.k, class: 'ring out' }));
-    if (rin > 0) g.append(s('circle', { cx: x, cy: y, r: rin * view.k, class: 'ring in' }));
-    g.append(s('path', { d: `M${x} ${y - 9}L${x + 7} ${y + 6}L${x} ${y + 2}L${x - 7} ${y + 6}Z`, class: 'marker' }));
-    g.append(s('text', { x: x + 10, y: y - 8, class: 'agent-label' }, random ? 'agent (random start)' : 'agent'));
+    const stroke = color ? `stroke: ${color}` : null;
+    const ring = (r, cls) => (proj().mercator ? s('path', { d: pathD(circle(start, r, 72)), class: cls, style: stroke })
+      : s('circle', { cx: x, cy: y, r: r * view.k, class: cls, style: stroke }));
+    if (rout > 0) g.append(ring(rout, 'ring out'));
+    if (rin > 0) g.append(ring(rin, 'ring in'));
+    g.append(s('path', { d: `M${x} ${y - 9}L${x + 7} ${y + 6}L${x} ${y + 2}L${x - 7} ${y + 6}Z`, class: 'marker', style: color ? `fill: ${color}` : null }));
+    const name = aircraftCount(ctx.model) > 1 ? aircraftName(ctx.model, i) : 'agent';
+    g.append(s('text', { x: x + 10, y: y - 8, class: 'agent-label', style: color ? `fill: ${color}` : null }, random ? `${name} (random start)` : name));
     return g;
   }
 
   function draftLayer() {
     const g = s('g', { class: `draft${draftFor === 'area' ? ' area' : ''}` });
     if (!draft) return g;
-    const pts = draft.map((v) => toLocal(view, v));
+    const pts = draft.map((v) => toPx(v));
     const next = hover && (draftFor === 'area' ? nonNegative(hover) : hover);
-    const all = next ? [...pts, toLocal(view, next)] : pts;
-    if (all.length > 1) g.append(s('path', { d: `M${all.map((p) => p.join(' ')).join('L')}` }));
+    const all = next ? [...draft, next] : draft;
+    if (all.length > 1) g.append(s('path', { d: pathD(all) }));
     pts.forEach(([x, y], i) => g.append(s('circle', { cx: x, cy: y, r: i === 0 ? 6 : 4, class: i === 0 ? 'first' : null })));
     return g;
   }
 
   function render() {
     if (view.w <= 0) return;
+    syncPlane();
     const list = ctx.clusters();
     const truthLayer = ctx.layer() === 'truth';
     const sel = ctx.selected();
@@ -321,17 +405,19 @@ export function createMapEditor(ctx) {
     ctx.inactive().forEach((c, i) => ghosts.append(clusterShape(c, i, { active: false, truth: !truthLayer, selected: false })));
     const active = s('g', { class: 'clusters' });
     list.forEach((c, i) => active.append(clusterShape(c, i, { active: true, truth: truthLayer, selected: i === sel })));
-    nodes.push(agentLayer(), ghosts, active);
+    for (let i = 0; i < aircraftCount(ctx.model); ++i) nodes.push(agentLayer(i));
+    nodes.push(ghosts, active);
     if (sel !== null && list[sel] && !draft && tool !== 'pan') nodes.push(handlesOf(list[sel]));
     if (areaSelected && !draft && tool !== 'pan') nodes.push(areaHandles());
     nodes.push(draftLayer(), scaleBar());
     svg.replaceChildren(...nodes);
     svg.dataset.world = JSON.stringify({ k: view.k, x0: view.x0, y0: view.y0 });
+    svg.dataset.plane = proj().mercator ? 'mercator' : 'metric';
   }
 
   // The server's basemap under everything once the mission has an origin (and the server a
-  // basemap; ctx.basemap() is its entry of /api/v1/basemaps or null): each tile an SVG image
-  // placed by the affine map of three of its corners in local metres (tile_set.js).
+  // basemap; ctx.basemap() is its entry of /api/v1/basemaps or null): each tile an SVG image at
+  // its exact bounds in the Mercator plane (tile_set.js).
   let tiles = null; // {key, set}
   let basemapOn = true;
   const basemapButton = el('button', { type: 'button', class: 'tool', hidden: true, 'aria-pressed': 'true', 'data-testid': 'editor-basemap',
@@ -352,16 +438,17 @@ export function createMapEditor(ctx) {
     const key = `${info.id}|${o.lat},${o.lon},${o.alt ?? 0}`;
     if (tiles?.key !== key) {
       tiles?.set.destroy();
-      tiles = { key, set: createTileSet({ basemap: info, origin: o, onLoad: () => render() }) };
+      tiles = { key, set: createTileSet({ basemap: info, projection: proj(), onLoad: () => render() }) };
     }
     svg.classList.remove('has-basemap');
     if (!basemapOn) return g;
     const [wx0, wy1] = toWorld(view, [0, 0]);
     const [wx1, wy0] = toWorld(view, [view.w, view.h]);
     for (const e of tiles.set.visible([wx0, wy0, wx1, wy1], view.k)) {
-      const [bl, tl, tr] = e.corners.map((p) => toLocal(view, p));
-      const m = [tr[0] - tl[0], tr[1] - tl[1], bl[0] - tl[0], bl[1] - tl[1], tl[0], tl[1]];
-      g.append(s('image', { href: e.url, x: 0, y: 0, width: 1, height: 1, preserveAspectRatio: 'none', transform: `matrix(${m.join(' ')})` }));
+      const [left, bottom, right, top] = e.bounds;
+      const [x0, y0] = toLocal(view, [left, top]);
+      const [x1, y1] = toLocal(view, [right, bottom]);
+      g.append(s('image', { href: e.url, x: x0, y: y0, width: x1 - x0, height: y1 - y0, preserveAspectRatio: 'none' }));
     }
     g.dataset.tiles = String(g.childElementCount);
     svg.classList.toggle('has-basemap', g.childElementCount > 0);
@@ -450,9 +537,9 @@ export function createMapEditor(ctx) {
       areaSelected = false;
       return;
     }
-    const [fx, fy] = toLocal(view, draft[0]);
+    const [fx, fy] = toPx(draft[0]);
     const last = draft[draft.length - 1];
-    const [lx, ly] = toLocal(view, last);
+    const [lx, ly] = toPx(last);
     if (count > 1 || (draft.length >= 3 && Math.hypot(local[0] - fx, local[1] - fy) < 8)) return closeDraft();
     if (Math.hypot(local[0] - lx, local[1] - ly) < 3) return;
     if (draftFor === 'area' && draft.length >= MAX_AREA_VERTICES) return message(`A search area has at most ${MAX_AREA_VERTICES} vertices: close it (Enter).`);
@@ -468,7 +555,7 @@ export function createMapEditor(ctx) {
   function onPointerDown(e) {
     svg.focus({ preventScroll: true });
     const local = localOf(e);
-    const p = toWorld(view, local);
+    const p = fromPx(local);
     const count = pressCount(e);
     if (e.button === 1 || (e.button === 0 && (tool === 'pan' || spaceHeld))) {
       e.preventDefault();
@@ -503,7 +590,9 @@ export function createMapEditor(ctx) {
         const sp = list[i].spatial;
         if (sp.type === 'gaussian' || sp.type === 'uniform_polygon') drag = { kind: 'move', i, start: p, orig: JSON.parse(JSON.stringify(sp)) };
       } else if (e.target.closest?.('[data-role="agent"]')) {
-        drag = { kind: 'agent', offset: [agentStart()[0] - p[0], agentStart()[1] - p[1]] };
+        const ai = Number(e.target.closest('[data-role="agent"]').dataset.aircraft) || 0;
+        ctx.selectAircraft?.(ai);
+        drag = { kind: 'agent', i: ai, offset: [agentStart(ai)[0] - p[0], agentStart(ai)[1] - p[1]] };
       } else if (e.target.closest?.('[data-role="search-area"]')) {
         if (sel !== null) ctx.select(null);
         areaSelected = true;
@@ -533,7 +622,7 @@ export function createMapEditor(ctx) {
       render();
       return;
     } else if (tool === 'agent') {
-      drag = { kind: 'agent', offset: [0, 0] };
+      drag = { kind: 'agent', i: Math.min(ctx.activeAircraft?.() ?? 0, aircraftCount(ctx.model) - 1), offset: [0, 0] };
       onDragMove(p, local);
     }
     if (drag) svg.setPointerCapture(e.pointerId);
@@ -564,15 +653,15 @@ export function createMapEditor(ctx) {
         break;
       }
       case 'agent': {
-        const a = ctx.model.def.agent ?? (ctx.model.def.agent = {});
+        const a = aircraftParams(ctx.model, drag.i);
         a.start = snapped([p[0] + drag.offset[0], p[1] + drag.offset[1]]);
-        ctx.changed('agent');
+        ctx.changed('agent', drag.i);
         break;
       }
       case 'move': {
         const c = list[drag.i];
-        const dx = snap(p[0] - drag.start[0], view.k);
-        const dy = snap(p[1] - drag.start[1], view.k);
+        const dx = snap(p[0] - drag.start[0], kGround());
+        const dy = snap(p[1] - drag.start[1], kGround());
         if (c.spatial.type === 'gaussian') c.spatial.mean = [drag.orig.mean[0] + dx, drag.orig.mean[1] + dy];
         else c.spatial.vertices = drag.orig.vertices.map(([x, y]) => [x + dx, y + dy]);
         ctx.changed('geometry', drag.i);
@@ -606,11 +695,17 @@ export function createMapEditor(ctx) {
 
   function onPointerMove(e) {
     const local = localOf(e);
-    const p = toWorld(view, local);
+    const p = fromPx(local);
     hover = p;
     readout.hidden = false;
-    const o = ctx.model.def.origin;
-    readout.textContent = `x ${p[0].toFixed(view.k > 5 ? 1 : 0)} m, y ${p[1].toFixed(view.k > 5 ? 1 : 0)} m${o ? ` \u00b7 ${formatLatLon(geoFrame(o).fromPlane(p))}` : ''}`;
+    const pr = proj();
+    const kg = kGround();
+    const g = pr.frame ? pr.toLatLon(toWorld(view, local)) : null;
+    readout.textContent = `x ${p[0].toFixed(kg > 5 ? 1 : 0)} m, y ${p[1].toFixed(kg > 5 ? 1 : 0)} m${g ? ` \u00b7 ${formatLatLon(g)}` : ''}`;
+    if (g) {
+      readout.dataset.lat = String(g.lat);
+      readout.dataset.lon = String(g.lon);
+    }
     if (drag) onDragMove(p, local);
     else if (draft) render();
   }
@@ -808,7 +903,7 @@ export function createMapEditor(ctx) {
     svg.setAttribute('height', r.height);
     if (!fitted) {
       fitted = true;
-      fitBox(view, bounds());
+      fitBox(view, planeBounds());
     }
     render();
   });
@@ -822,16 +917,25 @@ export function createMapEditor(ctx) {
     setTool,
     message,
     tool: () => tool,
-    // World [x, y] (m) -> client pixel coordinates.
+    // World [x, y] (local metres) -> client pixel coordinates.
     toScreen([x, y]) {
       const r = svg.getBoundingClientRect();
-      const [px, py] = toLocal(view, [x, y]);
+      const [px, py] = toPx([x, y]);
       return [r.left + px, r.top + py];
     },
     toWorld([cx, cy]) {
       const r = svg.getBoundingClientRect();
-      return toWorld(view, [cx - r.left, cy - r.top]);
+      return fromPx([cx - r.left, cy - r.top]);
     },
+    // A latitude and longitude -> client pixel coordinates (with an origin).
+    latLonToScreen(lat, lon) {
+      const pr = proj();
+      if (!pr.frame) return null;
+      const r = svg.getBoundingClientRect();
+      const [px, py] = toLocal(view, pr.fromLatLon(lat, lon));
+      return [r.left + px, r.top + py];
+    },
+    plane: () => (proj().mercator ? 'mercator' : 'metric'),
     destroy() {
       tiles?.set.destroy();
       observer.disconnect();

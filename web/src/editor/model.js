@@ -4,6 +4,7 @@
 // Cluster shape. Gaussian clusters also carry `axes` ({s1, s2, angle}), the editor's view of
 // their covariance, so that dragging an axis past the other does not swap them.
 import { axesFromCov, covFromAxes } from './geometry.js';
+import { newTeam, putTeam, takeTeam } from './team.js';
 
 // The defaults of api/openapi.json (CustomMissionDefinition and its parts).
 export const DEFAULTS = Object.freeze({
@@ -80,6 +81,7 @@ export function createModel() {
     prior: [],
     truth: [],
     truthMode: 'prior', // 'prior' (truth = prior, `truth` omitted) | 'other'
+    team: newTeam(), // the aircraft (team.js); the first one's start, speed and headings are def.agent
     scenario: null, // the built-in scenario this was loaded from
   };
 }
@@ -92,6 +94,7 @@ export function loadDefinition(model, def, scenarioName) {
   delete rest.clusters;
   delete rest.truth;
   delete rest.scenario;
+  model.team = takeTeam(rest);
   model.def = merge(DEFAULTS, rest);
   if (scenarioName) model.def.scenario_name = scenarioName;
   model.prior = clusters.map(fromApi);
@@ -130,6 +133,7 @@ export function definition(model) {
   } else if (!body.random_clusters && model.truthMode === 'other') {
     body.truth = { clusters: model.truth.map(toApi) };
   }
+  putTeam(model, body);
   return body;
 }
 

@@ -1,14 +1,18 @@
 // The parameters form of the mission editor: one input per definition field, each carrying
 // data-pointer (its JSON pointer in the definition), filled from and written to model.def.
 // An emptied number field is left out of the body (the server's default applies). The
-// search area (workspace.boundary) is drawn on the map; its row shows it in a few words, with
-// buttons to draw (onDrawArea()) and clear it, and is where its field errors go.
+// search area (workspace.boundary) is drawn on the map; its row shows it in a few words and its
+// vertices as text that may be edited ("x y; ..." in metres, or "lat lon; ..." with an origin),
+// with buttons to draw (onDrawArea()) and clear it, and is where its field errors go. The
+// aircraft (start, speed, headings; with a geodetic origin the start typed as latitude and
+// longitude, positions.js) are the team panel's (team_panel.js).
 //
 // createParamsForm({model, onChange(pointer), onDrawArea()}) -> {element, refresh(), update()}
 import { el } from '../dom.js';
 import { getAt, setAt } from './pointer.js';
-import { PLANNERS } from './model.js';
-import { describeArea } from './geometry.js';
+import { DEFAULTS, PLANNERS } from './model.js';
+import { boxOf, describeArea, polygonProblem } from './geometry.js';
+import { formatLatLonVertices, latLonMode, parseLatLonVertices } from './positions.js';
 
 const simulated = (m) => m.def.source !== 'live';
 
@@ -25,12 +29,6 @@ const SECTIONS = [
     { ptr: '/workspace/width', label: 'Width', type: 'number', min: 0, step: 1 },
     { ptr: '/workspace/height', label: 'Height', type: 'number', min: 0, step: 1 },
     { ptr: '/workspace/boundary', label: 'Search area', type: 'area', title: 'The polygon the agent searches and the objects stay in; none = the whole rectangle' },
-  ] },
-  { title: 'Agent', fields: [
-    { ptr: '/agent/start/0', label: 'Start x (m)', type: 'number', step: 1 },
-    { ptr: '/agent/start/1', label: 'Start y (m)', type: 'number', step: 1 },
-    { ptr: '/agent/speed', label: 'Speed (m/s)', type: 'number', min: 0, step: 1 },
-    { ptr: '/agent/headings', label: 'Headings', type: 'int', min: 1, max: 360 },
   ] },
   { title: 'Sensor', fields: [
     { ptr: '/sensor/p_d', label: 'P_D', type: 'number', min: 0, max: 1, step: 0.01, title: 'Detection probability inside r_in, in (0, 1]' },
@@ -74,6 +72,13 @@ export function createParamsForm({ model, onChange, onDrawArea = () => {} }) {
     if (f.type === 'area') {
       input.querySelector('.area-summary').textContent = v?.length ? describeArea(v) : 'none (the whole rectangle)';
       input.querySelector('[data-action=clear-area]').disabled = !v?.length;
+      const text = input.querySelector('textarea');
+      const geo = latLonMode(model());
+      text.setAttribute('aria-label', geo ? 'Search-area vertices: lat lon; lat lon; ...' : 'Search-area vertices: x y; x y; ... (m)');
+      text.placeholder = geo ? 'lat lon; lat lon; lat lon' : 'x y; x y; x y (m)';
+      if (document.activeElement !== text) {
+        text.value = !v?.length ? '' : geo ? formatLatLonVertices(v, model().def.origin) : v.map((p) => `${+p[0].toFixed(2)} ${+p[1].toFixed(2)}`).join('; ');
+      }
     } else if (f.type === 'checkbox') input.checked = f.ptr === '/birth/enabled' ? v !== false : !!v;
     else input.value = v === undefined || v === null ? '' : String(v);
   }
@@ -111,8 +116,43 @@ export function createParamsForm({ model, onChange, onDrawArea = () => {} }) {
       refresh();
       onChange(f.ptr);
     };
+    // the vertices typed: checked as the map's tool checks them, the rectangle grown to hold them
+    const error = el('div', { class: 'field-error area-error', role: 'alert', hidden: true });
+    const text = el('textarea', { rows: 2, spellcheck: 'false', class: 'vertices', 'data-testid': 'search-area-vertices' });
+    const refuse = (why) => {
+      error.textContent = why ? `Search-area vertices: ${why}.` : '';
+      error.hidden = !why;
+    };
+    text.addEventListener('change', () => {
+      if (!text.value.trim()) return refuse(null);
+      let vs;
+      if (latLonMode(model())) {
+        const r = parseLatLonVertices(text.value, model().def.origin);
+        if (r.error) return refuse(r.error);
+        vs = r.value;
+      } else {
+        const parts = text.value.split(';').map((p) => p.trim()).filter(Boolean);
+        vs = parts.map((p) => p.split(/[\s,]+/).filter(Boolean).map(Number));
+        const bad = vs.findIndex((v) => v.length !== 2 || v.some((x) => !Number.isFinite(x)));
+        if (bad >= 0) return refuse(`vertex ${bad + 1} ("${parts[bad]}") is not "x y" in metres`);
+      }
+      const west = vs.findIndex(([x, y]) => x < -1e-3 || y < -1e-3);
+      if (west >= 0) return refuse(`vertex ${west + 1} lies ${vs[west][0] < -1e-3 ? 'west' : 'south'} of the origin (the workspace is anchored there)`);
+      const problem = polygonProblem(vs);
+      if (problem) return refuse(problem);
+      refuse(null);
+      const def = model().def;
+      const w = def.workspace ?? (def.workspace = {});
+      w.boundary = vs.map(([x, y]) => [Math.max(0, x), Math.max(0, y)]);
+      const [, , xmax, ymax] = boxOf(w.boundary);
+      w.width = Math.max(w.width ?? DEFAULTS.workspace.width, xmax);
+      w.height = Math.max(w.height ?? DEFAULTS.workspace.height, ymax);
+      refresh();
+      onChange(f.ptr);
+    });
     return el('div', { id, class: 'area-field', 'data-testid': 'search-area-field' },
       el('span', { class: 'area-summary', 'data-testid': 'search-area-summary' }),
+      text, error,
       el('span', { class: 'area-buttons' },
         el('button', { type: 'button', class: 'small', title: 'Draw the search area on the map (A)', dataset: { action: 'draw-area' }, onclick: () => onDrawArea() }, 'Draw'),
         el('button', { type: 'button', class: 'small', title: 'Clear the search area: the whole rectangle is searched', dataset: { action: 'clear-area' }, onclick: clear }, 'Clear search area')));

@@ -17,8 +17,10 @@ function toEcef(lat, lon, h) {
   return [(n + h) * Math.cos(la) * Math.cos(lo), (n + h) * Math.cos(la) * Math.sin(lo), (n * (1 - E2) + h) * s];
 }
 
-function toGeodetic([x, y, z]) {
-  const p = Math.hypot(x, y);
+// ECEF -> latitude and longitude in radians, into out ({lat, lon}); no allocation, for the
+// map's per-frame particle positions.
+function toGeodeticRad(x, y, z, out) {
+  const p = Math.sqrt(x * x + y * y);
   let beta = Math.atan2(z, (1 - F) * p);
   let lat = 0;
   for (let i = 0; i < 10; ++i) {
@@ -29,7 +31,14 @@ function toGeodetic([x, y, z]) {
     beta = next;
     if (done) break;
   }
-  return { lat: lat / DEG, lon: Math.atan2(y, x) / DEG };
+  out.lat = lat;
+  out.lon = Math.atan2(y, x);
+  return out;
+}
+
+function toGeodetic([x, y, z]) {
+  const g = toGeodeticRad(x, y, z, {});
+  return { lat: g.lat / DEG, lon: g.lon / DEG };
 }
 
 // frame = enuFrame({lat, lon, alt}); frame.toPlane(lat, lon) -> [x, y]; frame.fromPlane([x, y]) -> {lat, lon}
@@ -53,6 +62,10 @@ export function enuFrame(origin) {
     fromPlane([x, y]) {
       const r = [o[0] + R[0][0] * x + R[1][0] * y, o[1] + R[0][1] * x + R[1][1] * y, o[2] + R[0][2] * x + R[1][2] * y];
       return toGeodetic(r);
+    },
+    // fromPlane's latitude and longitude in radians, into out ({lat, lon}), without allocating.
+    fromPlaneRad(x, y, out) {
+      return toGeodeticRad(o[0] + R[0][0] * x + R[1][0] * y, o[1] + R[0][1] * x + R[1][1] * y, o[2] + R[0][2] * x + R[1][2] * y, out);
     },
   };
 }

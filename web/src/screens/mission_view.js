@@ -19,7 +19,7 @@ import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
 import { createPlanDownload } from '../view/plan_download.js';
 import { pickBasemap } from '../view/basemap.js';
-import { cssColor, labelColor } from '../view/colors.js';
+import { agentColor, cssColor, labelColor } from '../view/colors.js';
 import '../view/view.css';
 
 const PARTICLES = 256;
@@ -185,7 +185,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   function onParticles(msg) {
     if (!replay && tick && msg.t < tick.t) return; // a late frame of an older tick
     frame = msg;
-    pdata = particleData(msg);
+    pdata = particleData(msg, map.projection);
     schedule();
   }
 
@@ -305,7 +305,8 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   let pending = 0;
   let chartsDirty = true;
   let shapes = [];
-  let drawn = { particles: 0, particleLabels: 0, tracks: 0, candidates: 0, truth: 0, trail: 0 };
+  let drawn = { particles: 0, particleLabels: 0, tracks: 0, candidates: 0, truth: 0, trail: 0, agents: 0 };
+  let drawnTeam = null; // the team as last drawn (a team of more than one), or null
   // At the next animation frame, or after 100 ms if frames are slow to come (a busy GPU).
   let fallback = 0;
   function schedule({ charts = false } = {}) {
@@ -326,6 +327,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     const start = def.agentStart && !def.raw?.random_start ? { x: def.agentStart[0], y: def.agentStart[1] } : null;
     const agent = tick?.agent ?? start;
     const hoverPath = hovered ? history.trackPath(hovered.label, t) : [];
+    const team = teamScene(t);
     const scene = sceneLayers({
       shapes,
       tick,
@@ -339,11 +341,39 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       visible,
       showTruth: visible.truth && mission?.source !== 'live',
       pxPerM: map.pxPerM,
+      projection: map.projection,
+      team,
     });
+    drawnTeam = team;
+    legend.setTeam(team);
     legend.setRange(scene.range);
     map.setLayers(scene.layers);
     drawn = scene.counts;
     if (chartsDirty) panels();
+  }
+
+  // A team of more than one (the definition's, or the tick's "agents"), each aircraft in its
+  // colour at its tick position (before the first tick: its start), with its trail, its
+  // sensor's radii and its plan; null for one agent.
+  function teamScene(t) {
+    const ticked = tick?.agents ?? [];
+    const n = Math.max(def.team?.length ?? 0, ticked.length);
+    if (n < 2) return null;
+    const out = [];
+    for (let i = 0; i < n; ++i) {
+      const d = def.team?.[i];
+      const a = ticked[i];
+      const start = d?.start && !def.raw?.random_start ? d.start : null;
+      out.push({
+        name: a?.name ?? d?.name ?? `uav${i + 1}`,
+        color: agentColor(i),
+        at: a?.agent ? [a.agent.x, a.agent.y] : tick ? null : start,
+        trail: tick ? history.teamTrail(i, t) : [],
+        sensor: d?.sensor ?? def.sensor,
+        plan: a?.plan ?? null,
+      });
+    }
+    return out;
   }
 
   function showCounter() {
@@ -425,11 +455,13 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       def = await loadDefinition(id, m);
       if (!alive) return;
       planDownload?.setOrigin(def.origin);
+      planDownload?.setTeam(def.team?.map((a) => a.name) ?? null);
       if (def.origin) {
         // the basemap under everything, in place of the metric grid (the legend switches them)
         const info = await pickBasemap(get, def.origin);
         if (!alive) return;
         map.setGeo(def.origin, info);
+        pdata = particleData(frame, map.projection); // a frame that came first, in the new plane
         legend.setBasemap(info);
         if (info) legend.set('grid', false);
         view.dataset.basemap = info?.id ?? '';
@@ -506,10 +538,15 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       return frame;
     },
     counts: () => ({ ...drawn }),
+    // the team as drawn: [{name, color, at, trail (its length)}], or null for one agent
+    team: () => drawnTeam?.map((a) => ({ name: a.name, color: a.color, at: a.at, trail: a.trail.length })) ?? null,
     // the base layer's segments: {grid, workspace, searchArea (the boundary's edges)}
     base: () => map.baseCounts(),
     workspace: () => def.workspace,
     toScreen: (p) => map.toScreen(p),
+    latLonToScreen: (lat, lon) => map.latLonToScreen(lat, lon),
+    toWorld: (p) => map.toWorld(p),
+    plane: () => (map.projection.mercator ? 'mercator' : 'metric'),
     origin: () => def.origin,
     basemap: () => view.dataset.basemap || null,
     setVisible: (key, on) => legend.set(key, on),

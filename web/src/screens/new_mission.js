@@ -1,24 +1,31 @@
 // The new-mission screen (#/new, #/new?scenario=NAME): the operator draws the workspace
 // (the rectangle and, optionally, the search-area polygon in it), the prior clusters (and,
-// for a simulated mission, optionally another truth), places the agent, sets the
-// parameters, and creates the mission (POST /missions), as a draft or started at once
-// (POST /missions/ID/start). A 422's JSON pointer puts the server's detail beside the
+// for a simulated mission, optionally another truth), places the agent (or a team of up to
+// eight aircraft), sets the parameters, and creates the mission (POST /missions), as a draft or started at once
+// (POST /missions/ID/start). The geodetic origin is typed in its own field group
+// (editor/origin_field.js), or set by a file or a loaded definition. A 422's JSON pointer puts the server's detail beside the
 // field it names.
 //
 // Test hook while mounted: window.__unisatEditor = {toScreen([x, y]) -> [clientX, clientY],
+// latLonToScreen(lat, lon) -> [clientX, clientY] (with an origin), plane() -> 'mercator'|'metric',
 // toWorld([clientX, clientY]) -> [x, y], clusters() and truthClusters() (as sent to the API),
 // definition() (the body of POST /missions), select(index, layer), boundary() (the search
 // area's vertices or null), workspace() ({width, height}), setTool(id), load(definition)
 // (fills the editor as a scenario's Load does, e.g. with a stored mission's definition),
-// origin() (the geodetic origin or null), importFile(File) (as a dropped file)}.
+// origin() (the geodetic origin or null), importFile(File) (as a dropped file),
+// activeAircraft() (the team's aircraft the Agent tool places)}.
 import { el } from '../dom.js';
 import { ApiError, get, post } from '../api.js';
 import { createModel, definition, hasRandomClusters, isLive, loadDefinition, toApi, fromApi } from '../editor/model.js';
 import { createMapEditor } from '../editor/map_editor.js';
 import { createClusterPanel } from '../editor/cluster_panel.js';
 import { createParamsForm } from '../editor/params_form.js';
+import { createTeamPanel } from '../editor/team_panel.js';
+import { aircraftName } from '../editor/team.js';
+import { fmtDeg } from '../editor/positions.js';
 import { createFieldErrors } from '../editor/field_errors.js';
-import { applyImport, describeImport, planImport, readGeoFile } from '../editor/geo_file.js';
+import { createOriginField } from '../editor/origin_field.js';
+import { applyImport, describeHoles, describeImport, planImport, readGeoFile } from '../editor/geo_file.js';
 import '../editor/editor.css';
 
 export function mountNewMission(root, { query = {} } = {}) {
@@ -26,6 +33,7 @@ export function mountNewMission(root, { query = {} } = {}) {
   const model = createModel();
   let layer = 'prior';
   let selected = null;
+  let aircraft = 0; // the team's aircraft the Agent tool places
   let busy = false;
   let scenarios = [];
 
@@ -49,6 +57,24 @@ export function mountNewMission(root, { query = {} } = {}) {
   const geoMode = el('select', { 'data-testid': 'geo-polygons', 'aria-label': 'What the file\u2019s polygons become' },
     el('option', { value: 'area' }, 'first polygon = search area'), el('option', { value: 'clusters' }, 'polygons = uniform clusters'));
   const geoNote = el('div', { class: 'muted scenario-note', 'data-testid': 'geo-origin' });
+  // what a file could not bring (its polygons' holes): stays until the next file or dismissed
+  const geoNotice = el('div', { class: 'note geo-notice', role: 'alert', 'data-testid': 'geo-notice', hidden: true });
+  const showNotice = (text) => {
+    geoNotice.replaceChildren(...(text ? [el('span', {}, text), el('button', { type: 'button', class: 'small', 'aria-label': 'Dismiss', onclick: () => { geoNotice.hidden = true; } }, 'OK')] : []));
+    geoNotice.hidden = !text;
+  };
+  // With an origin, positions (agent start, means, vertices) are typed as latitude and
+  // longitude or as the mission's metres (editor/positions.js); the API takes metres either way.
+  const positionsSelect = el('select', { 'data-testid': 'positions-mode', 'aria-label': 'Positions typed as' },
+    el('option', { value: 'latlon' }, 'latitude / longitude'), el('option', { value: 'metres' }, 'metres (x east, y north)'));
+  const positionsRow = el('label', { class: 'row positions-mode', hidden: true }, el('span', { class: 'muted' }, 'Positions in'), positionsSelect);
+  positionsSelect.addEventListener('change', () => {
+    model.positions = positionsSelect.value;
+    form.refresh();
+    panel.render();
+    team.render();
+    placeErrors();
+  });
   const draftBtn = el('button', { type: 'button', 'data-testid': 'create-draft', onclick: () => submit(false), title: 'POST /missions: the mission stays a draft' }, 'Create draft');
   const startBtn = el('button', { type: 'button', class: 'primary', 'data-testid': 'create-start', onclick: () => submit(true), title: 'Create the mission and start it' }, 'Create and start');
 
@@ -57,6 +83,7 @@ export function mountNewMission(root, { query = {} } = {}) {
   let map = null;
   let panel = null;
   let form = null;
+  let team = null;
   let errors = null;
 
   function placeErrors() {
@@ -101,6 +128,11 @@ export function mountNewMission(root, { query = {} } = {}) {
     selected: () => selected,
     select: (i) => { selected = i; panel.render(); placeErrors(); },
     clustersEditable: () => !hasRandomClusters(model),
+    activeAircraft: () => aircraft,
+    selectAircraft(i) {
+      aircraft = i;
+      team.render();
+    },
     changed(kind, i) {
       if (kind === 'geometry') {
         panel.refreshSelected();
@@ -110,8 +142,9 @@ export function mountNewMission(root, { query = {} } = {}) {
         errors.clear(base());
         placeErrors();
       } else if (kind === 'agent') {
-        form.refresh();
-        clearErrors('/agent/start');
+        team.refresh();
+        clearErrors(`${i ? `/agents/${i}` : '/agent'}/start`);
+        if (!i) clearErrors('/agents/0/start');
       } else if (kind === 'workspace') {
         form.refresh();
         clearErrors('/workspace');
@@ -172,6 +205,47 @@ export function mountNewMission(root, { query = {} } = {}) {
       map.render();
     },
   });
+  const placeAircraft = (i) => {
+    aircraft = i;
+    map.setTool('agent');
+    map.message(`Click the map where ${aircraftName(model, i) || 'the aircraft'} starts.`);
+  };
+  team = createTeamPanel({
+    model: () => model,
+    active: () => aircraft,
+    setActive(i) { aircraft = i; },
+    place: placeAircraft,
+    changed(kind, i, ptr) {
+      map.render();
+      if (kind === 'add' || kind === 'remove' || kind === 'pointers') {
+        // the team's pointers changed (/agent <-> /agents/I, or the indices): its errors go
+        if (kind !== 'pointers') team.render();
+        errors.clear('/agent');
+        errors.clear('/agents');
+        placeErrors();
+        if (kind === 'add') {
+          team.element.querySelector(`[data-testid=aircraft][data-index="${i}"]`)?.scrollIntoView({ block: 'nearest' });
+          placeAircraft(i);
+        }
+      } else clearErrors(ptr);
+    },
+  });
+  // The origin typed: the editor goes to the geographic view (or back to the metric one);
+  // every position stays in the mission's local metres.
+  const originField = createOriginField({
+    model: () => model,
+    onChange() {
+      showOrigin();
+      form.refresh();
+      team.render();
+      panel.render();
+      map.render();
+      errors.clear('/origin');
+      placeErrors();
+      const o = model.def.origin;
+      status.textContent = o ? `Origin set to ${fmtDeg(o.lat)}, ${fmtDeg(o.lon)}, ${o.alt ?? 0} m.` : 'Origin cleared: the map and positions in metres.';
+    },
+  });
   errors = createFieldErrors({ root, banner });
 
   const panelEl = el('aside', { class: 'nm-panel', 'aria-label': 'Mission definition' },
@@ -184,8 +258,13 @@ export function mountNewMission(root, { query = {} } = {}) {
       el('section', { class: 'nm-section geo-import' },
         el('h3', {}, 'Areas from a file'),
         el('div', { class: 'row' }, geoBtn, geoMode, geoInput),
-        geoNote),
+        geoNote, geoNotice),
+      el('section', { class: 'nm-section origin-section' },
+        el('h3', {}, 'Origin'),
+        el('p', { class: 'muted scenario-note' }, 'The geodetic origin (WGS84) of the workspace\u2019s south-west corner: with it the map is drawn over the basemap and positions are typed as latitude and longitude.'),
+        originField.element, positionsRow),
       el('section', { class: 'nm-section' }, el('h3', {}, 'Clusters'), panel.element),
+      el('section', { class: 'nm-section' }, el('h3', {}, 'Team'), team.element),
       el('section', { class: 'nm-section' }, el('h3', {}, 'Parameters'), form.element)),
     el('div', { class: 'nm-actions' }, status, el('div', { class: 'row' }, draftBtn, startBtn)));
 
@@ -281,8 +360,11 @@ export function mountNewMission(root, { query = {} } = {}) {
 
   function showOrigin() {
     const o = model.def.origin;
+    positionsRow.hidden = !o;
+    positionsSelect.value = model.positions === 'metres' ? 'metres' : 'latlon';
+    originField.refresh();
     geoNote.textContent = o ? `Origin ${(+o.lat).toFixed(6)}, ${(+o.lon).toFixed(6)} (the workspace's south-west corner); GeoJSON, KML and GPX (.geojson, .kml, .gpx) open or drop here.`
-      : 'No geodetic origin: a GeoJSON, KML or GPX file (open it or drop it here) sets it.';
+      : 'No geodetic origin: type it below, or a GeoJSON, KML or GPX file (open it or drop it here) sets it.';
   }
 
   // A dropped or opened file: everything is checked before anything changes.
@@ -295,6 +377,7 @@ export function mountNewMission(root, { query = {} } = {}) {
       showAll();
       showOrigin();
       status.textContent = describeImport(file.name, plan);
+      showNotice(describeHoles(file.name, plan));
       screen.dataset.imported = file.name;
     } catch (e) {
       showBanner(e.message);
@@ -333,9 +416,11 @@ export function mountNewMission(root, { query = {} } = {}) {
   function showAll() {
     layer = 'prior';
     selected = null;
+    aircraft = 0;
     errors.clear();
     banner.hidden = true;
     form.refresh();
+    team.render();
     panel.render();
     map.fit();
     placeErrors();
@@ -394,6 +479,8 @@ export function mountNewMission(root, { query = {} } = {}) {
   window.__unisatEditor = {
     toScreen: (p) => map.toScreen(p),
     toWorld: (p) => map.toWorld(p),
+    latLonToScreen: (lat, lon) => map.latLonToScreen(lat, lon),
+    plane: () => map.plane(),
     clusters: () => model.prior.map(toApi),
     truthClusters: () => model.truth.map(toApi),
     definition: () => definition(model),
@@ -410,6 +497,7 @@ export function mountNewMission(root, { query = {} } = {}) {
     },
     origin: () => (model.def.origin ? { ...model.def.origin } : null),
     importFile: (file) => importGeoFile(file),
+    activeAircraft: () => aircraft,
   };
 
   return () => {

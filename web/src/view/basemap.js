@@ -1,28 +1,21 @@
 // The offline basemap under the live and replay maps of a mission with a geodetic origin:
-// the tiles of tile_set.js, each a deck.gl BitmapLayer whose four corners are the tile's
-// corners in the mission's local metres. The map itself stays in local metres, so the
-// particles and lines keep their custom layers and the metric grid its exactness; a tile is
-// warped onto the plane by its corners, and the error inside it (the Mercator's rows against
-// the plane's across one tile) is below 0.1 tile pixel at the zooms of a search area.
+// the tiles of tile_set.js, each a deck.gl BitmapLayer at its exact bounds in the map's Web
+// Mercator plane (src/geo/projection.js). A Web Mercator tile is a rectangle of that plane,
+// so it is drawn as it is, not warped.
 import { BitmapLayer } from '@deck.gl/layers';
 import { createTileSet } from './tile_set.js';
 
-// basemap: one entry of /api/v1/basemaps; origin: the definition's {lat, lon, alt}.
-export function createBasemap({ basemap, origin, onLoad }) {
-  const set = createTileSet({ basemap, origin, onLoad });
-  const layers = new WeakMap(); // entry -> its layer
+// basemap: one entry of /api/v1/basemaps; projection: the map's mercator(origin).
+export function createBasemap({ basemap, projection, onLoad }) {
+  const set = createTileSet({ basemap, projection, onLoad });
   return {
     basemap,
-    frame: set.frame,
-    layers(box, pxPerM) {
-      return set.visible(box, pxPerM).map((e) => {
-        let l = layers.get(e);
-        if (!l) {
-          l = new BitmapLayer({ id: `basemap-${e.key}`, image: e.image, bounds: e.corners, pickable: false });
-          layers.set(e, l);
-        }
-        return l;
-      });
+    // box: the view [xmin, ymin, xmax, ymax] in the plane; pxPerUnit: pixels per plane metre.
+    // A new layer object per call, as deck.gl wants: it matches them to its state by id, and
+    // unchanged props (the same image, the same bounds) upload nothing.
+    layers(box, pxPerUnit) {
+      return set.visible(box, pxPerUnit).map((e) =>
+        new BitmapLayer({ id: `basemap-${e.key}`, image: e.image, bounds: e.bounds, pickable: false }));
     },
     destroy: () => set.destroy(),
   };

@@ -1,6 +1,6 @@
 // Colours of the map: one stable colour per track label (a hash of the label string, so a
-// label keeps its colour across ticks, reloads and between live and replay) and a ramp for
-// the plan candidates' values.
+// label keeps its colour across ticks, reloads and between live and replay), a ramp for
+// the plan candidates' values, and one fixed colour per aircraft of a team (by its index).
 
 // FNV-1a over the label's UTF-16 code units.
 function hash(s) {
@@ -69,3 +69,17 @@ export const COLORS = {
   detectionLine: [60, 40, 0, 255],
   truth: [20, 20, 20, 255],
 };
+
+// The aircraft of a team, by index (agent i -> AGENT_COLORS[i]); the first is the one agent's
+// colour of a mission without a team. Eight: a team's most (Mission::kMaxAgents).
+export const AGENT_COLORS = [
+  [220, 30, 60], // red (COLORS.agent)
+  [30, 100, 230], // blue
+  [0, 150, 70], // green
+  [150, 60, 210], // violet
+  [235, 140, 0], // amber
+  [0, 160, 175], // teal
+  [140, 90, 40], // brown
+  [225, 50, 175], // magenta
+];
+export const agentColor = (i) => AGENT_COLORS[((i % AGENT_COLORS.length) + AGENT_COLORS.length) % AGENT_COLORS.length];

@@ -1,5 +1,7 @@
 // The mission's definition as the map needs it: workspace (the rectangle and its search-area
-// polygon, `boundary`, or null), prior clusters, sensor radii and the step length dt. From
+// polygon, `boundary`, or null), prior clusters, sensor radii, the step length dt and, for a
+// team ("agents" of more than one), each aircraft's name, start and sensor radii (its own
+// sensor or the mission's). From
 // GET /missions/ID/definition (the stored definition with defaults filled in); a server
 // without that route falls back to the built-in scenario the mission came from, then to the
 // documented defaults.
@@ -14,9 +16,15 @@ function boundaryOf(b) {
   return vs.every(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) ? vs : null;
 }
 
+const radii = (sensor, or) => ({
+  r_in: Number.isFinite(sensor?.r_in) ? sensor.r_in : or.r_in,
+  r_out: Number.isFinite(sensor?.r_out) ? sensor.r_out : or.r_out,
+});
+
 export function normalise(def) {
   const ws = def?.workspace ?? {};
-  const sensor = def?.sensor ?? {};
+  const sensor = radii(def?.sensor, DEFAULTS.sensor);
+  const agents = Array.isArray(def?.agents) && def.agents.length ? def.agents : null;
   return {
     raw: def ?? null,
     name: def?.name ?? null,
@@ -26,12 +34,14 @@ export function normalise(def) {
       boundary: boundaryOf(ws.boundary),
     },
     clusters: def?.clusters ?? [],
-    sensor: {
-      r_in: Number.isFinite(sensor.r_in) ? sensor.r_in : DEFAULTS.sensor.r_in,
-      r_out: Number.isFinite(sensor.r_out) ? sensor.r_out : DEFAULTS.sensor.r_out,
-    },
+    // the one agent's (a team of one may carry its own sensor)
+    sensor: agents?.length === 1 ? radii(agents[0]?.sensor, sensor) : sensor,
     dt: +def?.motion?.dt > 0 ? +def.motion.dt : DEFAULTS.dt,
-    agentStart: def?.agent?.start ?? null,
+    agentStart: def?.agent?.start ?? agents?.[0]?.start ?? null,
+    // a team of more than one, else null (a team of one is drawn as the one agent)
+    team: agents && agents.length > 1
+      ? agents.map((a, i) => ({ name: String(a?.name ?? `uav${i + 1}`), start: a?.start ?? null, sensor: radii(a?.sensor, sensor) }))
+      : null,
     origin: Number.isFinite(def?.origin?.lat) && Number.isFinite(def?.origin?.lon) ? def.origin : null,
   };
 }

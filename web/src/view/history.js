@@ -1,5 +1,6 @@
-// What the view remembers of a mission's ticks: per tick the agent position, entropy,
-// OSPA(2), hypotheses and P(all found) (for the trail and the charts over time), and per track label the
+// What the view remembers of a mission's ticks: per tick the agent position (and for a team
+// every aircraft's, in the team's order), entropy,
+// OSPA(2), hypotheses and P(all found) (for the trails and the charts over time), and per track label the
 // mean and r over the ticks (for the hovered track's history). Ticks come in order most of
 // the time (the stream), sometimes not (loaded pages, a replay seek).
 import { get, request } from '../api.js';
@@ -46,7 +47,7 @@ class Columns {
 
 export class MissionHistory {
   constructor() {
-    this.ticks = new Columns(['x', 'y', 'entropy', 'ospa2', 'hypotheses', 'p_all_found']);
+    this.ticks = new Columns(['x', 'y', 'team', 'entropy', 'ospa2', 'hypotheses', 'p_all_found']);
     this.tracks = new Map(); // label -> Columns(x, y, r, kind)
     this.tracksFromCsv = false;
   }
@@ -55,6 +56,7 @@ export class MissionHistory {
     this.ticks.put(tick.t, {
       x: tick.agent?.x,
       y: tick.agent?.y,
+      team: Array.isArray(tick.agents) ? tick.agents.map((a) => [a.agent?.x, a.agent?.y]) : undefined,
       entropy: tick.entropy,
       ospa2: tick.ospa2,
       hypotheses: tick.hypotheses,
@@ -75,6 +77,18 @@ export class MissionHistory {
     const { x, y } = this.ticks.cols;
     const out = new Array(n);
     for (let i = 0; i < n; ++i) out[i] = [x[i], y[i]];
+    return out;
+  }
+
+  // Aircraft i's positions (by its index in the team) at the ticks <= t that hold the team.
+  teamTrail(i, t) {
+    const n = this.ticks.upTo(t);
+    const team = this.ticks.cols.team;
+    const out = [];
+    for (let k = 0; k < n; ++k) {
+      const p = team[k]?.[i];
+      if (p && Number.isFinite(p[0]) && Number.isFinite(p[1])) out.push(p);
+    }
     return out;
   }
 

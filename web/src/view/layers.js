@@ -4,9 +4,12 @@
 // the hovered track's history, the truth crosses) in one segment layer (segment_layer.js), all dots (agent,
 // waypoints, detections, track means) in one scatterplot layer, the track labels in one
 // text layer (the cluster names in another, not pickable) and the particles in their own
-// layer (particle_layer.js). Fewer layers and fewer instances make a frame cheaper, which
+// layer (particle_layer.js). A team's aircraft (each with its trail, rings, plan, marker and
+// name) are more items of the same segment, scatterplot and text layers. Fewer layers and fewer instances make a frame cheaper, which
 // matters most on a software GPU (headless Chromium with SwiftShader). Hidden groups are
-// left out of the data.
+// left out of the data. Everything is collected in the mission's local metres and taken to
+// the map's plane (scene.projection, src/geo/projection.js: Web Mercator for a mission with
+// an origin and a basemap) in one place, toPlane(), before the layers are made.
 import { ScatterplotLayer, SolidPolygonLayer, TextLayer } from '@deck.gl/layers';
 import { COLORS, labelColor, ramp } from './colors.js';
 import { circle, covEllipse } from './geometry.js';
@@ -104,20 +107,50 @@ function planParts(plan) {
   return { cands, best, stays, range: cands.length ? [lo, hi] : null, norm: (v) => (hi > lo ? (v - lo) / (hi - lo) : 1) };
 }
 
-// scene: {shapes, tick, agent, trail, sensor, tracks (trackData), particles (binary data),
-// hovered, historyPath, visible: {prior, particles, plan, agent, tracks, detections, truth},
-// showTruth, pxPerM} -> {layers, range, counts}
+// A team's aircraft as drawn: each with its own colour, trail, sensor rings, plan and name;
+// the candidates of all of them coloured on one value range.
+function teamParts(team) {
+  const parts = team.map((a) => ({ ...a, trail: thin(a.trail ?? []), waypoints: a.plan?.waypoints ?? [], plan: planParts(a.plan) }));
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const a of parts) {
+    if (!a.plan.range) continue;
+    lo = Math.min(lo, a.plan.range[0]);
+    hi = Math.max(hi, a.plan.range[1]);
+  }
+  const range = hi >= lo ? [lo, hi] : null;
+  return { parts, range, norm: (v) => (hi > lo ? (v - lo) / (hi - lo) : 1) };
+}
+
+// The marks' positions from local metres into the map's plane: polygons and paths by their
+// (densified) points, dots and labels by their anchor. Without a projection (or the metric
+// plane) they are left as they are.
+function toPlane(projection, { fills, paths, points, texts, names }) {
+  if (!projection?.mercator) return;
+  for (const f of fills) f.polygon = projection.path(f.polygon);
+  for (const p of paths) p.path = projection.path(p.path);
+  for (const d of [...points, ...texts, ...names]) d.at = projection.forward(d.at);
+}
+
+// scene: {shapes, tick, agent, trail, sensor, tracks (trackData), particles (binary data,
+// already in the plane), hovered, historyPath, visible: {prior, particles, plan, agent, tracks,
+// detections, truth}, showTruth, pxPerM (screen pixels per ground metre), projection, team?} ->
+// {layers, range, counts}. team (a team of more than one, in its order): [{name, color
+// [r, g, b], at [x, y] | null, trail, sensor {r_in, r_out}, plan | null}], in local metres
+// like the rest (toPlane() projects its marks too); with it, each aircraft is drawn in its
+// colour in place of the one agent (agent, trail, sensor and tick.plan are then not used).
 export function sceneLayers(scene) {
   const { shapes, tick, agent, sensor, tracks, particles, hovered, visible } = scene;
-  const trail = thin(scene.trail);
+  const team = scene.team?.length ? teamParts(scene.team) : null;
+  const trail = team ? [] : thin(scene.trail);
   const historyPath = thin(scene.historyPath ?? []);
   const fills = [];
   const paths = [];
   const points = [];
   const texts = [];
   const names = [];
-  const plan = planParts(tick?.plan);
-  const at = agent ? [agent.x, agent.y] : null;
+  const plan = planParts(team ? null : tick?.plan);
+  const at = !team && agent ? [agent.x, agent.y] : null;
 
   if (visible.prior) {
     // Each area shaded by its POA now (the tick's search readout): the darker, the likelier
@@ -139,12 +172,20 @@ export function sceneLayers(scene) {
   }
   if (visible.plan) {
     for (const c of plan.cands) if (c !== plan.best) paths.push({ path: c.path, color: [...ramp(plan.norm(c.value)), 220], width: 2 });
+    for (const a of team?.parts ?? []) for (const c of a.plan.cands) if (c !== a.plan.best) paths.push({ path: c.path, color: [...ramp(team.norm(c.value)), 220], width: 2 });
   }
   if (visible.agent) {
     if (trail.length > 1) paths.push({ path: trail, color: COLORS.trail, width: 2 });
     if (at) {
       paths.push({ path: circle(at, sensor.r_out, 48), color: COLORS.ringOut, width: 1.5 });
       paths.push({ path: circle(at, sensor.r_in, 48), color: COLORS.ringIn, width: 1.5 });
+    }
+    for (const a of team?.parts ?? []) {
+      if (a.trail.length > 1) paths.push({ path: a.trail, color: [...a.color, 150], width: 2 });
+      if (a.at) {
+        paths.push({ path: circle(a.at, a.sensor.r_out, 48), color: [...a.color, 80], width: 1.5 });
+        paths.push({ path: circle(a.at, a.sensor.r_in, 48), color: [...a.color, 160], width: 1.5 });
+      }
     }
   }
   if (visible.tracks) {
@@ -159,6 +200,19 @@ export function sceneLayers(scene) {
     else points.push({ at: plan.best.path[0], radius: 12, fill: NONE, line: COLORS.best, lineWidth: 3 });
     for (const w of tick.plan.waypoints ?? []) points.push({ at: w, radius: 2.5, fill: [255, 255, 255, 255], line: COLORS.waypoint, lineWidth: 1.5 });
   }
+  if (visible.plan) {
+    // each aircraft's chosen plan in its colour, over a white casing
+    for (const a of team?.parts ?? []) {
+      const best = a.plan.best;
+      if (!best) continue;
+      const color = [...a.color, 255];
+      if (!a.plan.stays) {
+        paths.push({ path: best.path, color: [255, 255, 255, 230], width: 7 });
+        paths.push({ path: best.path, color, width: 4.5 });
+      } else points.push({ at: best.path[0], radius: 12, fill: NONE, line: color, lineWidth: 3 });
+      for (const w of a.waypoints) points.push({ at: w, radius: 2.5, fill: [255, 255, 255, 255], line: color, lineWidth: 1.5 });
+    }
+  }
   if (visible.detections) for (const z of tick?.detections ?? []) points.push({ at: z, radius: 3.5, fill: COLORS.detection, line: COLORS.detectionLine, lineWidth: 1 });
   if (scene.showTruth) {
     // a dark cross over a white one, 6 px from the centre at the current zoom
@@ -171,12 +225,21 @@ export function sceneLayers(scene) {
     }
   }
   if (visible.agent && at) points.push({ at, radius: 7, fill: COLORS.agent, line: [255, 255, 255, 255], lineWidth: 2 });
+  if (visible.agent) {
+    for (const a of team?.parts ?? []) {
+      if (!a.at) continue;
+      points.push({ at: a.at, radius: 7, fill: [...a.color, 255], line: [255, 255, 255, 255], lineWidth: 2 });
+      texts.push({ at: a.at, text: a.name, color: [...a.color, 255], size: 12, offset: [0, -18], bg: [255, 255, 255, 215] });
+    }
+  }
   if (visible.tracks) {
     for (const d of tracks) {
       points.push({ at: d.mean, radius: d.kind === 'gm' ? 4.5 : 4, fill: d.kind === 'gm' ? [...d.color, 255] : [255, 255, 255, 230], line: [...d.color, 255], lineWidth: 2, track: d });
       texts.push({ at: d.mean, text: trackText(d), color: [...d.color, 255], size: 12, offset: [0, -16 - 17 * d.stack], bg: d.label === hovered ? [255, 245, 200, 245] : [255, 255, 255, 215], track: d });
     }
   }
+
+  toPlane(scene.projection, { fills, paths, points, texts, names });
 
   const layers = [
     new SolidPolygonLayer({
@@ -239,14 +302,15 @@ export function sceneLayers(scene) {
   ];
   return {
     layers,
-    range: visible.plan ? plan.range : null,
+    range: visible.plan ? (team ? team.range : plan.range) : null,
     counts: {
       particles: visible.particles ? particles.length : 0,
       particleLabels: visible.particles ? particles.labels : 0,
       tracks: visible.tracks ? tracks.length : 0,
-      candidates: visible.plan ? plan.cands.length : 0,
+      candidates: visible.plan ? (team ? team.parts.reduce((n, a) => n + a.plan.cands.length, 0) : plan.cands.length) : 0,
       truth: scene.showTruth ? (tick?.truth?.length ?? 0) : 0,
-      trail: visible.agent ? scene.trail.length : 0,
+      trail: visible.agent ? (team ? (scene.team[0].trail?.length ?? 0) : scene.trail.length) : 0,
+      agents: visible.agent ? (team ? team.parts.filter((a) => a.at).length : at ? 1 : 0) : 0,
     },
   };
 }

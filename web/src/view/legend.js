@@ -1,6 +1,7 @@
 // The map's legend: what each mark means, with a checkbox per layer group
-// (`data-layer="prior|particles|plan|agent|tracks|detections|truth|grid"`). Open at tablet
-// width and up; collapsed below it (a phone), where the open legend would cover most of the map.
+// (`data-layer="prior|particles|plan|agent|tracks|detections|truth|grid"`), and for a team
+// one row per aircraft (its name and colour, `data-agent=NAME`) under the agent row. Open at
+// tablet width and up; collapsed below it (a phone), where the open legend would cover most of the map.
 import { el } from '../dom.js';
 import { COLORS, RAMP_CSS, cssColor } from './colors.js';
 
@@ -37,9 +38,15 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
     if (g.key === 'plan') row.append(range);
     return row;
   });
+  // the team's aircraft, under the agent row (hidden without a team)
+  const teamBox = el('div', { class: 'legend-team', 'data-testid': 'legend-team', hidden: true });
+  rows.splice(rows.findIndex((r) => r.dataset.group === 'agent') + 1, 0, teamBox);
+  let teamKey = '';
   const wide = typeof matchMedia !== 'function' || matchMedia(`(min-width: ${TABLET_MIN_WIDTH}px)`).matches;
+  const noteText = el('span', {}, 'chosen plan and waypoints');
+  const noteSwatch = el('span', { class: 'swatch swatch-best', 'aria-hidden': 'true' });
   const node = el('details', { class: 'map-legend', open: wide, 'data-testid': 'legend' }, el('summary', {}, 'Legend'), rows,
-    el('div', { class: 'legend-row legend-note muted' }, el('span', { class: 'swatch swatch-best', 'aria-hidden': 'true' }), 'chosen plan and waypoints'));
+    el('div', { class: 'legend-row legend-note muted' }, noteSwatch, noteText));
   container.append(node);
   node.addEventListener('toggle', () => onResize?.());
   const api = {
@@ -60,6 +67,18 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
       if (!box || box.checked === on) return;
       box.checked = on;
       onToggle(key, on);
+    },
+    // team: [{name, color}] (a team of more than one) or null: one row per aircraft.
+    setTeam(team) {
+      const key = team ? team.map((a) => `${a.name}\u0000${a.color.join(',')}`).join('\u0001') : '';
+      if (key === teamKey) return;
+      teamKey = key;
+      teamBox.hidden = !team;
+      noteSwatch.style.display = team ? 'none' : '';
+      noteText.textContent = team ? 'chosen plans and waypoints in each aircraft\u2019s colour' : 'chosen plan and waypoints';
+      teamBox.replaceChildren(...(team ?? []).map((a) => el('div', { class: 'legend-row legend-agent', dataset: { agent: a.name } },
+        el('span', { class: 'swatch swatch-agent', 'aria-hidden': 'true', style: { background: cssColor(a.color) } }),
+        el('span', { class: 'legend-agent-name' }, a.name))));
     },
     setTruthAvailable(on) {
       const row = node.querySelector('[data-group=truth]');

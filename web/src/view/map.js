@@ -1,11 +1,13 @@
-// The map: a deck.gl Deck in an orthographic view over the mission's planar metric frame
-// (x east, y north, metres), with pan and zoom by mouse, a grid whose step follows the
-// zoom, a scale bar and a Fit button. The caller hands it layer lists (setLayers) only when
-// its data changes; between changes nothing runs (see idle_frames.js). The workspace (its
-// rectangle, and the search-area polygon when it has one) is the base layer, made again only
-// when the workspace or the grid step changes. For a mission with a geodetic origin (setGeo)
-// the server's basemap is drawn under everything (basemap.js) and the cursor's and the map
-// centre's latitude and longitude are shown.
+// The map: a deck.gl Deck in an orthographic view over a plane (src/geo/projection.js): the
+// mission's local metres (x east, y north) as they are, or, for a mission with a geodetic
+// origin and a basemap (setGeo), Web Mercator metres relative to the origin. Pan and zoom by
+// mouse, a grid of the local metres whose step follows the zoom, a scale bar in ground metres
+// and a Fit button. The caller hands it layer lists (setLayers) only when its data changes,
+// already in the plane (map.projection); between changes nothing runs (see idle_frames.js).
+// The workspace (its rectangle, and the search-area polygon when it has one) is the base
+// layer, made again only when the workspace, the plane or the grid step changes. With an
+// origin the server's basemap is drawn under everything (basemap.js, each tile at its exact
+// Mercator bounds) and the cursor's and the map centre's latitude and longitude are shown.
 import { Deck, OrthographicView } from '@deck.gl/core';
 import { SolidPolygonLayer } from '@deck.gl/layers';
 import { SegmentLayer, segmentData } from './segment_layer.js';
@@ -15,7 +17,7 @@ import { formatMetres, niceBelow, niceStep } from './geometry.js';
 import { idleFrames } from './idle_frames.js';
 import { createBasemap } from './basemap.js';
 import { formatLatLon } from '../geo/lat_lon.js';
-import { enuFrame } from '../geo/enu.js';
+import { identity, projectionFor } from '../geo/projection.js';
 
 const MIN_ZOOM = -6;
 const MAX_ZOOM = 7;
@@ -28,7 +30,7 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   const fitButton = el('button', { type: 'button', class: 'map-fit', title: 'Fit the workspace in view', 'data-action': 'fit' }, 'Fit');
   const readout = el('div', { class: 'map-readout', 'data-testid': 'latlon-readout', hidden: true });
   container.append(host, scale, fitButton, readout);
-  let frame = null; // the origin's local frame (enu.js), with setGeo
+  let proj = identity(); // the plane (projection.js); with setGeo, the origin's
   let basemap = null;
   let basemapVisible = true;
 
@@ -88,7 +90,7 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     deck.setProps({ viewState });
     frames.wake();
     updateScale();
-    const step = gridStepFor(viewState.zoom);
+    const step = gridStepFor();
     if (step !== gridStep) {
       gridStep = step;
       baseLayers = makeBase();
@@ -97,20 +99,26 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     if (zoomed) onZoom?.(viewState.zoom);
   }
 
+  // Screen pixels per ground metre at the view's centre (the Mercator's scale factor at its
+  // latitude; 2^zoom in the metric plane).
+  function groundPxPerM(vs = viewState) {
+    return 2 ** vs.zoom / proj.metresPerUnit(vs.target[1]);
+  }
+
   // The grid step: a nice number of metres near 80 px at the current zoom.
-  function gridStepFor(zoom) {
-    return niceStep(80 / 2 ** zoom);
+  function gridStepFor() {
+    return niceStep(80 / groundPxPerM());
   }
 
   function updateScale() {
-    const pxPerM = 2 ** viewState.zoom;
+    const pxPerM = groundPxPerM();
     const metres = niceBelow(120 / pxPerM);
     scale.querySelector('.bar').style.width = `${Math.round(metres * pxPerM)}px`;
-    const centre = frame ? ` · ${formatLatLon(frame.fromPlane(viewState.target))}` : '';
+    const centre = proj.frame ? ` · ${formatLatLon(proj.toLatLon(viewState.target))}` : '';
     scale.querySelector('.text').textContent = formatMetres(metres) + centre;
   }
 
-  // The view in metres: [xmin, ymin, xmax, ymax].
+  // The view in the plane's metres: [xmin, ymin, xmax, ymax].
   function viewBox() {
     const { w, h } = size();
     const s = 2 ** viewState.zoom;
@@ -119,12 +127,12 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   }
 
   function showLatLon(e, pinned) {
-    if (!frame) return;
+    if (!proj.frame) return;
     const r = host.getBoundingClientRect();
     const vp = deck.getViewports?.()[0];
     if (!vp) return;
     const [x, y] = vp.unproject([e.clientX - r.left, e.clientY - r.top]);
-    const g = frame.fromPlane([x, y]);
+    const g = proj.toLatLon([x, y]);
     readout.hidden = false;
     readout.textContent = formatLatLon(g);
     readout.dataset.lat = String(g.lat);
@@ -136,7 +144,8 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
   host.addEventListener('pointerleave', () => { if (!readout.classList.contains('pinned')) readout.hidden = true; });
 
   // The grid (when shown), the workspace's border and the search area's outline: one segment
-  // layer; with a search area the border is faint and the rectangle outside it shaded.
+  // layer; with a search area the border is faint and the rectangle outside it shaded. All in
+  // local metres, projected (and densified) into the plane.
   function makeBase() {
     const { width: w, height: h, boundary } = workspace;
     const paths = [];
@@ -145,16 +154,18 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
       for (let y = gridStep; y < h; y += gridStep) paths.push({ path: [[0, y], [w, y]], color: COLORS.grid, width: 1 });
     }
     const grid = paths.length;
-    const rect = [[0, 0], [w, 0], [w, h], [0, h]];
-    paths.push({ path: [...rect, rect[0]], color: boundary ? COLORS.workspaceFaint : COLORS.workspace, width: boundary ? 1 : 2 });
-    if (boundary) paths.push({ path: [...boundary, boundary[0]], color: COLORS.searchArea, width: 2.5 });
+    const rect = proj.path([[0, 0], [w, 0], [w, h], [0, h], [0, 0]]);
+    const ring = boundary ? proj.path([...boundary, boundary[0]]) : null;
+    paths.push({ path: rect, color: boundary ? COLORS.workspaceFaint : COLORS.workspace, width: boundary ? 1 : 2 });
+    if (boundary) paths.push({ path: ring, color: COLORS.searchArea, width: 2.5 });
     baseCounts = { grid, workspace: 4, searchArea: boundary ? boundary.length : 0 };
+    for (let i = 0; i < grid; ++i) paths[i].path = proj.path(paths[i].path, 32);
     const layers = [new SegmentLayer({ id: 'workspace', data: segmentData(paths) })];
     if (boundary) {
       // the rectangle with the search area as its hole: where nothing is searched
       layers.unshift(new SolidPolygonLayer({
         id: 'outside-search-area',
-        data: [{ polygon: [rect, boundary] }],
+        data: [{ polygon: [rect, ring] }],
         getPolygon: (d) => d.polygon,
         getFillColor: COLORS.outsideSearchArea,
       }));
@@ -168,12 +179,13 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     frames.wake();
   }
 
-  // The box [xmin, ymin, xmax, ymax] that Fit shows: the search area, or the rectangle.
+  // The box [xmin, ymin, xmax, ymax] (the plane's) that Fit shows: the search area, or the
+  // rectangle.
   function fitBox() {
-    const b = workspace.boundary;
-    if (!b) return [0, 0, workspace.width, workspace.height];
-    const xs = b.map((p) => p[0]);
-    const ys = b.map((p) => p[1]);
+    const { width: w, height: h, boundary: b } = workspace;
+    const pts = proj.path(b ? [...b, b[0]] : [[0, 0], [w, 0], [w, h], [0, h], [0, 0]]);
+    const xs = pts.map((p) => p[0]);
+    const ys = pts.map((p) => p[1]);
     return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
   }
 
@@ -206,18 +218,35 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     setWorkspace(ws) {
       workspace = { width: ws.width, height: ws.height, boundary: ws.boundary?.length >= 3 ? ws.boundary : null };
       fitButton.title = workspace.boundary ? 'Fit the search area in view' : 'Fit the workspace in view';
-      gridStep = gridStepFor(viewState.zoom);
+      gridStep = gridStepFor();
       baseLayers = makeBase();
       if (!userFitted) fit();
       push();
     },
-    // origin: {lat, lon, alt}; info: an entry of /api/v1/basemaps, or null for none.
+    // origin: {lat, lon, alt}; info: an entry of /api/v1/basemaps, or null for none. With both
+    // the plane becomes Web Mercator: layers handed over before are in the old plane, so the
+    // caller makes them again (setLayers) with map.projection.
     setGeo(origin, info) {
-      frame = enuFrame(origin);
+      const before = proj;
+      const centre = before.inverse(viewState.target);
+      const px = groundPxPerM();
+      proj = projectionFor(origin, Boolean(info));
       basemap?.destroy();
-      basemap = info ? createBasemap({ basemap: info, origin, onLoad: () => push() }) : null;
+      basemap = info ? createBasemap({ basemap: info, projection: proj, onLoad: () => push() }) : null;
+      gridStep = gridStepFor();
+      baseLayers = makeBase();
+      if (!userFitted) fit();
+      else {
+        // the same place at the same ground scale in the new plane
+        const target = [...proj.forward(centre), 0];
+        setViewState({ ...viewState, target, zoom: Math.log2(px * proj.metresPerUnit(target[1])) });
+      }
       updateScale();
       push();
+    },
+    // The plane the layers are drawn in (projection.js).
+    get projection() {
+      return proj;
     },
     setBasemapVisible(on) {
       basemapVisible = on;
@@ -237,28 +266,38 @@ export function createMap(container, { onHover, onZoom, onError, keyboard = true
     fit: () => fit(true),
     // Segments drawn by the base layer: {grid, workspace, searchArea}.
     baseCounts: () => ({ ...baseCounts }),
+    // Screen pixels per ground metre at the view's centre.
     get pxPerM() {
-      return 2 ** viewState.zoom;
+      return groundPxPerM();
     },
     // Fits again unless the user panned or zoomed since the last fit.
     refit() {
       if (!userFitted) fit();
     },
-    // Client pixel coordinates of a world point [x, y].
+    // Client pixel coordinates of a world point [x, y] (local metres).
     toScreen([x, y]) {
       const vp = deck.getViewports?.()[0];
       const rect = host.getBoundingClientRect();
       if (!vp) return null;
-      const [px, py] = vp.project([x, y, 0]);
+      const [X, Y] = proj.forward([x, y]);
+      const [px, py] = vp.project([X, Y, 0]);
       return [rect.left + px, rect.top + py];
     },
-    // The world point under client pixel coordinates.
+    // The world point (local metres) under client pixel coordinates.
     toWorld([cx, cy]) {
       const vp = deck.getViewports?.()[0];
       const rect = host.getBoundingClientRect();
       if (!vp) return null;
       const [x, y] = vp.unproject([cx - rect.left, cy - rect.top]);
-      return [x, y];
+      return proj.inverse([x, y]);
+    },
+    // Client pixel coordinates of a latitude and longitude (with an origin).
+    latLonToScreen(lat, lon) {
+      const vp = deck.getViewports?.()[0];
+      const rect = host.getBoundingClientRect();
+      if (!vp || !proj.frame) return null;
+      const [px, py] = vp.project([...proj.fromLatLon(lat, lon), 0]);
+      return [rect.left + px, rect.top + py];
     },
     destroy() {
       resize.disconnect();

@@ -1,9 +1,11 @@
 // A particle frame ({type: 'particles', t, labels: [{label, r, points: [[x, y, w], ...]}]})
 // as binary attributes for the ParticleLayer: positions in a Float32Array (x, y pairs)
-// and RGBA colours in a Uint8Array, one colour per label, alpha rising with r.
+// and RGBA colours in a Uint8Array, one colour per label, alpha rising with r. projection:
+// the map's plane (src/geo/projection.js); the positions are projected here, once per frame,
+// not per drawn frame.
 import { labelColor } from './colors.js';
 
-export function particleData(frame) {
+export function particleData(frame, projection = null) {
   const labels = frame?.labels ?? [];
   let n = 0;
   for (const l of labels) n += l.points?.length ?? 0;
@@ -27,7 +29,7 @@ export function particleData(frame) {
     length: n,
     labels: labels.length,
     attributes: {
-      getPosition: { value: positions, size: 2 },
+      getPosition: { value: projection ? projection.array(positions) : positions, size: 2 },
       getColor: { value: colors, size: 4, normalized: true },
     },
   };

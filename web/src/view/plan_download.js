@@ -2,7 +2,8 @@
 // loads, GET /missions/ID/plan?format=qgc (QGroundControl .plan) or wpl (QGC WPL 110, Mission
 // Planner and ArduPilot), at the altitude given (metres above home; empty: the mission
 // origin's alt). Shown only for a mission with a geodetic origin (the server answers 409
-// without one); the server's refusal (no plan yet, a bad altitude) goes to onError.
+// without one); the server's refusal (no plan yet, a bad altitude) goes to onError. For a
+// team, a choice of the aircraft whose plan it is (`&agent=NAME`, the file named after it).
 import { el } from '../dom.js';
 import { request } from '../api.js';
 
@@ -12,16 +13,19 @@ export function createPlanDownload(container, { id, onError }) {
   const alt = el('input', { type: 'number', min: '1', max: '10000', step: '1', size: 5, 'data-testid': 'plan-alt',
     placeholder: 'alt m', title: 'Flight altitude in metres above home (empty: the origin\u2019s alt)' });
   const button = el('button', { type: 'button', 'data-testid': 'download-plan', title: 'Download the plan in force for an autopilot' }, 'Download plan');
-  const box = el('div', { class: 'controls plan-download', hidden: true }, button, format, alt);
+  const agent = el('select', { 'data-testid': 'plan-agent', title: 'The aircraft whose plan to download', hidden: true });
+  const box = el('div', { class: 'controls plan-download', hidden: true }, button, agent, format, alt);
   container.append(box);
 
   button.addEventListener('click', async () => {
-    const query = { format: format.value, alt: alt.value === '' ? undefined : alt.value };
+    const who = agent.hidden ? undefined : agent.value;
+    const query = { format: format.value, alt: alt.value === '' ? undefined : alt.value, agent: who };
     button.disabled = true;
     try {
       const res = await request('GET', `/missions/${encodeURIComponent(id)}/plan`, undefined, { raw: true, query });
       const blob = await res.blob();
-      const name = format.value === 'qgc' ? `${id}.plan` : `${id}.waypoints`;
+      const stem = who === undefined ? id : `${id}-${who.replace(/[^A-Za-z0-9._-]+/g, '_')}`;
+      const name = format.value === 'qgc' ? `${stem}.plan` : `${stem}.waypoints`;
       const url = URL.createObjectURL(blob);
       const a = el('a', { href: url, download: name, hidden: true });
       document.body.append(a);
@@ -40,6 +44,12 @@ export function createPlanDownload(container, { id, onError }) {
     setOrigin(origin) {
       box.hidden = !origin;
       if (origin && alt.value === '' && Number(origin.alt) > 0) alt.value = String(origin.alt);
+    },
+    // names: the team's aircraft (more than one) or null (one agent: no choice, no agent=)
+    setTeam(names) {
+      const team = names?.length > 1 ? names : null;
+      agent.hidden = !team;
+      agent.replaceChildren(...(team ?? []).map((n) => el('option', { value: n }, n)));
     },
   };
 }

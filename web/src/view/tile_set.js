@@ -1,28 +1,28 @@
 // The tiles of one of the server's offline basemaps (an entry of GET /api/v1/basemaps: Web
 // Mercator XYZ tiles at its `tiles` URL, the server's own route, so nothing is fetched off the
-// machine) that cover a view of the mission's local metres: which ones (the zoom whose tile
-// pixel is nearest the screen's, within the set's zooms, at most MAX_TILES), loaded once and
-// kept (at most CACHE), each with its four corners in local metres (Web Mercator -> WGS84 ->
-// the tangent plane at the origin, src/geo/enu.js). The live map draws them as deck.gl
-// layers (basemap.js), the editor as SVG images.
-import { enuFrame } from '../geo/enu.js';
+// machine) that cover a view of the map's Mercator plane (src/geo/projection.js: Web Mercator
+// metres relative to the mission's origin): which ones (the zoom whose tile pixel is nearest
+// the screen's, within the set's zooms, at most MAX_TILES), loaded once and kept (at most
+// CACHE), each with its exact bounds in that plane (a tile is a rectangle of the Mercator
+// plane, so it is placed, not warped). The live map draws them as deck.gl layers
+// (basemap.js), the editor as SVG images.
+import { mercLat, mercLon, tileX, tileY } from '../geo/projection.js';
 
-const EARTH_M_PER_PX_Z0 = 156543.03392804097; // 2 pi a / 256: metres per tile pixel at zoom 0 on the equator
+const MERC_M_PER_PX_Z0 = 156543.03392804097; // 2 pi a / 256: Mercator metres per tile pixel at zoom 0
 const MAX_TILES = 96;
 const CACHE = 400;
 
-export const tileLon = (x, z) => (x / 2 ** z) * 360 - 180;
-export const tileLat = (y, z) => (Math.atan(Math.sinh(Math.PI * (1 - (2 * y) / 2 ** z))) * 180) / Math.PI;
 const lonToX = (lon, z) => ((lon + 180) / 360) * 2 ** z;
 const latToY = (lat, z) => {
   const r = (Math.max(-85.0511, Math.min(85.0511, lat)) * Math.PI) / 180;
   return ((1 - Math.asinh(Math.tan(r)) / Math.PI) / 2) * 2 ** z;
 };
 
-// onLoad() is called when a tile has loaded. Entries: {key, z, image (ImageBitmap), url (an
-// object URL of the tile), corners: [[left, bottom], [left, top], [right, top], [right, bottom]]}.
-export function createTileSet({ basemap, origin, onLoad }) {
-  const frame = enuFrame(origin);
+// projection: mercator(origin) of projection.js. onLoad() is called when a tile has loaded.
+// Entries: {key, z, image (ImageBitmap), url (an object URL of the tile), bounds: [left,
+// bottom, right, top] in the plane}.
+export function createTileSet({ basemap, projection, onLoad }) {
+  const [ox, oy] = projection.offset;
   const tiles = new Map(); // "z/x/y" -> {entry | null, used}
   let tick = 0;
   let alive = true;
@@ -37,9 +37,8 @@ export function createTileSet({ basemap, origin, onLoad }) {
         if (!blob || !alive) return;
         const image = await createImageBitmap(blob);
         if (!alive) return image.close();
-        const corner = (cx, cy) => frame.toPlane(tileLat(cy, z), tileLon(cx, z));
         slot.entry = { key, z, image, url: URL.createObjectURL(blob),
-          corners: [corner(x, y + 1), corner(x, y), corner(x + 1, y), corner(x + 1, y + 1)] };
+          bounds: [tileX(x, z) - ox, tileY(y + 1, z) - oy, tileX(x + 1, z) - ox, tileY(y, z) - oy] };
         onLoad?.();
       })
       .catch(() => { /* a tile that does not load stays empty */ });
@@ -60,31 +59,30 @@ export function createTileSet({ basemap, origin, onLoad }) {
   }
 
   return {
-    frame,
-    // The zoom level whose tile pixels are nearest the screen's at pxPerM pixels per metre.
-    zoomFor(pxPerM) {
-      const mpp = EARTH_M_PER_PX_Z0 * Math.cos((origin.lat * Math.PI) / 180);
-      const z = Math.round(Math.log2(mpp * pxPerM * (globalThis.devicePixelRatio || 1)));
+    // The zoom level whose tile pixels are nearest the screen's at pxPerUnit pixels per
+    // Mercator metre.
+    zoomFor(pxPerUnit) {
+      const z = Math.round(Math.log2(MERC_M_PER_PX_Z0 * pxPerUnit * (globalThis.devicePixelRatio || 1)));
       return Math.max(basemap.minzoom, Math.min(basemap.maxzoom, z));
     },
-    // The loaded entries for the view [xmin, ymin, xmax, ymax] (metres) at pxPerM, coarser
-    // zooms first (they stand in, underneath, while the chosen zoom's tiles load).
-    visible(box, pxPerM) {
+    // The loaded entries for the view [xmin, ymin, xmax, ymax] (the plane's metres) at
+    // pxPerUnit, coarser zooms first (they stand in, underneath, while the chosen zoom's tiles
+    // load).
+    visible(box, pxPerUnit) {
       tick += 1;
       const [xmin, ymin, xmax, ymax] = box;
-      const corners = [[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]].map((p) => frame.fromPlane(p));
       const [bw, bs, be, bn] = basemap.bounds;
-      const west = Math.max(bw, Math.min(...corners.map((c) => c.lon)));
-      const east = Math.min(be, Math.max(...corners.map((c) => c.lon)));
-      const south = Math.max(bs, Math.min(...corners.map((c) => c.lat)));
-      const north = Math.min(bn, Math.max(...corners.map((c) => c.lat)));
+      const west = Math.max(bw, mercLon(xmin + ox));
+      const east = Math.min(be, mercLon(xmax + ox));
+      const south = Math.max(bs, mercLat(ymin + oy));
+      const north = Math.min(bn, mercLat(ymax + oy));
       if (!(west < east && south < north)) return [];
       const range = (zz) => {
         const n = 2 ** zz;
         return [Math.max(0, Math.floor(lonToX(west, zz))), Math.min(n - 1, Math.floor(lonToX(east, zz))),
           Math.max(0, Math.floor(latToY(north, zz))), Math.min(n - 1, Math.floor(latToY(south, zz)))];
       };
-      let z = this.zoomFor(pxPerM);
+      let z = this.zoomFor(pxPerUnit);
       let r = range(z);
       while (z > basemap.minzoom && (r[1] - r[0] + 1) * (r[3] - r[2] + 1) > MAX_TILES) r = range(--z);
       const out = [];
