@@ -6,9 +6,12 @@
 #include <cmath>
 
 #include "engine/belief/glmb_filter.h"
+#include "engine/core/cancel.h"
 #include "engine/planning/multiobjective_planner.h"
 #include "engine/planning/occupancy_grid.h"
+#include "engine/planning/plan_outlook.h"
 #include "engine/planning/planner.h"
+#include "engine/planning/team_planner.h"
 #include "test_support.h"
 
 using namespace unisat;
@@ -117,6 +120,51 @@ TEST_CASE("a cancelled evaluation says so", "[planner]") {
   }
   std::atomic<bool> go{false};
   CHECK(make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &go).status == PlanStatus::Ok);
+}
+
+TEST_CASE("a cancelled outlook throws, and an outlook not cancelled is the one without a flag", "[planner]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 3);
+  const Belief b = belief_of(f.belief());
+  const PlanResult r = make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
+  const std::vector<std::vector<Vec2>> paths{chosen_path(r)};
+  REQUIRE_FALSE(paths.front().empty());
+  std::atomic<bool> cancel{true}, go{false};
+  CHECK_THROWS_AS(plan_outlook(b.request(Vec2(600, 600)), paths, m, PlannerParams{}, &cancel), Cancelled);
+  const PlanOutlook a = plan_outlook(b.request(Vec2(600, 600)), paths, m, PlannerParams{}, &go);
+  const PlanOutlook c = plan_outlook(b.request(Vec2(600, 600)), paths, m, PlannerParams{});
+  CHECK(a.horizon == c.horizon);
+  CHECK(a.end.p_all_found == c.end.p_all_found);
+  CHECK(a.end.expected_remaining == c.end.expected_remaining);
+}
+
+TEST_CASE("the outlook counts the objects its plan detects as found", "[planner]") {
+  // One cluster of exactly one object, 10 m wide, and a path straight over it: the PIMS
+  // detects the estimated object, so at the end of the horizon it is found (E = 0, found =
+  // 1, P(all found) = 1), not an expected object whose existence rose to one.
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("one", Vec2(900, 600), 10, {0.0, 1.0}));
+  m.filter.particles = 500;
+  GlmbFilter f(m, 3);
+  const Belief b = belief_of(f.belief());
+  const PlanResult r = make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
+  REQUIRE(r.best == kEast);
+  const PlanOutlook o = plan_outlook(b.request(Vec2(600, 600)), {chosen_path(r)}, m, PlannerParams{});
+  REQUIRE(o.now.areas.size() == 1);
+  CHECK(o.now.areas[0].expected == Approx(1.0));
+  CHECK(o.now.areas[0].found == Approx(0.0));
+  CHECK(o.now.p_all_found == Approx(0.0).margin(1e-12));
+  CHECK(o.end.areas[0].expected == Approx(0.0).margin(1e-12));
+  CHECK(o.end.areas[0].found == Approx(1.0));
+  CHECK(o.end.p_all_found == Approx(1.0));
+  // And over the two clusters: flying over the certain one lowers what remains expected.
+  const Mission two = two_cluster_mission();
+  GlmbFilter g(two, 3);
+  const Belief bt = belief_of(g.belief());
+  const PlanResult rt = make_planner("unisat", two, PlannerParams{}, 1)->plan(bt.request(Vec2(600, 600)), nullptr);
+  const PlanOutlook ot = plan_outlook(bt.request(Vec2(600, 600)), {chosen_path(rt)}, two, PlannerParams{});
+  CHECK(ot.end.expected_remaining < ot.now.expected_remaining);
+  CHECK(ot.end.areas[0].found > 0.5);
 }
 
 TEST_CASE("every planner offers the 13 actions with paths inside the workspace", "[planner]") {

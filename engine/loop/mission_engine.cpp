@@ -36,7 +36,7 @@ MissionEngine::MissionEngine(const Mission& mission, const std::string& planner,
   for (std::size_t i = 0; i < agents_.size(); ++i) agents_[i].agent_m = agents_[i].planned_from = mission_.agents[i].start_m;
 }
 
-std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req) const {
+std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req, const std::atomic<bool>* cancel) const {
   std::vector<std::vector<Vec2>> paths;
   bool any = false;
   for (const auto& a : agents_) {
@@ -44,14 +44,14 @@ std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req) con
     any = any || !paths.back().empty();
   }
   if (!any) return std::nullopt;
-  if (!assessment_) return plan_outlook(req, paths, mission_, params_);
+  if (!assessment_) return plan_outlook(req, paths, mission_, params_, cancel);
   // The baselines: the same path over the assessment belief.
   const Lmb lmb = to_lmb(assessment_->belief());
   const std::vector<Estimate> est = estimate(assessment_->belief(), lmb);
   PlanRequest a = req;
   a.lmb = &lmb;
   a.estimates = &est;
-  return plan_outlook(a, paths, mission_, params_);
+  return plan_outlook(a, paths, mission_, params_, cancel);
 }
 
 Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
@@ -109,7 +109,7 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     plan_rounds_ = p.rounds;
     out.replanned = true;
     req.agent_m = positions.front();
-    outlook_ = outlook_of(req);
+    outlook_ = outlook_of(req, cancel);
   }
   out.agents = agents_;
   out.planned_at = planned_at_;

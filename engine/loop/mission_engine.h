@@ -94,7 +94,7 @@ class MissionEngine {
 
  private:
   /// The outlook of the plans just made (plans_) from the belief `req` planned on.
-  std::optional<PlanOutlook> outlook_of(const PlanRequest& req) const;
+  std::optional<PlanOutlook> outlook_of(const PlanRequest& req, const std::atomic<bool>* cancel) const;
 
   Mission mission_;
   PlannerParams params_;

@@ -201,6 +201,7 @@ double BeliefRollout::observe_ideal(const Vec2& agent, const SensorModel& s) {
       }
       c.gm = std::move(gm);
       c.r = 1.0;
+      c.detected = true;
     } else {
       // Negative observation of every part: eta_k = <1 - P_D, p_k>.
       double eta_s = 1.0;

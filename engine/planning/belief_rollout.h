@@ -64,6 +64,9 @@ class BeliefRollout {
     double H = 0.0;                              ///< H(p) of the label's density (valid unless stale)
     bool stale = false;                          ///< gm_entropy and H wait for a prediction's refresh
     bool estimated = false;
+    /// A PIMS detection updated it in this rollout: the filter would hold it as a found
+    /// object (its cloud concentrated about the detection, converted to a GM track).
+    bool detected = false;
     Vec4 est_state = Vec4::Zero();               ///< the estimated state (PIMS detection at its position)
     double h() const { return label_entropy(r, H); }  ///< requires !stale
     const std::vector<double>& weights() const { return log_w ? *log_w : cloud->log_w; }

@@ -6,6 +6,7 @@
 // in the LMB form (search_status(const Lmb&, ...)) so that the gain compares like with like.
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "engine/belief/search_areas.h"
@@ -22,8 +23,10 @@ struct PlanOutlook {
 /// The outlook of the team flying `paths` (per agent, its positions after each step, as
 /// PlanCandidate::path; every agent observes at each sample point, in agent order, with its
 /// own sensor) from the belief of `req`; paths shorter than the horizon are rolled out as far
-/// as the longest goes (a shorter one held at its end), empty ones not at all.
+/// as the longest goes (a shorter one held at its end), empty ones not at all. `cancel` is
+/// read at every sample point, as the planner reads it; once set the outlook throws
+/// Cancelled (engine/core/cancel.h).
 PlanOutlook plan_outlook(const PlanRequest& req, const std::vector<std::vector<Vec2>>& paths, const Mission& mission,
-                         const PlannerParams& params);
+                         const PlannerParams& params, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace unisat
