@@ -3,8 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cmath>
+#include <set>
 
 #include "engine/core/cancel.h"
+#include "engine/planning/coverage_path.h"
 #include "engine/simulation/simulation.h"
 #include "test_support.h"
 
@@ -131,4 +134,29 @@ TEST_CASE("a team flies one world: the team of one's truth, every agent scanning
     CHECK(a[0].agents[0].agent_m == b[0].agents[0].agent_m);
     CHECK(apart);
   }
+}
+
+TEST_CASE("a lawnmower team sweeps one band of lanes per aircraft, and together every lane", "[simulation][team]") {
+  // 8 lanes 160 m apart (2 r_in) over the 1230 m height: the first aircraft sweeps lanes 0-3
+  // (y 80..560), the second 4-7 (y 720..1200), both from the one start (600, 600).
+  SimulationSetup s = setup("lawnmower", 3, 900);
+  s.scenario.mission.agents[0].start_m = Vec2(600, 600);
+  s.scenario.random_start = false;
+  s.scenario = with_team(s.scenario, 2);
+  REQUIRE(!s.validate());
+  REQUIRE(lawnmower_lanes(s.scenario.mission.workspace, 160) == 8);
+  const auto run2 = run(s);
+  std::set<int> lanes[2];
+  for (const StepRecord& r : run2) {
+    if (r.t < 20) continue;  // on the way to the band's first lane
+    for (int i = 0; i < 2; ++i) {
+      const double y = r.agents[static_cast<std::size_t>(i)].agent_m.y();
+      if (i == 0) CHECK(y <= 560.0 + 10.0);
+      if (i == 1) CHECK(y >= 720.0 - 10.0);
+      const double lane = (y - 80.0) / 160.0;
+      if (std::abs(lane - std::round(lane)) < 0.05) lanes[i].insert(static_cast<int>(std::round(lane)));
+    }
+  }
+  CHECK(lanes[0] == std::set<int>{0, 1, 2, 3});
+  CHECK(lanes[1] == std::set<int>{4, 5, 6, 7});
 }

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/models/workspace.h"
 #include "engine/planning/coverage_path.h"
 #include "engine/simulation/simulation.h"
-#include "engine/models/workspace.h"
 #include "test_support.h"
 
 using namespace unisat;
@@ -139,4 +139,52 @@ TEST_CASE("a simulated mission over a polygon keeps the agent and the truth insi
     }
     CHECK(steps == 80);
   }
+}
+
+TEST_CASE("a team's lane bands split the lanes south to north, sizes within one", "[workspace][team]") {
+  CHECK(team_lane_band(8, 0, 1).first == 0);
+  CHECK(team_lane_band(8, 0, 1).count == 8);
+  for (int lanes : {1, 2, 7, 8, 9}) {
+    for (int team = 1; team <= 8; ++team) {
+      INFO(lanes << " lanes, team " << team);
+      int next = 0, lo = lanes, hi = 0;
+      for (int a = 0; a < team; ++a) {
+        const LaneBand b = team_lane_band(lanes, a, team);
+        CHECK(b.count >= 1);
+        if (team <= lanes) {
+          CHECK(b.first == next);  // contiguous, in order, covering every lane once
+          next = b.first + b.count;
+          lo = std::min(lo, b.count);
+          hi = std::max(hi, b.count);
+        } else {
+          CHECK(b.first == a % lanes);
+          CHECK(b.count == 1);
+        }
+      }
+      if (team <= lanes) {
+        CHECK(next == lanes);
+        CHECK(hi - lo <= 1);
+      }
+    }
+  }
+}
+
+TEST_CASE("a band's sweep flies only its lanes, and the whole band is the area's sweep", "[workspace][team]") {
+  const Workspace rect;
+  const int lanes = lawnmower_lanes(rect, 200);
+  REQUIRE(lanes == 7);
+  CHECK(lawnmower_waypoints(rect, Vec2(700, 10), 200, 20, LaneBand{0, lanes}) == lawnmower_waypoints(rect, Vec2(700, 10), 200, 20));
+  // Lanes 4-6 (y 900, 1100, 1230 clamped to the top) from a start in the south: the sweep
+  // begins at lane 4 and turns at 6 and 4.
+  const auto wp = lawnmower_waypoints(rect, Vec2(700, 10), 200, 6, LaneBand{4, 3});
+  REQUIRE(wp.size() == 12);
+  CHECK(wp[0] == Vec2(700, 900));
+  std::vector<double> ys;
+  for (std::size_t k = 0; k < wp.size(); k += 2) ys.push_back(wp[k].y());
+  CHECK(ys == std::vector<double>{900, 1100, std::min(rect.height_m, 1300.0), 1100, 900, 1100});
+  // A band of one lane: flown back and forth.
+  const auto one = lawnmower_waypoints(rect, Vec2(700, 10), 200, 3, LaneBand{2, 1});
+  REQUIRE(one.size() == 6);
+  for (const Vec2& p : one) CHECK(p.y() == 500);
+  CHECK(one[1].x() != one[3].x());
 }

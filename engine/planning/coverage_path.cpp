@@ -10,13 +10,29 @@ int lawnmower_lanes(const Workspace& ws, double lane_spacing_m) {
   return std::max(1, static_cast<int>(std::ceil((b.y_max - b.y_min) / lane_spacing_m)));
 }
 
+LaneBand team_lane_band(int lanes, int agent, int team) {
+  lanes = std::max(1, lanes);
+  team = std::max(1, team);
+  if (team > lanes) return LaneBand{agent % lanes, 1};
+  const int first = static_cast<int>(static_cast<long long>(agent) * lanes / team);
+  const int end = static_cast<int>(static_cast<long long>(agent + 1) * lanes / team);
+  return LaneBand{first, end - first};
+}
+
 std::vector<Vec2> lawnmower_waypoints(const Workspace& ws, const Vec2& start, double lane_spacing_m,
                                       int lane_visits) {
+  return lawnmower_waypoints(ws, start, lane_spacing_m, lane_visits, LaneBand{0, lawnmower_lanes(ws, lane_spacing_m)});
+}
+
+std::vector<Vec2> lawnmower_waypoints(const Workspace& ws, const Vec2& start, double lane_spacing_m,
+                                      int lane_visits, LaneBand band) {
   // Lane ends, alternating direction, lanes at y = y_min + spacing/2 + k * spacing.
   const Workspace::Bounds b = ws.bounds();
   const double half = lane_spacing_m / 2.0;
   const int lanes = lawnmower_lanes(ws, lane_spacing_m);
-  int lane = std::clamp(static_cast<int>(std::floor((start.y() - b.y_min) / lane_spacing_m)), 0, lanes - 1);
+  const int lo = std::clamp(band.first, 0, lanes - 1);
+  const int hi = std::clamp(band.first + std::max(1, band.count), lo + 1, lanes);  // one past the last
+  int lane = std::clamp(static_cast<int>(std::floor((start.y() - b.y_min) / lane_spacing_m)), lo, hi - 1);
   int dir = 1;
   bool east = start.x() < (b.x_min + b.x_max) / 2.0;
   std::vector<Vec2> wp;
@@ -29,8 +45,8 @@ std::vector<Vec2> lawnmower_waypoints(const Workspace& ws, const Vec2& start, do
       at = wp.back();
     }
     east = !east;
-    if (lane + dir < 0 || lane + dir >= lanes) dir = -dir;
-    lane += dir;
+    if (lane + dir < lo || lane + dir >= hi) dir = -dir;
+    if (lane + dir >= lo && lane + dir < hi) lane += dir;  // a band of one lane flies it back and forth
   }
   return wp;
 }

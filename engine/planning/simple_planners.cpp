@@ -16,10 +16,13 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
   const AgentModel& agent = agents_[static_cast<std::size_t>(req.agent)];
   Sweep& sw = sweeps_[static_cast<std::size_t>(req.agent)];
   if (!sw.started) {
-    // Lanes parallel to x, 2 r_in apart by default, from the lane nearest the start.
+    // Lanes parallel to x, 2 r_in apart by default (the aircraft's own sensor), from the lane
+    // nearest the start; a team splits the lanes into one band per aircraft.
     const double spacing =
         params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor_of(req.agent).r_in;
-    sw.waypoints = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lawnmower_lanes(ws, spacing));
+    const int lanes = lawnmower_lanes(ws, spacing);
+    const LaneBand band = team_lane_band(lanes, req.agent, mission_.team_size());
+    sw.waypoints = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lanes, band);
     if (sw.waypoints.empty()) sw.waypoints.push_back(req.agent_m);
     sw.started = true;
   }

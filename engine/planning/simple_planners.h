@@ -1,7 +1,9 @@
 // Two sanity planners on the same action set: a lawnmower coverage pattern (the action
 // whose heading points closest to the next waypoint of a boustrophedon path, replanned every
-// step) and a uniformly random action (seeded). Neither looks at the other agents of a team:
-// each agent sweeps (or wanders) on its own, from its own start.
+// step) and a uniformly random action (seeded). Neither looks at the other agents' plans: a
+// team's lawnmower splits the lanes into one band per aircraft (parallel-track sectors, south
+// to north in the team's order; team_lane_band) and each aircraft sweeps its own band from its
+// own start; random aircraft wander each on their own.
 #pragma once
 
 #include "engine/planning/planner.h"
