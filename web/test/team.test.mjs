@@ -235,6 +235,37 @@ test('the editor builds a team: an aircraft added and placed, a 422 on its field
   // Fixed: created with both aircraft as given.
   await page.fill(`${row(1)} [data-pointer="/agents/1/speed"]`, '12');
   assert.equal(await err.count(), 0, 'the error goes with the change');
+
+  // The second aircraft gets a sensor of its own: ticked, its fields start from the mission's;
+  // an r_out under its r_in is the server's 422 on that field; its rings on the map follow it.
+  const sensorField = (k) => `${row(1)} [data-pointer="/agents/1/sensor/${k}"]`;
+  assert.equal(await page.locator(sensorField('r_out')).isVisible(), false, 'no sensor fields until ticked');
+  const ringsOf = (i) => editor((n) => [...document.querySelectorAll(`[data-testid=editor-map] [data-role=agent][data-aircraft="${n}"] circle`)]
+    .map((c) => Number(c.getAttribute('r'))).filter((r) => r > 0).sort((a, b) => a - b), i);
+  const ringsBefore = await ringsOf(1);
+  await page.check(`${row(1)} .ac-own-sensor`);
+  const mission = await editor(() => window.__unisatEditor.definition());
+  for (const k of ['p_d', 'r_in', 'r_out', 'sigma', 'clutter_rate'])
+    assert.equal(await page.inputValue(sensorField(k)), String(mission.sensor[k]), `${k} starts as the mission's`);
+  await page.fill(sensorField('r_in'), '60');
+  await page.fill(sensorField('r_out'), '50');
+  await page.click('[data-testid=create-draft]');
+  const sensorErr = page.locator('.field-error[data-pointer="/agents/1/sensor/r_out"]');
+  await sensorErr.waitFor();
+  assert.match(await sensorErr.textContent(), />= r_in/);
+  await shot(page, 'new-mission-team-sensor');
+  assert.equal(await page.evaluate(() => document.querySelector('.field-error[data-pointer="/agents/1/sensor/r_out"]').closest('[data-testid=aircraft]')?.dataset.index), '1');
+  assert.equal((await env.server.api('GET', '/missions')).missions.filter((m) => m.name === 'editor team').length, 0, 'nothing was created');
+  await page.fill(sensorField('r_out'), '150');
+  assert.equal(await sensorErr.count(), 0, 'the error goes with the change');
+  const ringsAfter = await ringsOf(1);
+  const ratio = (r) => r[1] / r[0];
+  assert.ok(Math.abs(ratio(ringsBefore) - mission.sensor.r_out / mission.sensor.r_in) < 1e-6, `the mission's rings ${ringsBefore}`);
+  assert.ok(Math.abs(ratio(ringsAfter) - 150 / 60) < 1e-6, `the map draws its own sensor's rings: ${ringsAfter}`);
+  assert.deepEqual(await ringsOf(0), ringsBefore, 'the first aircraft keeps the mission\'s');
+  def = await editor(() => window.__unisatEditor.definition());
+  assert.deepEqual(def.agents[1].sensor, { ...mission.sensor, r_in: 60, r_out: 150 });
+  assert.equal(def.agents[0].sensor, undefined);
   await page.click('[data-testid=create-draft]');
   await page.waitForFunction(() => document.body.dataset.screen === 'live');
   const m = (await env.server.api('GET', '/missions')).missions.find((x) => x.name === 'editor team');
@@ -243,6 +274,8 @@ test('the editor builds a team: an aircraft added and placed, a 422 on its field
   assert.equal(stored.agent, undefined);
   assert.deepEqual(stored.agents.map((a) => ({ name: a.name, start: a.start, speed: a.speed })),
     [{ name: 'lead', start: [600, 600], speed: 10 }, { name: 'wing', start: moved, speed: 12 }]);
+  assert.equal(stored.agents[0].sensor, undefined, 'the first flies the mission\'s sensor');
+  assert.deepEqual([stored.agents[1].sensor.r_in, stored.agents[1].sensor.r_out], [60, 150], 'the second its own');
 
   // The draft's live view draws both at their starts before the first tick.
   await page.waitForFunction(() => window.__unisatView?.team?.()?.length === 2);
@@ -258,6 +291,12 @@ test('the editor builds a team: an aircraft added and placed, a 422 on its field
   assert.equal(await page.locator('[data-testid=aircraft]').count(), 2);
   def = await editor(() => window.__unisatEditor.definition());
   assert.deepEqual(def.agents.map((a) => [a.name, a.start, a.speed, a.headings]), stored.agents.map((a) => [a.name, a.start, a.speed, a.headings]));
+  assert.equal(await page.isChecked(`${row(1)} .ac-own-sensor`), true, 'its own sensor, ticked');
+  assert.equal(await page.inputValue(`${row(1)} [data-pointer="/agents/1/sensor/r_out"]`), '150');
+  // Unticked, it flies the mission's sensor again.
+  await page.uncheck(`${row(1)} .ac-own-sensor`);
+  def = await editor(() => window.__unisatEditor.definition());
+  assert.equal(def.agents[1].sensor, undefined);
   // Removing one leaves a team of one, sent as "agent" again once it has the default name.
   await page.click(`${row(0)} [data-action=remove-aircraft]`);
   assert.equal(await page.locator('[data-testid=aircraft]').count(), 1);

@@ -1,5 +1,7 @@
 // The team panel of the mission editor: one row per aircraft (team.js) with its colour, name,
-// start x and y, speed and headings, a button that places its start on the map (the Agent
+// start x and y, speed and headings, its own sensor when "Own sensor" is ticked (P_D, r_in,
+// r_out, noise, clutter: the mission's sensor's fields, starting from the mission's values;
+// unticked, it flies the mission's), a button that places its start on the map (the Agent
 // tool) and one that removes it; "Add aircraft" adds one (at most 8). Every input carries the
 // JSON pointer of its field in the definition sent (/agent/... for the one agent,
 // /agents/I/... for a team), so that the server's field errors show beside it. With a
@@ -23,6 +25,15 @@ const FIELDS = [
   { key: '/start/1', label: 'Start y (m)', step: 1 },
   { key: '/speed', label: 'Speed (m/s)', min: 0, step: 1 },
   { key: '/headings', label: 'Headings', min: 1, max: 360, step: 1, title: 'Headings it may fly (plus "stay"), in 1..360' },
+];
+
+// An aircraft's own sensor: the fields of the mission's (params_form.js), under /sensor.
+const SENSOR_FIELDS = [
+  { key: 'p_d', label: 'P_D', min: 0, max: 1, step: 0.01, title: 'Detection probability inside r_in, in (0, 1]' },
+  { key: 'r_in', label: 'r_in (m)', min: 0, step: 1, title: 'Full-detection radius' },
+  { key: 'r_out', label: 'r_out (m)', min: 0, step: 1, title: 'Field-of-view radius (>= r_in)' },
+  { key: 'sigma', label: 'Sigma (m)', min: 0, step: 0.5, title: 'Measurement noise sigma' },
+  { key: 'clutter_rate', label: 'Clutter', min: 0, step: 0.01, title: 'Mean false detections per scan' },
 ];
 
 // The test id of a start typed as lat/lon: latlon-agent-start (the one agent's, as before
@@ -49,6 +60,8 @@ export function createTeamPanel(ctx) {
   let fields = []; // [{input, i, key}]
   let names = []; // [{input, i}]
   let starts = []; // [{field (positions.js), i}]: the starts typed as lat/lon
+  let sensors = []; // [{input, i, key}]: the fields of the aircraft's own sensors
+  let owns = []; // [{box, group, i}]: the "Own sensor" boxes and their field groups
   let rows = [];
 
   function activate(i) {
@@ -99,6 +112,33 @@ export function createTeamPanel(ctx) {
       fields.push({ input, i, key: f.key });
       return el('label', {}, el('span', { class: 'ac-label' }, f.label), input);
     }));
+    // its own sensor, or the mission's: a tick box, and the sensor's fields while it is ticked
+    const own = !!m.team[i].sensor;
+    const box = el('input', {
+      type: 'checkbox', class: 'ac-own-sensor', checked: own, 'aria-label': `Aircraft ${i + 1} has a sensor of its own`,
+      onfocus: () => activate(i),
+      onchange: (e) => {
+        const was = isTeam(m);
+        if (e.target.checked) m.team[i].sensor = JSON.parse(JSON.stringify(m.def.sensor ?? {}));
+        else delete m.team[i].sensor;
+        render();
+        ctx.changed(isTeam(m) === was ? 'params' : 'pointers', i, `${aircraftPointer(m, i)}/sensor`);
+      },
+    });
+    const sensorGrid = el('div', { class: 'ac-grid ac-sensor field-group', hidden: !own }, SENSOR_FIELDS.map((f) => {
+      const input = el('input', { type: 'number', step: f.step, min: f.min, max: f.max, title: f.title, onfocus: () => activate(i) });
+      input.addEventListener('input', () => {
+        const sensor = m.team[i].sensor ?? (m.team[i].sensor = {});
+        if (input.value.trim() === '') delete sensor[f.key];
+        else sensor[f.key] = Number(input.value);
+        ctx.changed('params', i, `${aircraftPointer(m, i)}/sensor/${f.key}`);
+      });
+      sensors.push({ input, i, key: f.key });
+      return el('label', {}, el('span', { class: 'ac-label' }, f.label), input);
+    }));
+    owns.push({ box, group: sensorGrid, i });
+    const sensorRow = el('label', { class: 'ac-own', title: 'Ticked: this aircraft flies a sensor of its own (its rings on the map); else the mission\'s' },
+      box, el('span', {}, 'Own sensor'));
     const swatch = el('span', { class: 'swatch ac-swatch', 'aria-hidden': 'true' });
     const r = el('div', {
       class: 'aircraft-item', 'data-testid': 'aircraft', dataset: { index: i },
@@ -114,7 +154,9 @@ export function createTeamPanel(ctx) {
         onclick: () => { if (removeAircraft(m, i)) ctx.changed('remove', i, '/agents'); },
       }, '\u00d7')),
     start?.element ?? null,
-    grid);
+    grid,
+    sensorRow,
+    sensorGrid);
     rows.push({ node: r, swatch, i });
     return r;
   }
@@ -125,6 +167,8 @@ export function createTeamPanel(ctx) {
     const m = ctx.model();
     for (const { input, i } of names) input.dataset.pointer = `${aircraftPointer(m, i)}/name`;
     for (const { input, i, key } of fields) input.dataset.pointer = `${aircraftPointer(m, i)}${key}`;
+    for (const { input, i, key } of sensors) input.dataset.pointer = `${aircraftPointer(m, i)}/sensor/${key}`;
+    for (const { group, i } of owns) group.dataset.pointer = `${aircraftPointer(m, i)}/sensor`;
     for (const { field, i } of starts) {
       const ptr = `${aircraftPointer(m, i)}/start`;
       field.element.dataset.pointer = ptr;
@@ -154,6 +198,11 @@ export function createTeamPanel(ctx) {
       input.value = v === undefined || v === null ? '' : String(v);
     }
     for (const { input, i } of names) if (document.activeElement !== input) input.value = m.team[i]?.name ?? '';
+    for (const { input, i, key } of sensors) {
+      if (document.activeElement === input) continue;
+      const v = m.team[i]?.sensor?.[key];
+      input.value = v === undefined || v === null ? '' : String(v);
+    }
     for (const { field } of starts) field.refresh();
   }
 
@@ -161,6 +210,8 @@ export function createTeamPanel(ctx) {
     fields = [];
     names = [];
     starts = [];
+    sensors = [];
+    owns = [];
     rows = [];
     const m = ctx.model();
     if (ctx.active() >= aircraftCount(m)) ctx.setActive(aircraftCount(m) - 1);
