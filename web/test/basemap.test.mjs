@@ -17,7 +17,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { openPage, shot, until, withServerAndBrowser } from './harness.mjs';
+import { canvasCentroid, openPage, screenshotCentroid, shot, until, withServerAndBrowser } from './harness.mjs';
 import { enuFrame } from '../src/geo/enu.js';
 
 // The raster: 512 x 512 pixels over 8.50..8.58 E, 47.34..47.40 N (EPSG:4326), a magenta
@@ -60,56 +60,11 @@ const COLOURS = {
 };
 
 // The centroid (client pixels) of the pixels of one colour of the map's WebGL canvas, and their count.
-function centroid(page, colour = 'magenta') {
-  return page.$eval('[data-testid=map] canvas', (canvas, test) => {
-    const c = document.createElement('canvas');
-    c.width = canvas.width;
-    c.height = canvas.height;
-    const g = c.getContext('2d');
-    g.drawImage(canvas, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    const hit = new Function('d', 'i', `return ${test};`);
-    let n = 0, sx = 0, sy = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (hit(d, i)) {
-        const p = i / 4;
-        sx += p % c.width;
-        sy += Math.floor(p / c.width);
-        n += 1;
-      }
-    }
-    const r = canvas.getBoundingClientRect();
-    return { n, x: r.left + (sx / n + 0.5) * (r.width / c.width), y: r.top + (sy / n + 0.5) * (r.height / c.height), drawn: d.length / 4 };
-  }, COLOURS[colour]);
-}
+const centroid = (page, colour = 'magenta') => canvasCentroid(page, COLOURS[colour]);
 const magenta = (page) => centroid(page, 'magenta');
 
 // The centroid (client pixels) of one colour in a screenshot of an element (the editor's SVG).
-async function shotCentroid(page, selector, colour) {
-  const png = await page.locator(selector).screenshot();
-  const box = await page.locator(selector).boundingBox();
-  return page.evaluate(async ([b64, test, bx]) => {
-    const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
-    const img = await createImageBitmap(blob);
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext('2d');
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    const hit = new Function('d', 'i', `return ${test};`);
-    let n = 0, sx = 0, sy = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (hit(d, i)) {
-        const p = i / 4;
-        sx += p % c.width;
-        sy += Math.floor(p / c.width);
-        n += 1;
-      }
-    }
-    return { n, x: bx.x + (sx / n + 0.5) * (bx.width / c.width), y: bx.y + (sy / n + 0.5) * (bx.height / c.height) };
-  }, [png.toString('base64'), COLOURS[colour], box]);
-}
+const shotCentroid = (page, selector, colour) => screenshotCentroid(page, selector, COLOURS[colour]);
 
 // Waits until the map has drawn a stable frame (two reads of the colour's centroid agree).
 async function settled(page, colour, min = 9) {

@@ -79,8 +79,44 @@ export async function launchBrowser() {
 
 // A page at 1280x800 that fails the test on any uncaught page error or console error.
 // `contextOptions` go to the browser context as well (e.g. `{ hasTouch: true }`).
+// In every page the tests open: window.__testPixels, the pixel read-back that the canvas and
+// screenshot checks share (a page function cannot close over Node's code).
+//   rgba(source) -> {d, w, h}: a canvas's or an image bitmap's RGBA, through a 2D copy
+//   centroid({d, w, h}, test) -> {n, x, y}: the mean pixel (in source pixels, centres) of the
+//     pixels for which the expression `test` over d and i (the pixel's first byte) holds
+//   toClient({x, y}, rect, {w, h}): source pixels to client pixels over the element's rect
+function pagePixels() {
+  window.__testPixels = {
+    rgba(source) {
+      const c = document.createElement('canvas');
+      c.width = source.width;
+      c.height = source.height;
+      const g = c.getContext('2d');
+      g.drawImage(source, 0, 0);
+      return { d: g.getImageData(0, 0, c.width, c.height).data, w: c.width, h: c.height };
+    },
+    centroid({ d, w }, test) {
+      const hit = new Function('d', 'i', `return ${test};`);
+      let n = 0, sx = 0, sy = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        if (hit(d, i)) {
+          const p = i / 4;
+          sx += p % w;
+          sy += Math.floor(p / w);
+          n += 1;
+        }
+      }
+      return { n, x: sx / n + 0.5, y: sy / n + 0.5 };
+    },
+    toClient({ x, y }, rect, { w, h }) {
+      return { x: rect.left + x * (rect.width / w), y: rect.top + y * (rect.height / h) };
+    },
+  };
+}
+
 export async function openPage(browser, url, viewport = { width: 1280, height: 800 }, contextOptions = {}) {
   const context = await browser.newContext({ viewport, ...contextOptions });
+  await context.addInitScript(pagePixels);
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
@@ -117,12 +153,7 @@ export async function until(fn, what, timeoutMs = 20000) {
 // (the background): > 0 means something was drawn. Reads the canvas back through a 2D copy.
 export async function drawnPixels(page, selector = '[data-testid=map] canvas') {
   return page.$eval(selector, (canvas) => {
-    const c = document.createElement('canvas');
-    c.width = canvas.width;
-    c.height = canvas.height;
-    const g = c.getContext('2d');
-    g.drawImage(canvas, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const { d } = window.__testPixels.rgba(canvas);
     const counts = new Map();
     for (let i = 0; i < d.length; i += 4 * 7) {
       const k = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
@@ -134,6 +165,52 @@ export async function drawnPixels(page, selector = '[data-testid=map] canvas') {
     for (const [k, n] of counts) if (k !== bg) other += n;
     return other;
   });
+}
+
+// The centroid (client pixels) of the pixels of a canvas (default: the map's WebGL canvas)
+// for which `test` holds (an expression over d and i, see pagePixels), their count and the
+// canvas's pixel count.
+export async function canvasCentroid(page, test, selector = '[data-testid=map] canvas') {
+  return page.$eval(selector, (canvas, t) => {
+    const px = window.__testPixels;
+    const img = px.rgba(canvas);
+    const c = px.centroid(img, t);
+    return { n: c.n, ...px.toClient(c, canvas.getBoundingClientRect(), img), drawn: img.w * img.h };
+  }, test);
+}
+
+// The same over a screenshot of an element (an SVG, or whatever is drawn over it).
+export async function screenshotCentroid(page, selector, test) {
+  const png = await page.locator(selector).screenshot();
+  const box = await page.locator(selector).boundingBox();
+  return page.evaluate(async ([b64, t, b]) => {
+    const px = window.__testPixels;
+    const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
+    const img = px.rgba(await createImageBitmap(blob));
+    const c = px.centroid(img, t);
+    return { n: c.n, ...px.toClient(c, { left: b.x, top: b.y, width: b.width, height: b.height }, img) };
+  }, [png.toString('base64'), test, box]);
+}
+
+// The mean RGB of a canvas's pixels within `r` px of a client point (default: the map's canvas).
+export async function colourAt(page, [x, y], r = 2, selector = '[data-testid=map] canvas') {
+  return page.$eval(selector, (canvas, [cx, cy, rr]) => {
+    const { d, w, h } = window.__testPixels.rgba(canvas);
+    const rect = canvas.getBoundingClientRect();
+    const px = Math.round((cx - rect.left) * (canvas.width / rect.width));
+    const py = Math.round((cy - rect.top) * (canvas.height / rect.height));
+    const sum = [0, 0, 0];
+    let n = 0;
+    for (let yy = py - rr; yy <= py + rr; ++yy) {
+      for (let xx = px - rr; xx <= px + rr; ++xx) {
+        if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+        const i = 4 * (yy * w + xx);
+        for (let k = 0; k < 3; ++k) sum[k] += d[i + k];
+        n += 1;
+      }
+    }
+    return sum.map((v) => Math.round(v / n));
+  }, [x, y, r]);
 }
 
 // A short simulated mission of one's own from a built-in scenario's definition (a built-in

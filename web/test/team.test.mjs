@@ -9,7 +9,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openPage, shot, until, withServerAndBrowser } from './harness.mjs';
+import { colourAt, openPage, shot, until, withServerAndBrowser } from './harness.mjs';
 import { AGENT_COLORS } from '../src/view/colors.js';
 import { enuFrame } from '../src/geo/enu.js';
 
@@ -32,24 +32,6 @@ const env = withServerAndBrowser({}, async (server) => {
   await server.api('POST', `/missions/${id}/start`);
   await until(async () => (await server.api('GET', `/missions/${id}`)).state === 'finished', 'the team mission finished', 120000);
 });
-
-// The mean colour of the map canvas's pixels within 2 px of a client point.
-function colourAt(page, [x, y]) {
-  return page.$eval('[data-testid=map] canvas', (canvas, [cx, cy]) => {
-    const c = document.createElement('canvas');
-    c.width = canvas.width;
-    c.height = canvas.height;
-    const g = c.getContext('2d');
-    g.drawImage(canvas, 0, 0);
-    const r = canvas.getBoundingClientRect();
-    const px = Math.round((cx - r.left) * (canvas.width / r.width));
-    const py = Math.round((cy - r.top) * (canvas.height / r.height));
-    const d = g.getImageData(px - 2, py - 2, 5, 5).data;
-    const sum = [0, 0, 0];
-    for (let i = 0; i < d.length; i += 4) for (let k = 0; k < 3; ++k) sum[k] += d[i + k];
-    return sum.map((v) => Math.round(v / (d.length / 4)));
-  }, [x, y]);
-}
 
 const near = (a, b, tol = 30) => a.every((v, k) => Math.abs(v - b[k]) <= tol);
 
