@@ -151,6 +151,72 @@ TEST_CASE("planners that ignore the team plan each agent once, and the rounds ar
   }
 }
 
+namespace {
+
+/// One object certain at (600, 600), found by three scans over it and then unseen for `gap`
+/// steps (the scans from far away: its existence falls by P_S per step, its covariance grows).
+/// Aircraft "near" 30 m from it and "far" 220 m (beyond r_out at the first sample point) plan
+/// as a team, in both orders; true when, both times, the near one's chosen path keeps the
+/// object within r_in at every sample point.
+bool nearest_keeps_found_object(int gap) {
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("found", Vec2(600, 600), 10, {0.0, 1.0}));
+  m.filter.particles = 400;
+  m.agents.resize(2);
+  m.agents[0].name = "near";
+  m.agents[1].name = "far";
+  REQUIRE(!m.validate());
+  GlmbFilter f(m, 3);
+  for (int t = 0; t < 3 + gap; ++t) {
+    Scan sc;
+    sc.t = t;
+    sc.agent_m = t < 3 ? Vec2(600, 600) : Vec2(100, 100);
+    if (t < 3) sc.detections_m = {Vec2(600.5, 599.5)};
+    REQUIRE(!f.step(sc));
+  }
+  Belief b;
+  b.lmb = to_lmb(f.belief());
+  b.est = estimate(f.belief(), b.lmb);
+  bool found = false;
+  for (const auto& e : b.est) found = found || (e.kind == TrackKind::Gm && (e.moments.pos_mean() - Vec2(600, 600)).norm() < 5.0);
+  REQUIRE(found);
+  bool kept = true;
+  for (bool swapped : {false, true}) {
+    const Vec2 near_at(630, 600), far_at(820, 600);
+    const std::vector<Vec2> at = swapped ? std::vector<Vec2>{far_at, near_at} : std::vector<Vec2>{near_at, far_at};
+    auto p = make_planner("unisat", m, PlannerParams{}, 5);
+    const TeamPlanResult team = plan_team(*p, b.request(), at, 3, nullptr);
+    REQUIRE(team.status == PlanStatus::Ok);
+    const auto& keep = chosen_path(team.agents[swapped ? 1 : 0]);
+    REQUIRE(keep.size() >= 40);
+    for (int j = 10; j <= 40; j += 10) {
+      const double d = (keep[static_cast<std::size_t>(j - 1)] - Vec2(600, 600)).norm();
+      INFO("gap " << gap << (swapped ? ", far aircraft first" : ", near aircraft first") << ", sample point " << j << ": " << d << " m from the object");
+      CHECK(d <= m.sensor.r_in);
+      kept = kept && d <= m.sensor.r_in;
+    }
+  }
+  return kept;
+}
+
+}  // namespace
+
+TEST_CASE("a found object is kept in view by the aircraft nearest it, in either order of the team", "[team]") {
+  // Fresh, unseen for 10 and for 30 steps (existence 1.0, 0.90, 0.74).
+  for (int gap : {0, 10, 30}) CHECK(nearest_keeps_found_object(gap));
+}
+
+// A known defect of the PIMS reward (the paper's, science brief section 5), kept as a failing
+// case until the reward is changed: unseen for 60 steps the track's existence is 0.55 and its
+// covariance 68 m^2; the PIMS detects it (it is in the estimate) and sets r to 1, and by eq. 7
+// h = H_b(r) + r H(p) rises: at the first sample point (predicted: r 0.50, 78 m^2) from
+// 0.69 + 0.50 x 7.2 = 4.3 to H(posterior, 18.9 m^2) = 5.8 nats. Staying over it is worth -0.25
+// in all, flying away 0: the near aircraft leaves a lost track it could re-acquire, though the
+// mutual information of a scan over it is positive (a Bernoulli's MI is never negative).
+TEST_CASE("a lost track's re-acquisition: the near aircraft leaves it (known defect of the PIMS reward)", "[team][!shouldfail]") {
+  CHECK(nearest_keeps_found_object(60));
+}
+
 TEST_CASE("a cancelled team plan says so", "[team]") {
   const Mission m = two_cluster_team(2);
   const Belief b = belief_of(m);
