@@ -217,7 +217,6 @@ GlmbFilter::GlmbFilter(const Mission& mission, Glmb belief, std::uint64_t seed)
 
 Validation GlmbFilter::step(const Scan& scan, StepSummary* summary, const std::atomic<bool>* cancel) {
   if (auto e = scan.validate()) return e;
-  if (scan.agent < 0 || scan.agent >= mission_.team_size()) return ParamError{"/agent", "is not an agent of the mission"};
   if (auto e = step(TeamScan::of(scan), summary, cancel)) return as_scan_error(*e);
   return std::nullopt;
 }

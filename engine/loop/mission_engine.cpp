@@ -56,7 +56,6 @@ std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req, con
 
 Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
   if (auto e = scan.validate()) return e;
-  if (scan.agent < 0 || scan.agent >= mission_.team_size()) return ParamError{"/agent", "is not an agent of the mission"};
   if (auto e = step(TeamScan::of(scan), out, cancel)) return as_scan_error(*e);
   return std::nullopt;
 }
