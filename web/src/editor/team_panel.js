@@ -27,13 +27,14 @@ const FIELDS = [
   { key: '/headings', label: 'Headings', min: 1, max: 360, step: 1, title: 'Headings it may fly (plus "stay"), in 1..360' },
 ];
 
-// An aircraft's own sensor: the fields of the mission's (params_form.js), under /sensor.
+// An aircraft's own sensor: the fields of the mission's (params_form.js), pointers into the
+// aircraft's team entry (team.js), which holds its `sensor`.
 const SENSOR_FIELDS = [
-  { key: 'p_d', label: 'P_D', min: 0, max: 1, step: 0.01, title: 'Detection probability inside r_in, in (0, 1]' },
-  { key: 'r_in', label: 'r_in (m)', min: 0, step: 1, title: 'Full-detection radius' },
-  { key: 'r_out', label: 'r_out (m)', min: 0, step: 1, title: 'Field-of-view radius (>= r_in)' },
-  { key: 'sigma', label: 'Sigma (m)', min: 0, step: 0.5, title: 'Measurement noise sigma' },
-  { key: 'clutter_rate', label: 'Clutter', min: 0, step: 0.01, title: 'Mean false detections per scan' },
+  { key: '/sensor/p_d', label: 'P_D', min: 0, max: 1, step: 0.01, title: 'Detection probability inside r_in, in (0, 1]' },
+  { key: '/sensor/r_in', label: 'r_in (m)', min: 0, step: 1, title: 'Full-detection radius' },
+  { key: '/sensor/r_out', label: 'r_out (m)', min: 0, step: 1, title: 'Field-of-view radius (>= r_in)' },
+  { key: '/sensor/sigma', label: 'Sigma (m)', min: 0, step: 0.5, title: 'Measurement noise sigma' },
+  { key: '/sensor/clutter_rate', label: 'Clutter', min: 0, step: 0.01, title: 'Mean false detections per scan' },
 ];
 
 // The test id of a start typed as lat/lon: latlon-agent-start (the one agent's, as before
@@ -57,10 +58,9 @@ export function createTeamPanel(ctx) {
   }, 'Add aircraft');
   const note = el('p', { class: 'muted team-note' });
   element.append(list, el('div', { class: 'row' }, addBtn), note);
-  let fields = []; // [{input, i, key}]
+  let fields = []; // [{input, i, key, of}]: key, a pointer into of(model, i), is also the field's pointer below the aircraft's
   let names = []; // [{input, i}]
   let starts = []; // [{field (positions.js), i}]: the starts typed as lat/lon
-  let sensors = []; // [{input, i, key}]: the fields of the aircraft's own sensors
   let owns = []; // [{box, group, i}]: the "Own sensor" boxes and their field groups
   let rows = [];
 
@@ -101,17 +101,20 @@ export function createTeamPanel(ctx) {
       for (const input of start.element.querySelectorAll('input')) input.addEventListener('focus', () => activate(i));
       starts.push({ field: start, i });
     }
-    const shown = geo ? FIELDS.filter((f) => !f.key.startsWith('/start/')) : FIELDS;
-    // a field group: an error about one of its fields goes under the whole grid
-    const grid = el('div', { class: `ac-grid field-group${geo ? ' two' : ''}` }, shown.map((f) => {
+    // A number field of the aircraft's: `of(model, i)` the object its key points into (an
+    // emptied field is deleted: the server's default; setAt creates the sensor on the first).
+    const numberField = (f, of) => {
       const input = el('input', { type: 'number', step: f.step, min: f.min, max: f.max, title: f.title, onfocus: () => activate(i) });
       input.addEventListener('input', () => {
-        setAt(aircraftParams(m, i), f.key, input.value.trim() === '' ? undefined : Number(input.value));
+        setAt(of(m, i), f.key, input.value.trim() === '' ? undefined : Number(input.value));
         ctx.changed('params', i, `${aircraftPointer(m, i)}${f.key}`);
       });
-      fields.push({ input, i, key: f.key });
+      fields.push({ input, i, key: f.key, of });
       return el('label', {}, el('span', { class: 'ac-label' }, f.label), input);
-    }));
+    };
+    const shown = geo ? FIELDS.filter((f) => !f.key.startsWith('/start/')) : FIELDS;
+    // a field group: an error about one of its fields goes under the whole grid
+    const grid = el('div', { class: `ac-grid field-group${geo ? ' two' : ''}` }, shown.map((f) => numberField(f, aircraftParams)));
     // its own sensor, or the mission's: a tick box, and the sensor's fields while it is ticked
     const own = !!m.team[i].sensor;
     const box = el('input', {
@@ -125,17 +128,8 @@ export function createTeamPanel(ctx) {
         ctx.changed(isTeam(m) === was ? 'params' : 'pointers', i, `${aircraftPointer(m, i)}/sensor`);
       },
     });
-    const sensorGrid = el('div', { class: 'ac-grid ac-sensor field-group', hidden: !own }, SENSOR_FIELDS.map((f) => {
-      const input = el('input', { type: 'number', step: f.step, min: f.min, max: f.max, title: f.title, onfocus: () => activate(i) });
-      input.addEventListener('input', () => {
-        const sensor = m.team[i].sensor ?? (m.team[i].sensor = {});
-        if (input.value.trim() === '') delete sensor[f.key];
-        else sensor[f.key] = Number(input.value);
-        ctx.changed('params', i, `${aircraftPointer(m, i)}/sensor/${f.key}`);
-      });
-      sensors.push({ input, i, key: f.key });
-      return el('label', {}, el('span', { class: 'ac-label' }, f.label), input);
-    }));
+    const sensorGrid = el('div', { class: 'ac-grid ac-sensor field-group', hidden: !own },
+      SENSOR_FIELDS.map((f) => numberField(f, (model, k) => model.team[k])));
     owns.push({ box, group: sensorGrid, i });
     const sensorRow = el('label', { class: 'ac-own', title: 'Ticked: this aircraft flies a sensor of its own (its rings on the map); else the mission\'s' },
       box, el('span', {}, 'Own sensor'));
@@ -167,7 +161,6 @@ export function createTeamPanel(ctx) {
     const m = ctx.model();
     for (const { input, i } of names) input.dataset.pointer = `${aircraftPointer(m, i)}/name`;
     for (const { input, i, key } of fields) input.dataset.pointer = `${aircraftPointer(m, i)}${key}`;
-    for (const { input, i, key } of sensors) input.dataset.pointer = `${aircraftPointer(m, i)}/sensor/${key}`;
     for (const { group, i } of owns) group.dataset.pointer = `${aircraftPointer(m, i)}/sensor`;
     for (const { field, i } of starts) {
       const ptr = `${aircraftPointer(m, i)}/start`;
@@ -192,17 +185,12 @@ export function createTeamPanel(ctx) {
   // Every input from the model (but the one being typed in).
   function refresh() {
     const m = ctx.model();
-    for (const { input, i, key } of fields) {
+    for (const { input, i, key, of } of fields) {
       if (document.activeElement === input) continue;
-      const v = getAt(aircraftParams(m, i), key);
+      const v = getAt(of(m, i), key);
       input.value = v === undefined || v === null ? '' : String(v);
     }
     for (const { input, i } of names) if (document.activeElement !== input) input.value = m.team[i]?.name ?? '';
-    for (const { input, i, key } of sensors) {
-      if (document.activeElement === input) continue;
-      const v = m.team[i]?.sensor?.[key];
-      input.value = v === undefined || v === null ? '' : String(v);
-    }
     for (const { field } of starts) field.refresh();
   }
 
@@ -210,7 +198,6 @@ export function createTeamPanel(ctx) {
     fields = [];
     names = [];
     starts = [];
-    sensors = [];
     owns = [];
     rows = [];
     const m = ctx.model();
