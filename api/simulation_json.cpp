@@ -72,7 +72,8 @@ nlohmann::json summary_json(const SimulationSummary& s) {
                    {"ospa2_mean", s.ospa2_mean},
                    {"found", s.found},
                    {"truth", s.truth},
-                   {"steps", s.steps}};
+                   {"steps", s.steps},
+                   {"p_all_found_final", s.p_all_found_final}};
   if (!s.stop.empty()) j["stop"] = s.stop;  // the stop rule ended the run before T
   return {{"summary", std::move(j)}};
 }
@@ -92,6 +93,7 @@ nlohmann::json run_result_json(const RunResult& r) {
           {"stay_fraction", r.stay_fraction},
           {"t_all_found_90", r.t_all_found_90},
           {"t_all_found_95", r.t_all_found_95},
+          {"p_all_found_final", r.p_all_found_final},
           {"seconds", r.seconds},
           {"ospa2_curve", r.ospa2_curve}};
 }
@@ -112,6 +114,8 @@ std::variant<RunResult, ParamError> run_result_from_json(const nlohmann::json& j
     // Shards written before the search readout existed never reached it.
     r.t_all_found_90 = j.value("t_all_found_90", -1);
     r.t_all_found_95 = j.value("t_all_found_95", -1);
+    // Required: a shard from before it existed would pull the merged mean towards 0.
+    r.p_all_found_final = j.at("p_all_found_final").get<double>();
     r.found = j.at("found").get<int>();
     r.truth = j.at("truth").get<int>();
     r.seconds = j.at("seconds").get<double>();
@@ -141,6 +145,8 @@ nlohmann::json aggregate_json(const Aggregate& a) {
           {"reached_all_found_95", a.reached_95},
           {"t_all_found_95_censored_mean", a.t_all_found_95_censored_mean},
           {"t_all_found_95_censored_ci95", a.t_all_found_95_censored_ci95},
+          {"p_all_found_final_mean", a.p_all_found_final_mean},
+          {"p_all_found_final_ci95", a.p_all_found_final_ci95},
           {"ospa2_curve_mean", a.ospa2_curve_mean},
           {"ospa2_curve_ci95", a.ospa2_curve_ci95}};
 }

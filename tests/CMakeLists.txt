@@ -74,6 +74,7 @@ foreach(t
     test_mission_json
     test_mission_request
     test_models
+    test_monte_carlo
     test_murty
     test_openapi
     test_plan_files

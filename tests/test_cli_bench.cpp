@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <sstream>
 
 #include "cli_runner.h"
@@ -65,13 +66,24 @@ TEST_CASE("bench shards merge to the single-run result", "[cli][bench]") {
     CHECK(a.at("runs") == 4);
     CHECK(a.at("ospa2_curve_mean").size() == 30);
     CHECK(a.at("ospa2_final_ci95").get<double>() >= 0.0);
+    CHECK(a.at("p_all_found_final_mean").get<double>() >= 0.0);
+    CHECK(a.at("p_all_found_final_mean").get<double>() <= 1.0);
   }
+  for (const auto& r : w.at("runs")) CHECK(r.at("p_all_found_final").get<double>() >= 0.0);
   CHECK(merged.out == whole.out);
   CHECK(slurp(d / "whole.svg").find("<svg") == 0);
   // A shard given twice is refused.
   const auto twice = run_cli("bench merge " + (d / "s0.json").string() + " " + (d / "s0.json").string());
   CHECK(twice.exit_code == 2);
   CHECK(twice.err.find("two shards") != std::string::npos);
+  // A shard without the final P(all found) (written before it existed) is refused, named.
+  auto old = nlohmann::json::parse(slurp(d / "s1.json"));
+  for (auto& r : old.at("runs")) r.erase("p_all_found_final");
+  std::ofstream(d / "old.json") << old.dump();
+  const auto mixed = run_cli("bench merge " + (d / "s0.json").string() + " " + (d / "old.json").string() + " " +
+                             (d / "s2.json").string());
+  CHECK(mixed.exit_code == 2);
+  CHECK(mixed.err.find("p_all_found_final") != std::string::npos);
 }
 
 TEST_CASE("bench rejects bad arguments", "[cli][bench]") {

@@ -64,8 +64,10 @@ TEST_CASE("every planner flies over the same world for a seed", "[simulation]") 
 TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
   Simulation sim(setup("unisat", 3, 40));
   int replans = 0;
+  double p_last = -1.0;
   while (!sim.done()) {
     const StepRecord& r = sim.step();
+    p_last = r.search.p_all_found;
     CHECK(r.ospa2 >= 0.0);
     CHECK(r.ospa2 <= 50.0);
     CHECK(sim.mission().workspace.contains(r.agents[0].agent_m));
@@ -79,6 +81,10 @@ TEST_CASE("a run keeps its bookkeeping consistent", "[simulation]") {
   CHECK(sum.steps == 40);
   CHECK(sum.ospa2_curve.size() == 40);
   CHECK(sum.ospa2_final == sum.ospa2_curve.back());
+  // Where the search got to: the last step's P(all found).
+  CHECK(sum.p_all_found_final == p_last);
+  CHECK(sum.p_all_found_final >= 0.0);
+  CHECK(sum.p_all_found_final <= 1.0);
 }
 
 TEST_CASE("a cancel flag that is never set gives the same run bit for bit, and a set one throws", "[simulation][cancel]") {

@@ -55,7 +55,7 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
     a.scenario = runs[i].scenario;
     a.planner = runs[i].planner;
     a.runs = static_cast<int>(j - i);
-    std::vector<double> finals, all, found_t, found, truth, stay, t90, t95, t95_censored;
+    std::vector<double> finals, all, found_t, found, truth, stay, t90, t95, t95_censored, p_final;
     std::size_t T = 0;
     for (std::size_t k = i; k < j; ++k) {
       finals.push_back(runs[k].ospa2_final);
@@ -68,6 +68,7 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
       if (runs[k].t_all_found_95 >= 0) t95.push_back(runs[k].t_all_found_95);
       t95_censored.push_back(runs[k].t_all_found_95 >= 0 ? runs[k].t_all_found_95
                                                           : static_cast<double>(runs[k].ospa2_curve.size()));
+      p_final.push_back(runs[k].p_all_found_final);
       T = std::max(T, runs[k].ospa2_curve.size());
     }
     mean_ci(finals, a.ospa2_final_mean, a.ospa2_final_ci95);
@@ -82,6 +83,7 @@ std::vector<Aggregate> aggregate_runs(std::vector<RunResult> runs, const std::ve
     if (!t90.empty()) mean_ci(t90, a.t_all_found_90_mean, unused);
     if (!t95.empty()) mean_ci(t95, a.t_all_found_95_mean, unused);
     mean_ci(t95_censored, a.t_all_found_95_censored_mean, a.t_all_found_95_censored_ci95);
+    mean_ci(p_final, a.p_all_found_final_mean, a.p_all_found_final_ci95);
     for (std::size_t t = 0; t < T; ++t) {
       std::vector<double> col;
       for (std::size_t k = i; k < j; ++k)

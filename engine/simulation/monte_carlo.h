@@ -25,6 +25,7 @@ struct RunResult {
   double stay_fraction = 0.0;      ///< share of the plans that chose "stay"
   int t_all_found_90 = -1;         ///< first t with P(all found) >= 0.9; -1 never
   int t_all_found_95 = -1;         ///< the same for 0.95
+  double p_all_found_final = 0.0;  ///< P(all found) after the last step
   double seconds = 0.0;  ///< wall time of the run (not part of the aggregates)
   std::vector<double> ospa2_curve;
 };
@@ -47,6 +48,8 @@ struct Aggregate {
   /// Time until P(all found) first reached 0.95 over every run, a run that never did counted at
   /// its number of steps (censored at T: a lower bound of its time), with its 95% margin.
   double t_all_found_95_censored_mean = 0.0, t_all_found_95_censored_ci95 = 0.0;
+  /// P(all found) after the last step, its mean over the runs and 95% margin.
+  double p_all_found_final_mean = 0.0, p_all_found_final_ci95 = 0.0;
   std::vector<double> ospa2_curve_mean;
   std::vector<double> ospa2_curve_ci95;
 };

@@ -125,6 +125,7 @@ SimulationSummary Simulation::summary() const {
   s.plans = plans_;
   s.t_all_found_90 = t90_;
   s.t_all_found_95 = t95_;
+  s.p_all_found_final = t_ > 0 ? last_.search.p_all_found : 0.0;
   s.stop = stop_;
   s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / (plans_ * static_cast<double>(agents_.size())) : 0.0;
   for (const auto& e : last_.estimates) s.found += e.kind == TrackKind::Gm ? 1 : 0;

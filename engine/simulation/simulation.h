@@ -69,6 +69,9 @@ struct SimulationSummary {
   /// First time step at which P(all found) (the search readout) reached 0.9 and 0.95; -1
   /// when it never did.
   int t_all_found_90 = -1, t_all_found_95 = -1;
+  /// P(all found) after the last step (0 before the first): where the search got to, also
+  /// when it never reached a bound.
+  double p_all_found_final = 0.0;
   std::string stop;  ///< the stop rule's reason when it ended the run before T
   int found = 0;   ///< GM estimates at the end
   int truth = 0;   ///< true objects

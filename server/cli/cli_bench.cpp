@@ -100,16 +100,16 @@ std::string reached(double mean, int n) {
 }
 
 void print_table(const std::vector<Aggregate>& aggs) {
-  std::printf("%-24s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s  %-14s %-14s %-16s\n", "scenario", "planner", "runs",
+  std::printf("%-24s %-24s %5s   %-16s %-16s %-16s %6s %6s %6s  %-14s %-14s %-16s %-16s\n", "scenario", "planner", "runs",
               "final OSPA(2) (m)", "all tracks", "found tracks", "found", "truth", "stay", "P(all)>=.9 t", "P(all)>=.95 t",
-              ".95 t censored");
+              ".95 t censored", "P(all) at T");
   for (const auto& a : aggs)
-    std::printf("%-24s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f  %-14s %-14s %5.1f +- %-6.1f\n",
+    std::printf("%-24s %-24s %5d   %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f +- %-6.2f  %6.2f %6.2f %6.3f  %-14s %-14s %5.1f +- %-6.1f  %5.3f +- %-5.3f\n",
                 a.scenario.c_str(), a.planner.c_str(), a.runs, a.ospa2_final_mean, a.ospa2_final_ci95,
                 a.ospa2_all_final_mean, a.ospa2_all_final_ci95, a.ospa2_found_final_mean, a.ospa2_found_final_ci95,
                 a.found_mean, a.truth_mean, a.stay_fraction_mean, reached(a.t_all_found_90_mean, a.reached_90).c_str(),
                 reached(a.t_all_found_95_mean, a.reached_95).c_str(), a.t_all_found_95_censored_mean,
-                a.t_all_found_95_censored_ci95);
+                a.t_all_found_95_censored_ci95, a.p_all_found_final_mean, a.p_all_found_final_ci95);
   std::fflush(stdout);
 }
 
@@ -343,6 +343,7 @@ int run_bench(const std::vector<std::string>& argv) {
       rr.stay_fraction = sm.stay_fraction;
       rr.t_all_found_90 = sm.t_all_found_90;
       rr.t_all_found_95 = sm.t_all_found_95;
+      rr.p_all_found_final = sm.p_all_found_final;
       rr.found = sm.found;
       rr.truth = sm.truth;
       rr.ospa2_curve = sm.ospa2_curve;
