@@ -93,6 +93,42 @@ TEST_CASE("UniSaT keeps a found uncertain track in view rather than leave it", "
   CHECK(r.best == kStay);
 }
 
+TEST_CASE("staying over a found track earns the closed form's value again at every sample point", "[planner][closed-form]") {
+  // One GM track, r = 1, isotropic position covariance s0 (m^2), the agent over it. At each
+  // sample point (every 10 steps) the rollout predicts it (r -> P_S^10 r, s -> s + 10 q) and
+  // the PIMS detects it (r -> 1, Kalman: s -> s R / (s + R)); the reward is h(before) - h(after)
+  // with h = H2(r) + r ln(2 pi e s) for a 2-D isotropic Gaussian. A found object in view pays
+  // again at every point, so the value of "stay" grows with the horizon, while a cluster
+  // beyond it pays nothing (docs/study.md: why aircraft park over what they found).
+  Mission m = test::small_mission({0.0, 1.0});
+  const double s0 = 9.0;
+  Glmb g;
+  Gaussian track;
+  track.mean << 600, 600, 0, 0;
+  track.cov = Vec4(s0, s0, 0, 0).asDiagonal();
+  g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
+  g.hyps.push_back(Hypothesis{{0}, 0.0});
+  const Belief b = belief_of(g);
+  REQUIRE(b.est.size() == 1);
+  const double q = m.motion.sigma * m.motion.sigma, R = m.sensor.sigma * m.sensor.sigma;
+  const double ps10 = std::pow(m.survival, 10);
+  const auto h = [](double r, double s) { return bernoulli_entropy(r) + r * std::log(2.0 * M_PI * std::exp(1.0) * s); };
+  for (int horizon : {40, 80}) {
+    double s = s0, expected = 0.0;
+    for (int j = 10; j <= horizon; j += 10) {
+      const double before = h(ps10, s + 10.0 * q);
+      s = (s + 10.0 * q) * R / (s + 10.0 * q + R);
+      expected += before - h(1.0, s);
+    }
+    PlannerParams pp;
+    pp.horizon = horizon;
+    auto p = make_planner("unisat", m, pp, 1);
+    const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
+    INFO("horizon " << horizon);
+    CHECK_THAT(r.candidates[kStay].value, WithinAbs(expected, 1e-9));
+  }
+}
+
 TEST_CASE("planning gives the same values on one thread and on several", "[planner]") {
   const Mission m = two_cluster_mission();
   GlmbFilter f(m, 3);
