@@ -1,12 +1,16 @@
 #!/usr/bin/env python3
 """Team sizes against each other in a study run with `unisat bench --team 1,2,3`.
 
-    python3 scripts/study_teams.py RESULTS.json [PLANNER]
+    python3 scripts/study_teams.py RESULTS.json [PLANNER] [--steps T]
+
+--steps T: the runs' number of steps, for results written without their curves (the
+committed docs/study files) whose config says steps 0 (each scenario's own duration).
 
 For each scenario and each team size n > 1 against n - 1 (and 1): the paired difference
 (same seed, same world) of the final OSPA(2) on all tracks and of the time until P(all found)
 first reached 0.95, a run that never did counted at its number of steps (censored: the
-difference is then a bound, and the count of runs that reached 0.95 is printed), each with
+difference is then a bound, and the count of runs that reached 0.95 is printed), and of
+P(all found) at the end of the run (results written before runs carried it print "-"), each with
 its 95% margin (Student's t). Then the same pooled over every scenario. A margin that does not
 reach 0 separates the two team sizes on the same worlds.
 """
@@ -33,15 +37,28 @@ def mean_ci(d):
     return m, t975(n - 1) * sd / math.sqrt(n)
 
 
-def t95(r):
-    return r["t_all_found_95"] if r["t_all_found_95"] >= 0 else len(r["ospa2_curve"])
+def t95(r, steps):
+    if r["t_all_found_95"] >= 0:
+        return r["t_all_found_95"]
+    if "ospa2_curve" in r:
+        return len(r["ospa2_curve"])
+    if steps > 0:
+        return steps
+    sys.exit("the runs have no curves and the config no steps: give --steps T")
 
 
 def main(argv):
     if len(argv) < 2:
         sys.exit(__doc__)
-    data = json.load(open(argv[1]))
-    me = argv[2] if len(argv) > 2 else "unisat"
+    args = list(argv[1:])
+    steps = 0
+    if "--steps" in args:
+        i = args.index("--steps")
+        steps = int(args[i + 1])
+        del args[i:i + 2]
+    data = json.load(open(args[0]))
+    me = args[1] if len(args) > 1 else "unisat"
+    steps = steps or data["config"].get("steps", 0)
     runs = defaultdict(dict)  # (base scenario, team) -> run -> result
     bases = []
     for r in data["runs"]:
@@ -54,12 +71,13 @@ def main(argv):
             bases.append(base)
     teams = sorted({t for (_, t) in runs})
     pairs = [(n, k) for n in teams for k in teams if k < n and (k == n - 1 or k == 1)]
-    print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=.95, paired':>26s} {'reached':>9s}")
-    pooled = defaultdict(lambda: ([], []))
+    print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=.95, paired':>26s} {'reached':>9s}"
+          f" {'P(all) at T, paired':>20s}")
+    pooled = defaultdict(lambda: ([], [], []))
     for base in bases + ["(pooled)"]:
         for n, k in pairs:
             if base == "(pooled)":
-                d_ospa, d_t = pooled[(n, k)]
+                d_ospa, d_t, d_p = pooled[(n, k)]
                 reached = ""
             else:
                 a, b = runs.get((base, n), {}), runs.get((base, k), {})
@@ -67,15 +85,23 @@ def main(argv):
                 if len(common) < 2:
                     continue
                 d_ospa = [a[i]["ospa2_all_final"] - b[i]["ospa2_all_final"] for i in common]
-                d_t = [t95(a[i]) - t95(b[i]) for i in common]
+                d_t = [t95(a[i], steps) - t95(b[i], steps) for i in common]
+                has_p = all("p_all_found_final" in a[i] and "p_all_found_final" in b[i] for i in common)
+                d_p = [a[i]["p_all_found_final"] - b[i]["p_all_found_final"] for i in common] if has_p else []
                 pooled[(n, k)][0].extend(d_ospa)
                 pooled[(n, k)][1].extend(d_t)
+                pooled[(n, k)][2].extend(d_p)
                 reached = f"{sum(a[i]['t_all_found_95'] >= 0 for i in common)}/{sum(b[i]['t_all_found_95'] >= 0 for i in common)}"
             if len(d_ospa) < 2:
                 continue
             mo, co = mean_ci(d_ospa)
             mt, ct = mean_ci(d_t)
-            print(f"{base:16s} {n} vs {k}  {mo:+12.2f} +- {co:5.2f}    {mt:+14.1f} +- {ct:6.1f}   {reached:>9s}")
+            if len(d_p) == len(d_ospa):
+                mp, cp = mean_ci(d_p)
+                p_col = f"{mp:+12.3f} +- {cp:5.3f}"
+            else:
+                p_col = f"{'-':>20s}"
+            print(f"{base:16s} {n} vs {k}  {mo:+12.2f} +- {co:5.2f}    {mt:+14.1f} +- {ct:6.1f}   {reached:>9s} {p_col}")
 
 
 if __name__ == "__main__":
