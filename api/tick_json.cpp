@@ -101,6 +101,7 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const TeamScan& s
       json aj{{"name", model.params().name},
               {"agent", {{"x", a.agent_m.x()}, {"y", a.agent_m.y()}}},
               {"scanned", a.scanned},
+              {"silent", a.silent},
               {"action", a.action},
               {"action_name", model.action_name(a.action)},
               {"plan", json()},

@@ -10,7 +10,9 @@
 //   A team of more than one agent: "agent", "action", "action_name" and "plan" are the first
 //   agent's (its plan's "outlook" the team's), "detections" every scan's in the team's order,
 //   and the tick adds "agents": [{"name", "agent": {"x", "y"}, "scanned" (a scan of it was in
-//   this tick; otherwise its last known position), "action", "action_name", "plan": <plan>
+//   this tick; otherwise its last known position), "silent" (no scan of it in the replanning
+//   interval up to the plans in force: the team's plan does not count on it; mission_engine.h),
+//   "action", "action_name", "plan": <plan>
 //   without "outlook" | null, "detections": its own}] and "plan_rounds" (team_planner.h). A
 //   team of one's tick is what it was before teams.
 // Plan: {"planned_at", "from": [x, y], "best", "action_name", "waypoints": [[x, y], ...]

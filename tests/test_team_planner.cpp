@@ -8,6 +8,7 @@
 
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
+#include "engine/loop/mission_engine.h"
 #include "engine/planning/team_planner.h"
 #include "test_support.h"
 
@@ -215,6 +216,76 @@ TEST_CASE("a found object is kept in view by the aircraft nearest it, in either 
 // mutual information of a scan over it is positive (a Bernoulli's MI is never negative).
 TEST_CASE("a lost track's re-acquisition: the near aircraft leaves it (known defect of the PIMS reward)", "[team][!shouldfail]") {
   CHECK(nearest_keeps_found_object(60));
+}
+
+TEST_CASE("a silent aircraft is planned against the others, but no other counts on its path", "[team][silent]") {
+  const Mission m = two_cluster_team(2);
+  const Belief b = belief_of(m);
+  auto solo = make_planner("unisat", two_cluster_team(1), PlannerParams{}, 5);
+  PlanRequest req = b.request();
+  req.agent_m = Vec2(600, 600);
+  const PlanResult alone = solo->plan(req, nullptr);
+  REQUIRE(alone.best == kEast);
+  for (int silent : {1, 0}) {
+    INFO("silent agent " << silent);
+    const int lead = 1 - silent;
+    std::vector<bool> counted(2, true);
+    counted[static_cast<std::size_t>(silent)] = false;
+    auto p = make_planner("unisat", m, PlannerParams{}, 5);
+    const TeamPlanResult team = plan_team(*p, b.request(), {Vec2(600, 600), Vec2(600, 600)}, 3, nullptr, counted);
+    REQUIRE(team.status == PlanStatus::Ok);
+    // The counted aircraft plans as if alone: the silent one's path is not in its rollout.
+    const PlanResult& l = team.agents[static_cast<std::size_t>(lead)];
+    CHECK(l.best == kEast);
+    REQUIRE(l.candidates.size() == alone.candidates.size());
+    for (std::size_t k = 0; k < alone.candidates.size(); ++k) CHECK(l.candidates[k].value == alone.candidates[k].value);
+    // The silent one is planned with the counted one's east path flown alongside: west.
+    CHECK(team.agents[static_cast<std::size_t>(silent)].best == kWest);
+  }
+}
+
+TEST_CASE("the mission engine stops counting on an aircraft that sent no scan for a replanning interval", "[team][silent]") {
+  Mission m = two_cluster_team(2);
+  m.agents[0].start_m = m.agents[1].start_m = Vec2(600, 600);
+  MissionEngine engine(m, "unisat", PlannerParams{}, 4);
+  const auto scan = [](int agent, int t) {
+    Scan s = test::scan_at(t, Vec2(600, 600));
+    s.agent = agent;
+    return s;
+  };
+  EngineStep out;
+  // Both scan up to t = 9, then only uav1: at t = 10 uav2's last scan (9) is in the interval.
+  for (int t = 0; t <= 20; ++t) {
+    TeamScan ts{t, {scan(0, t)}};
+    if (t <= 9) ts.scans.push_back(scan(1, t));
+    REQUIRE(engine.step(ts, out) == std::nullopt);
+    if (t == 0 || t == 10) {
+      REQUIRE(out.replanned);
+      CHECK_FALSE(out.agents[1].silent);
+      CHECK(out.agents[0].plan.best != out.agents[1].plan.best);  // they split
+    }
+  }
+  // At t = 20 uav2 has been silent since t = 9: uav1 plans as if alone on the same belief.
+  REQUIRE(out.replanned);
+  CHECK_FALSE(out.agents[0].silent);
+  CHECK(out.agents[1].silent);
+  CHECK(out.agents[1].last_scan_t == 9);
+  auto alone = make_planner("unisat", m, PlannerParams{}, 4);
+  PlanRequest req;
+  req.t = 20;
+  req.lmb = &out.lmb;
+  req.estimates = &out.estimates;
+  req.agent_m = out.agents[0].agent_m;
+  const PlanResult own = alone->plan(req, nullptr);
+  REQUIRE(own.candidates.size() == out.agents[0].plan.candidates.size());
+  for (std::size_t k = 0; k < own.candidates.size(); ++k)
+    CHECK(out.agents[0].plan.candidates[k].value == own.candidates[k].value);
+  REQUIRE(out.outlook.has_value());
+  // Its first scan again makes it counted at the next plan.
+  for (int t = 21; t <= 30; ++t) REQUIRE(engine.step(TeamScan{t, {scan(0, t), scan(1, t)}}, out) == std::nullopt);
+  REQUIRE(out.replanned);
+  CHECK_FALSE(out.agents[1].silent);
+  CHECK(out.agents[1].last_scan_t == 30);
 }
 
 TEST_CASE("a cancelled team plan says so", "[team]") {

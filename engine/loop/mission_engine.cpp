@@ -1,5 +1,6 @@
 #include "engine/loop/mission_engine.h"
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
 
@@ -40,7 +41,7 @@ std::optional<PlanOutlook> MissionEngine::outlook_of(const PlanRequest& req, con
   std::vector<std::vector<Vec2>> paths;
   bool any = false;
   for (const auto& a : agents_) {
-    paths.push_back(chosen_path(a.plan));
+    paths.push_back(a.silent ? std::vector<Vec2>{} : chosen_path(a.plan));
     any = any || !paths.back().empty();
   }
   if (!any) return std::nullopt;
@@ -75,6 +76,7 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     AgentStep& a = agents_[static_cast<std::size_t>(s.agent)];
     a.agent_m = s.agent_m;
     a.scanned = true;
+    a.last_scan_t = scan.t;
   }
   out = EngineStep{};
   out.t = scan.t;
@@ -94,9 +96,15 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     req.lmb = &out.lmb;
     req.estimates = &out.estimates;
     std::vector<Vec2> positions;
-    for (const auto& a : agents_) positions.push_back(a.agent_m);
+    std::vector<bool> counted;
+    const int interval = std::max(1, params_.replan_interval);  // the same window whatever the planner
+    for (auto& a : agents_) {
+      positions.push_back(a.agent_m);
+      a.silent = agents_.size() > 1 && (a.last_scan_t < 0 || a.last_scan_t <= scan.t - interval);
+      counted.push_back(!a.silent);
+    }
     const auto p0 = Clock::now();
-    TeamPlanResult p = plan_team(*planner_, req, positions, params_.team_rounds, cancel);
+    TeamPlanResult p = plan_team(*planner_, req, positions, params_.team_rounds, cancel, counted);
     out.plan_seconds = seconds_since(p0);
     if (p.status == PlanStatus::Cancelled) throw Cancelled();
     for (std::size_t i = 0; i < agents_.size(); ++i) {

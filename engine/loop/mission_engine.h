@@ -35,6 +35,12 @@ struct AgentStep {
   Action action = 0;            ///< the action to fly from this step to the next
   PlanResult plan;              ///< its plan in force (fresh when replanned)
   Vec2 planned_from = Vec2::Zero();  ///< its position when the plan was made (paths start after it)
+  int last_scan_t = -1;         ///< time step of its last scan, -1 before its first
+  /// No scan of it in the R steps up to the plans in force, (t - R, t], R the planner
+  /// parameters' replan_interval (10 by default, whatever the planner's own interval):
+  /// the team's plan did not count its path (team_planner.h), nor does the outlook; its own
+  /// plan is the one it would fly were it back. Never for a team of one.
+  bool silent = false;
 };
 
 /// What one scan (or one team's scans) did to the belief and the plan.
@@ -73,7 +79,8 @@ class MissionEngine {
 
   /// Runs the filter on the team's scans (their t must be after the belief's; any subset of
   /// the team, the others keep their last known position), then plans the whole team when t
-  /// is a multiple of the replan interval (team_planner.h). An invalid scan changes nothing and its
+  /// is a multiple of the replan interval (team_planner.h), an aircraft that sent no scan
+  /// since the last interval began (AgentStep::silent) planned but not counted on. An invalid scan changes nothing and its
   /// error is returned (field pointer into the scan JSON). `cancel` set from another thread
   /// stops the step at the filter's or the planner's next check and throws Cancelled
   /// (engine/core/cancel.h); the engine is then part-way through the step and must be

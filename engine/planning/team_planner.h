@@ -13,6 +13,11 @@
 // value of the current joint choice, so the rounds end; a planner that ignores the team (the
 // lawnmower, random) plans each agent once. A team of one is one call to the planner, as
 // before teams existed.
+//
+// A silent agent (`counted` false: the mission engine's aircraft that sent no scan for a whole
+// replanning interval) is planned too, against the others' choices, so that it has the plan it
+// would fly were it back; but no other agent's rollout flies its trajectory, so the team does
+// not count on ground it may never see.
 #pragma once
 
 #include <atomic>
@@ -29,9 +34,10 @@ struct TeamPlanResult {
 };
 
 /// Plans every agent of the team from `positions` (one per agent) on the belief of `base`
-/// (its t, lmb and estimates; its agent, agent_m and team are set here).
+/// (its t, lmb and estimates; its agent, agent_m and team are set here). `counted`: per agent,
+/// whether the others' rollouts fly its trajectory (empty: every agent's).
 TeamPlanResult plan_team(Planner& planner, const PlanRequest& base, const std::vector<Vec2>& positions,
-                         int max_rounds, const std::atomic<bool>* cancel);
+                         int max_rounds, const std::atomic<bool>* cancel, const std::vector<bool>& counted = {});
 
 /// The chosen trajectory of a plan (empty when it has no candidates).
 const std::vector<Vec2>& chosen_path(const PlanResult& plan);

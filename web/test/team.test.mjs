@@ -5,7 +5,8 @@
 // editor builds a team (an aircraft added, its start placed on the map, names given), shows
 // the server's 422 about the second aircraft on that aircraft's field, and creates the
 // mission with both aircraft as given; an area file moves every aircraft's start into its
-// search area, and with the file's origin each aircraft's start is typed as lat/lon.
+// search area, and with the file's origin each aircraft's start is typed as lat/lon. A live
+// team's aircraft that stops scanning is silent in the ticks and marked so in the legend.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -139,6 +140,49 @@ test('the replay draws the team of a stored tick', async () => {
   assert.ok(team.length === 2);
   assert.deepEqual(await page.$$eval('[data-testid=legend-team] [data-agent]', (rs) => rs.map((r) => r.dataset.agent)), ['alpha', 'bravo']);
   await shot(page, 'replay-team');
+  assert.deepEqual(errors, []);
+});
+
+test('a live team whose aircraft stops scanning: the tick says it is silent and the legend marks it', async () => {
+  const { scenarios } = await env.server.api('GET', '/scenarios');
+  const def = structuredClone(scenarios.find((s) => s.name === 'base').definition);
+  delete def.agent;
+  delete def.truth;
+  delete def.random_clusters;
+  delete def.random_start;
+  Object.assign(def, { name: 'live team', source: 'live', duration: 100, agents: TEAM });
+  const m = await env.server.api('POST', '/missions', def);
+  await env.server.api('POST', `/missions/${m.id}/start`);
+  // Both aircraft scan up to t = 9, then only alpha: at t = 20 bravo has sent nothing for a
+  // replanning interval (10 steps).
+  const pose = (i) => ({ x: TEAM[i].start[0], y: TEAM[i].start[1] });
+  for (let t = 0; t <= 20; ++t) {
+    const scans = [{ agent: 'alpha', agent_pose: pose(0), detections: [] }];
+    if (t <= 9) scans.push({ agent: 'bravo', agent_pose: pose(1), detections: [] });
+    await env.server.api('POST', `/missions/${m.id}/scans`, { t, scans });
+  }
+  const ticks = await until(async () => {
+    const got = (await env.server.api('GET', `/missions/${m.id}/ticks?from=10&to=20`)).ticks;
+    return got.length === 11 ? got : null;
+  }, 'ticks 10 to 20 stored');
+  const at = (t) => ticks.find((k) => k.t === t);
+  assert.deepEqual(at(10).agents.map((a) => a.silent), [false, false], 'bravo scanned at t = 9: still counted at 10');
+  assert.deepEqual(at(20).agents.map((a) => a.silent), [false, true], 'bravo silent at the plan of t = 20');
+  assert.equal(at(20).agents[1].scanned, false);
+
+  const { page, errors } = await openPage(env.browser, `${env.server.url}/#/missions/${m.id}`);
+  await page.waitForFunction(() => window.__unisatView?.lastTick?.t === 20);
+  const rows = await until(async () => {
+    const r = await page.$$eval('[data-testid=legend-team] [data-agent]', (rs) => rs.map((x) => ({ name: x.dataset.agent, silent: x.dataset.silent, text: x.textContent })));
+    return r.length === 2 && r[1].silent === 'true' ? r : null;
+  }, 'bravo marked silent in the legend');
+  assert.deepEqual(rows, [{ name: 'alpha', silent: 'false', text: 'alpha' }, { name: 'bravo', silent: 'true', text: 'bravo silent' }]);
+  // bravo scans again: counted at the next plan (t = 30), and the legend drops the mark.
+  for (let t = 21; t <= 30; ++t) {
+    const scans = [{ agent: 'alpha', agent_pose: pose(0), detections: [] }, { agent: 'bravo', agent_pose: pose(1), detections: [] }];
+    await env.server.api('POST', `/missions/${m.id}/scans`, { t, scans });
+  }
+  await until(async () => (await page.$eval('[data-testid=legend-team] [data-agent=bravo]', (x) => x.dataset.silent)) === 'false', 'bravo counted again');
   assert.deepEqual(errors, []);
 });
 

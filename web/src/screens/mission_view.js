@@ -354,7 +354,8 @@ export function mountMissionView(root, { id, mode, query = {} }) {
 
   // A team of more than one (the definition's, or the tick's "agents"), each aircraft in its
   // colour at its tick position (before the first tick: its start), with its trail, its
-  // sensor's radii and its plan; null for one agent.
+  // sensor's radii and its plan, and whether it is silent (the team's plan no longer counts on
+  // it: no scan of it for a replanning interval); null for one agent.
   function teamScene(t) {
     const ticked = tick?.agents ?? [];
     const n = Math.max(def.team?.length ?? 0, ticked.length);
@@ -371,6 +372,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
         trail: tick ? history.teamTrail(i, t) : [],
         sensor: d?.sensor ?? def.sensor,
         plan: a?.plan ?? null,
+        silent: a?.silent === true,
       });
     }
     return out;

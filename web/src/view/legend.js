@@ -68,17 +68,22 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
       box.checked = on;
       onToggle(key, on);
     },
-    // team: [{name, color}] (a team of more than one) or null: one row per aircraft.
+    // team: [{name, color, silent?}] (a team of more than one) or null: one row per aircraft,
+    // "silent" beside an aircraft the team's plan no longer counts on.
     setTeam(team) {
-      const key = team ? team.map((a) => `${a.name}\u0000${a.color.join(',')}`).join('\u0001') : '';
+      const key = team ? team.map((a) => `${a.name}\u0000${a.color.join(',')}\u0000${a.silent ? 1 : 0}`).join('\u0001') : '';
       if (key === teamKey) return;
       teamKey = key;
       teamBox.hidden = !team;
       noteSwatch.style.display = team ? 'none' : '';
       noteText.textContent = team ? 'chosen plans and waypoints in each aircraft\u2019s colour' : 'chosen plan and waypoints';
-      teamBox.replaceChildren(...(team ?? []).map((a) => el('div', { class: 'legend-row legend-agent', dataset: { agent: a.name } },
-        el('span', { class: 'swatch swatch-agent', 'aria-hidden': 'true', style: { background: cssColor(a.color) } }),
-        el('span', { class: 'legend-agent-name' }, a.name))));
+      teamBox.replaceChildren(...(team ?? []).map((a) => el('div', {
+        class: 'legend-row legend-agent', dataset: { agent: a.name, silent: a.silent ? 'true' : 'false' },
+        title: a.silent ? 'no scan for a replanning interval: the team\u2019s plan does not count on it' : undefined,
+      },
+      el('span', { class: 'swatch swatch-agent', 'aria-hidden': 'true', style: { background: cssColor(a.color) } }),
+      el('span', { class: 'legend-agent-name' }, a.name),
+      ...(a.silent ? [el('span', { class: 'legend-agent-silent muted' }, ' silent')] : []))));
     },
     setTruthAvailable(on) {
       const row = node.querySelector('[data-group=truth]');
