@@ -9,6 +9,8 @@
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
 #include "engine/loop/mission_engine.h"
+#include "engine/models/agent_model.h"
+#include "engine/planning/coverage_path.h"
 #include "engine/planning/team_planner.h"
 #include "test_support.h"
 
@@ -286,6 +288,56 @@ TEST_CASE("the mission engine stops counting on an aircraft that sent no scan fo
   REQUIRE(out.replanned);
   CHECK_FALSE(out.agents[1].silent);
   CHECK(out.agents[1].last_scan_t == 30);
+}
+
+TEST_CASE("a lawnmower team splits the lanes again over the aircraft still scanning", "[team][silent]") {
+  // 8 lanes 160 m apart: uav1 sweeps lanes 0-3 (y <= 560), uav2 lanes 4-7 (y >= 720). uav2
+  // falls silent after t = 9: from the plan where it counts as silent, uav1 sweeps all eight
+  // lanes; uav2 back from t = 700: the lanes are split in two again.
+  Mission m = two_cluster_team(2);
+  m.agents[0].start_m = m.agents[1].start_m = Vec2(600, 600);
+  REQUIRE(lawnmower_lanes(m.workspace, 2.0 * m.sensor.r_in) == 8);
+  const std::vector<AgentModel> models = agent_models(m);
+  const auto fly = [&](bool goes_silent) {
+    MissionEngine engine(m, "lawnmower", PlannerParams{}, 2);
+    std::vector<Vec2> at{m.agents[0].start_m, m.agents[1].start_m};
+    std::vector<std::vector<Vec2>> track(2);
+    EngineStep out;
+    for (int t = 0; t < 900; ++t) {
+      const bool uav2 = !goes_silent || t <= 9 || t >= 700;
+      TeamScan ts{t, {}};
+      for (int i = 0; i < (uav2 ? 2 : 1); ++i) {
+        Scan s = test::scan_at(t, at[static_cast<std::size_t>(i)]);
+        s.agent = i;
+        ts.scans.push_back(s);
+      }
+      REQUIRE(engine.step(ts, out) == std::nullopt);
+      for (int i = 0; i < 2; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        track[ui].push_back(at[ui]);
+        if (i == 0 || uav2) at[ui] = models[ui].step(at[ui], out.agents[ui].action);
+      }
+      if (goes_silent && t == 30) CHECK(out.agents[1].silent);
+    }
+    return track;
+  };
+  const auto max_y = [](const std::vector<Vec2>& tr, int from, int to) {
+    double y = -1.0;
+    for (int t = from; t < to; ++t) y = std::max(y, tr[static_cast<std::size_t>(t)].y());
+    return y;
+  };
+  const auto min_y = [](const std::vector<Vec2>& tr, int from, int to) {
+    double y = 1e9;
+    for (int t = from; t < to; ++t) y = std::min(y, tr[static_cast<std::size_t>(t)].y());
+    return y;
+  };
+  const auto both = fly(false);
+  CHECK(max_y(both[0], 20, 900) <= 570.0);
+  CHECK(min_y(both[1], 20, 900) >= 710.0);
+  const auto alone = fly(true);
+  CHECK(max_y(alone[0], 20, 700) >= 1190.0);  // uav1 reached the top lane of uav2's band
+  CHECK(max_y(alone[0], 800, 900) <= 570.0);  // and went back to its own once uav2 was back
+  CHECK(min_y(alone[1], 800, 900) >= 710.0);
 }
 
 TEST_CASE("a cancelled team plan says so", "[team]") {

@@ -79,6 +79,9 @@ struct PlanRequest {
   /// The other agents' chosen trajectories, ascending by agent (empty for a team of one, and
   /// for the first agent of the first round of a team's plan: team_planner.h).
   std::vector<TeamPath> team;
+  /// Per agent, whether the team counts on it (false: silent, team_planner.h); null: every
+  /// agent. The lawnmower splits its lanes over the counted aircraft.
+  const std::vector<bool>* counted = nullptr;
 };
 
 class Planner {

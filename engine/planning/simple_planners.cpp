@@ -15,15 +15,30 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
   const Workspace& ws = mission_.workspace;
   const AgentModel& agent = agents_[static_cast<std::size_t>(req.agent)];
   Sweep& sw = sweeps_[static_cast<std::size_t>(req.agent)];
-  if (!sw.started) {
-    // Lanes parallel to x, 2 r_in apart by default (the aircraft's own sensor), from the lane
-    // nearest the start; a team splits the lanes into one band per aircraft.
-    const double spacing =
-        params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor_of(req.agent).r_in;
-    const int lanes = lawnmower_lanes(ws, spacing);
-    const LaneBand band = team_lane_band(lanes, req.agent, mission_.team_size());
+  // Lanes parallel to x, 2 r_in apart by default (the aircraft's own sensor), from the lane
+  // nearest where it is; a team splits the lanes into one band per counted aircraft, in the
+  // team's order.
+  const double spacing =
+      params_.lane_spacing_m > 0 ? params_.lane_spacing_m : 2.0 * mission_.sensor_of(req.agent).r_in;
+  const int lanes = lawnmower_lanes(ws, spacing);
+  const bool counted = !req.counted || (*req.counted)[static_cast<std::size_t>(req.agent)];
+  int rank = req.agent, team = mission_.team_size();
+  if (req.counted) {
+    rank = team = 0;
+    for (std::size_t k = 0; k < req.counted->size(); ++k) {
+      if (!(*req.counted)[k]) continue;
+      if (static_cast<int>(k) < req.agent) ++rank;
+      ++team;
+    }
+  }
+  // A silent aircraft's band is its own of the whole team (it keeps the sweep it has).
+  const LaneBand band = counted ? team_lane_band(lanes, rank, std::max(team, 1))
+                                : team_lane_band(lanes, req.agent, mission_.team_size());
+  if (!sw.started || (counted && (band.first != sw.band.first || band.count != sw.band.count))) {
     sw.waypoints = lawnmower_waypoints(ws, req.agent_m, spacing, 8 * lanes, band);
     if (sw.waypoints.empty()) sw.waypoints.push_back(req.agent_m);
+    sw.next = 0;
+    sw.band = band;
     sw.started = true;
   }
   const double step = agent.params().speed_mps * mission_.motion.dt;

@@ -3,9 +3,13 @@
 // step) and a uniformly random action (seeded). Neither looks at the other agents' plans: a
 // team's lawnmower splits the lanes into one band per aircraft (parallel-track sectors, south
 // to north in the team's order; team_lane_band) and each aircraft sweeps its own band from its
-// own start; random aircraft wander each on their own.
+// own start; when the aircraft the team counts on change (one falls silent or is back:
+// PlanRequest::counted), the lanes are split again over those and each of them sweeps its new
+// band from where it is (a silent aircraft keeps the sweep it had). Random aircraft wander each
+// on their own.
 #pragma once
 
+#include "engine/planning/coverage_path.h"
 #include "engine/planning/planner.h"
 
 namespace unisat {
@@ -23,6 +27,7 @@ class LawnmowerPlanner : public Planner {
     std::vector<Vec2> waypoints;
     std::size_t next = 0;
     bool started = false;
+    LaneBand band;  ///< the band it sweeps
   };
   Mission mission_;
   PlannerParams params_;

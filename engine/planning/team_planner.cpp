@@ -32,6 +32,7 @@ TeamPlanResult plan_team(Planner& planner, const PlanRequest& base, const std::v
       req.agent = i;
       req.agent_m = positions[ui];
       req.team.clear();
+      req.counted = counted.empty() ? nullptr : &counted;
       for (int k = 0; k < n; ++k)
         if (view[static_cast<std::size_t>(k)] >= 0)
           req.team.push_back(TeamPath{k, &chosen_path(out.agents[static_cast<std::size_t>(k)])});
