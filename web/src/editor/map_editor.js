@@ -62,6 +62,8 @@ export function createMapEditor(ctx) {
   let pointerInside = false;
   let lastPress = { t: 0, x: 0, y: 0, count: 0 };
   let fitted = false;
+  let onFitted = null; // resolves `ready`
+  const ready = new Promise((resolve) => { onFitted = resolve; });
   let toastTimer = null;
 
   const toolButtons = TOOLS.map((t) =>
@@ -906,12 +908,15 @@ export function createMapEditor(ctx) {
       fitBox(view, planeBounds());
     }
     render();
+    onFitted();
   });
   observer.observe(stage);
   setTool('select');
 
   return {
     element,
+    // Resolves once the map has its size and its first fit (toScreen means what is drawn).
+    ready,
     render,
     fit,
     setTool,

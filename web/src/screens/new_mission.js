@@ -6,7 +6,8 @@
 // (editor/origin_field.js), or set by a file or a loaded definition. A 422's JSON pointer puts the server's detail beside the
 // field it names.
 //
-// Test hook while mounted: window.__unisatEditor = {toScreen([x, y]) -> [clientX, clientY],
+// Test hook while mounted, once the map has its size and first fit: window.__unisatEditor =
+// {toScreen([x, y]) -> [clientX, clientY],
 // latLonToScreen(lat, lon) -> [clientX, clientY] (with an origin), plane() -> 'mercator'|'metric',
 // toWorld([clientX, clientY]) -> [x, y], clusters() and truthClusters() (as sent to the API),
 // definition() (the body of POST /missions), select(index, layer), boundary() (the search
@@ -476,7 +477,9 @@ export function mountNewMission(root, { query = {} } = {}) {
     }
   })();
 
-  window.__unisatEditor = {
+  // The hook appears once the map is laid out and fitted, so that a test's toScreen is where
+  // the map draws (before the first fit it is an unsized view).
+  const hook = {
     toScreen: (p) => map.toScreen(p),
     toWorld: (p) => map.toWorld(p),
     latLonToScreen: (lat, lon) => map.latLonToScreen(lat, lon),
@@ -499,6 +502,7 @@ export function mountNewMission(root, { query = {} } = {}) {
     importFile: (file) => importGeoFile(file),
     activeAircraft: () => aircraft,
   };
+  map.ready.then(() => { if (mounted) window.__unisatEditor = hook; });
 
   return () => {
     mounted = false;
