@@ -19,6 +19,7 @@
 
 using namespace unisat;
 using unisat::test::scan_at;
+using unisat::test::agent_scan;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
@@ -719,12 +720,6 @@ Mission team_of_two(Mission m) {
   m.agents[1].sensor = own;
   REQUIRE(!m.validate());
   return m;
-}
-
-Scan agent_scan(int agent, int t, Vec2 at, std::vector<Vec2> z = {}) {
-  Scan s = scan_at(t, at, std::move(z));
-  s.agent = agent;
-  return s;
 }
 
 /// pmf and LMB (r, and the mean of every label) of two filters equal to `tol`.

@@ -49,6 +49,17 @@ Mission two_cluster_mission() {
 
 constexpr Action kStay = 0, kEast = 1, kNorth = 4, kWest = 7;
 
+/// One found object (a GM track, r = 1) at (600, 600) with position variance `var_m2` per axis.
+Belief one_found_track(double var_m2) {
+  Glmb g;
+  Gaussian track;
+  track.mean << 600, 600, 0, 0;
+  track.cov = Vec4(var_m2, var_m2, 0, 0).asDiagonal();
+  g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
+  g.hyps.push_back(Hypothesis{{0}, 0.0});
+  return belief_of(g);
+}
+
 }  // namespace
 
 TEST_CASE("UniSaT prefers flying over a high-cardinality cluster to empty space", "[planner]") {
@@ -78,13 +89,7 @@ TEST_CASE("UniSaT prefers the cluster that is expected to hold more objects", "[
 
 TEST_CASE("UniSaT keeps a found uncertain track in view rather than leave it", "[planner]") {
   Mission m = test::small_mission({0.0, 1.0});
-  Glmb g;
-  Gaussian track;
-  track.mean << 600, 600, 0, 0;
-  track.cov = Vec4(400, 400, 0, 0).asDiagonal();  // 20 m standard deviation
-  g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
-  g.hyps.push_back(Hypothesis{{0}, 0.0});
-  const Belief b = belief_of(g);
+  const Belief b = one_found_track(400.0);  // 20 m standard deviation
   REQUIRE(b.est.size() == 1);
   auto p = make_planner("unisat", m, PlannerParams{}, 1);
   const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
@@ -102,13 +107,7 @@ TEST_CASE("staying over a found track earns the closed form's value again at eve
   // beyond it pays nothing (docs/study.md: why aircraft park over what they found).
   Mission m = test::small_mission({0.0, 1.0});
   const double s0 = 9.0;
-  Glmb g;
-  Gaussian track;
-  track.mean << 600, 600, 0, 0;
-  track.cov = Vec4(s0, s0, 0, 0).asDiagonal();
-  g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
-  g.hyps.push_back(Hypothesis{{0}, 0.0});
-  const Belief b = belief_of(g);
+  const Belief b = one_found_track(s0);
   REQUIRE(b.est.size() == 1);
   const double q = m.motion.sigma * m.motion.sigma, R = m.sensor.sigma * m.sensor.sigma;
   const double ps10 = std::pow(m.survival, 10);

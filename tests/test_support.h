@@ -38,4 +38,11 @@ inline Scan scan_at(int t, Vec2 agent, std::vector<Vec2> z = {}) {
   return s;
 }
 
+/// The same scan from team member `agent`.
+inline Scan agent_scan(int agent, int t, Vec2 at, std::vector<Vec2> z = {}) {
+  Scan s = scan_at(t, at, std::move(z));
+  s.agent = agent;
+  return s;
+}
+
 }  // namespace unisat::test

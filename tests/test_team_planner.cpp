@@ -250,11 +250,7 @@ TEST_CASE("the mission engine stops counting on an aircraft that sent no scan fo
   Mission m = two_cluster_team(2);
   m.agents[0].start_m = m.agents[1].start_m = Vec2(600, 600);
   MissionEngine engine(m, "unisat", PlannerParams{}, 4);
-  const auto scan = [](int agent, int t) {
-    Scan s = test::scan_at(t, Vec2(600, 600));
-    s.agent = agent;
-    return s;
-  };
+  const auto scan = [](int agent, int t) { return test::agent_scan(agent, t, Vec2(600, 600)); };
   EngineStep out;
   // Both scan up to t = 9, then only uav1: at t = 10 uav2's last scan (9) is in the interval.
   for (int t = 0; t <= 20; ++t) {
@@ -306,11 +302,7 @@ TEST_CASE("a lawnmower team splits the lanes again over the aircraft still scann
     for (int t = 0; t < 900; ++t) {
       const bool uav2 = !goes_silent || t <= 9 || t >= 700;
       TeamScan ts{t, {}};
-      for (int i = 0; i < (uav2 ? 2 : 1); ++i) {
-        Scan s = test::scan_at(t, at[static_cast<std::size_t>(i)]);
-        s.agent = i;
-        ts.scans.push_back(s);
-      }
+      for (int i = 0; i < (uav2 ? 2 : 1); ++i) ts.scans.push_back(test::agent_scan(i, t, at[static_cast<std::size_t>(i)]));
       REQUIRE(engine.step(ts, out) == std::nullopt);
       for (int i = 0; i < 2; ++i) {
         const auto ui = static_cast<std::size_t>(i);

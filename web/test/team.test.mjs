@@ -155,12 +155,11 @@ test('a live team whose aircraft stops scanning: the tick says it is silent and 
   await env.server.api('POST', `/missions/${m.id}/start`);
   // Both aircraft scan up to t = 9, then only alpha: at t = 20 bravo has sent nothing for a
   // replanning interval (10 steps).
-  const pose = (i) => ({ x: TEAM[i].start[0], y: TEAM[i].start[1] });
-  for (let t = 0; t <= 20; ++t) {
-    const scans = [{ agent: 'alpha', agent_pose: pose(0), detections: [] }];
-    if (t <= 9) scans.push({ agent: 'bravo', agent_pose: pose(1), detections: [] });
-    await env.server.api('POST', `/missions/${m.id}/scans`, { t, scans });
-  }
+  // The scans of tick t from the team's first `n` aircraft, each at its start.
+  const scan = (t, n) => env.server.api('POST', `/missions/${m.id}/scans`, {
+    t, scans: TEAM.slice(0, n).map((a) => ({ agent: a.name, agent_pose: { x: a.start[0], y: a.start[1] }, detections: [] })),
+  });
+  for (let t = 0; t <= 20; ++t) await scan(t, t <= 9 ? 2 : 1);
   const ticks = await until(async () => {
     const got = (await env.server.api('GET', `/missions/${m.id}/ticks?from=10&to=20`)).ticks;
     return got.length === 11 ? got : null;
@@ -178,10 +177,7 @@ test('a live team whose aircraft stops scanning: the tick says it is silent and 
   }, 'bravo marked silent in the legend');
   assert.deepEqual(rows, [{ name: 'alpha', silent: 'false', text: 'alpha' }, { name: 'bravo', silent: 'true', text: 'bravo silent' }]);
   // bravo scans again: counted at the next plan (t = 30), and the legend drops the mark.
-  for (let t = 21; t <= 30; ++t) {
-    const scans = [{ agent: 'alpha', agent_pose: pose(0), detections: [] }, { agent: 'bravo', agent_pose: pose(1), detections: [] }];
-    await env.server.api('POST', `/missions/${m.id}/scans`, { t, scans });
-  }
+  for (let t = 21; t <= 30; ++t) await scan(t, 2);
   await until(async () => (await page.$eval('[data-testid=legend-team] [data-agent=bravo]', (x) => x.dataset.silent)) === 'false', 'bravo counted again');
   assert.deepEqual(errors, []);
 });
