@@ -1,6 +1,5 @@
 #include "engine/loop/mission_engine.h"
 
-#include <algorithm>
 #include <cassert>
 #include <chrono>
 
@@ -97,7 +96,7 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     req.estimates = &out.estimates;
     std::vector<Vec2> positions;
     std::vector<bool> counted;
-    const int interval = std::max(1, params_.replan_interval);  // the same window whatever the planner
+    const int interval = params_.replan_interval;  // the same window whatever the planner (validated >= 1)
     for (auto& a : agents_) {
       positions.push_back(a.agent_m);
       a.silent = agents_.size() > 1 && (a.last_scan_t < 0 || a.last_scan_t <= scan.t - interval);

@@ -23,13 +23,10 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
   const int lanes = lawnmower_lanes(ws, spacing);
   const bool counted = !req.counted || (*req.counted)[static_cast<std::size_t>(req.agent)];
   int rank = req.agent, team = mission_.team_size();
-  if (req.counted) {
-    rank = team = 0;
-    for (std::size_t k = 0; k < req.counted->size(); ++k) {
-      if (!(*req.counted)[k]) continue;
-      if (static_cast<int>(k) < req.agent) ++rank;
-      ++team;
-    }
+  if (req.counted) {  // its place among the counted aircraft, and how many they are
+    const std::vector<bool>& c = *req.counted;
+    rank = static_cast<int>(std::count(c.begin(), c.begin() + req.agent, true));
+    team = static_cast<int>(std::count(c.begin(), c.end(), true));
   }
   // A silent aircraft's band is its own of the whole team (it keeps the sweep it has).
   const LaneBand band = counted ? team_lane_band(lanes, rank, std::max(team, 1))

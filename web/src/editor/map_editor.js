@@ -906,9 +906,9 @@ export function createMapEditor(ctx) {
     if (!fitted) {
       fitted = true;
       fitBox(view, planeBounds());
+      onFitted(); // `ready`'s callbacks run after this callback, so after the render below
     }
     render();
-    onFitted();
   });
   observer.observe(stage);
   setTool('select');
