@@ -2,7 +2,8 @@
 
 # The built-in scenarios (api/scenario_json.h), embedded from data/scenarios/NAME.json as raw
 # string literals; editing a scenario file re-runs CMake, which re-embeds it.
-set(UNISAT_BUILTIN_SCENARIOS base bimodal high-variance overestimate underestimate random)
+set(UNISAT_BUILTIN_SCENARIOS base bimodal high-variance overestimate underestimate random
+    base-walking bimodal-walking high-variance-walking overestimate-walking underestimate-walking random-walking)
 set(_unisat_names "")
 set(_unisat_texts "")
 foreach(_name IN LISTS UNISAT_BUILTIN_SCENARIOS)

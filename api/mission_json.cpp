@@ -156,6 +156,16 @@ SensorParams sensor_params(const json& v, const std::string& p) {
   return r;
 }
 
+MotionParams read_motion(const json& v, const std::string& p, const MotionParams& base) {
+  Object s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
+  MotionParams r = base;
+  s.opt("model", r.model, choice(kMotionNames));
+  s.opt("sigma", r.sigma, num);
+  s.opt("dt", r.dt, num);
+  s.opt("velocity_sigma", r.velocity_sigma, num);
+  return r;
+}
+
 Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   Mission m;
   const Object o(j, "",
@@ -174,16 +184,11 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
     return ws;
   });
   m.prior.clusters = o.req("clusters", read_clusters);
-  o.opt("motion", m.motion, [](const json& v, const std::string& p) {
-    Object s(v, p, {"model", "sigma", "dt", "velocity_sigma"});
-    MotionParams r;
-    s.opt("model", r.model, choice(kMotionNames));
-    s.opt("sigma", r.sigma, num);
-    s.opt("dt", r.dt, num);
-    s.opt("velocity_sigma", r.velocity_sigma, num);
-    return r;
-  });
+  o.opt("motion", m.motion, [](const json& v, const std::string& p) { return read_motion(v, p, MotionParams{}); });
   o.opt("survival", m.survival, num);
+  // Expected objects last as found ones do unless the definition says otherwise (the world
+  // and the model agree: one P_S for every object of the world).
+  m.prior_survival = m.survival;
   o.opt("prior_survival", m.prior_survival, num);
   o.opt("sensor", m.sensor, sensor_params);
   o.opt("birth", m.birth, [](const json& v, const std::string& p) {
@@ -313,6 +318,22 @@ std::variant<std::vector<Cluster>, ParamError> clusters_from_json(const json& j,
   }
 }
 
+std::variant<MotionParams, ParamError> motion_from_json(const json& j, const std::string& at,
+                                                       const MotionParams& base) {
+  try {
+    return read_motion(j, at, base);
+  } catch (const Bad& b) {
+    return b.error;
+  }
+}
+
+json motion_to_json(const MotionParams& mo) {
+  return {{"model", name_of(kMotionNames, mo.model)},
+          {"sigma", mo.sigma},
+          {"dt", mo.dt},
+          {"velocity_sigma", mo.velocity_sigma}};
+}
+
 json clusters_to_json(const std::vector<Cluster>& clusters) {
   json out = json::array();
   for (const auto& c : clusters)
@@ -337,18 +358,13 @@ json sensor_json(const SensorParams& s) {
 
 json mission_to_json(const Mission& m) {
   json clusters = clusters_to_json(m.prior.clusters);
-  const auto& mo = m.motion;
   const auto& s = m.sensor;
   const auto& f = m.filter;
   json j{
       {"name", m.name},
       {"workspace", workspace_json(m.workspace)},
       {"clusters", std::move(clusters)},
-      {"motion",
-       {{"model", name_of(kMotionNames, mo.model)},
-        {"sigma", mo.sigma},
-        {"dt", mo.dt},
-        {"velocity_sigma", mo.velocity_sigma}}},
+      {"motion", motion_to_json(m.motion)},
       {"survival", m.survival},
       {"prior_survival", m.prior_survival},
       {"sensor", sensor_json(s)},

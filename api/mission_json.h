@@ -8,7 +8,8 @@
 //    inside the rectangle: the search area; without it, the whole rectangle)},
 //    "clusters": [{"name", "spatial": {...}, "cardinality": [p0, p1, ...]}],
 //    "motion": {"model": "random_walk" | "near_constant_velocity", "sigma", "dt",
-//    "velocity_sigma"}, "survival", "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},
+//    "velocity_sigma"}, "survival" (P_S of found objects), "prior_survival" (P_S of objects
+//    expected, not yet found; default: "survival"), "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},
 //    "birth": {"enabled", "r_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"}
 //    (a team of one) or "agents": [{"name", "start", "speed", "headings", "sensor"?: {...}}]
 //    (a team of 1..8 sharing the one belief; names unique, default "uav<i>"; an agent without a
@@ -52,6 +53,13 @@ nlohmann::json mission_to_json(const Mission& m);
 /// Checks the format only: validate the values with PopulationPrior::validate().
 std::variant<std::vector<Cluster>, ParamError> clusters_from_json(const nlohmann::json& j,
                                                                   const std::string& at);
+/// A "motion" object read from `j` at JSON pointer `at`; its missing fields are `base`'s (a
+/// scenario's "truth"/"motion" states only what differs from the mission's motion).
+std::variant<MotionParams, ParamError> motion_from_json(const nlohmann::json& j, const std::string& at,
+                                                       const MotionParams& base);
+/// The "motion" object of mission_to_json.
+nlohmann::json motion_to_json(const MotionParams& motion);
+
 /// The "clusters" array of mission_to_json.
 nlohmann::json clusters_to_json(const std::vector<Cluster>& clusters);
 

@@ -48,11 +48,26 @@ RandomClusters read_random_clusters(const json& v, const std::string& at) {
   return r;
 }
 
-PopulationPrior read_truth(const json& v, const std::string& at) {
-  const Object o(v, at, {"clusters"});
-  auto clusters = clusters_from_json(o.field("clusters"), o.ptr("clusters"));
-  if (auto* e = std::get_if<ParamError>(&clusters)) throw Bad{*e};
-  return PopulationPrior{std::get<std::vector<Cluster>>(std::move(clusters))};
+/// The "truth" section: where the world differs from what the filter is told. Every field is
+/// optional; "clusters" is refused with random_clusters (prior = truth, drawn per run).
+void read_truth(const json& v, const std::string& at, bool random, Scenario& s) {
+  const Object o(v, at, {"clusters", "motion", "survival"});
+  if (const json* c = o.find("clusters")) {
+    if (random) fail(o.ptr("clusters"), "cannot be combined with random_clusters (prior = truth, drawn per run)");
+    auto clusters = clusters_from_json(*c, o.ptr("clusters"));
+    if (auto* e = std::get_if<ParamError>(&clusters)) throw Bad{*e};
+    s.truth = PopulationPrior{std::get<std::vector<Cluster>>(std::move(clusters))};
+  }
+  if (const json* m = o.find("motion")) {
+    auto motion = motion_from_json(*m, o.ptr("motion"), s.mission.motion);
+    if (auto* e = std::get_if<ParamError>(&motion)) throw Bad{*e};
+    s.truth_motion = std::get<MotionParams>(motion);
+  }
+  if (o.find("survival")) {
+    double ps = 0.0;
+    o.opt("survival", ps, num);
+    s.truth_survival = ps;
+  }
 }
 
 /// The placeholder cluster of a random scenario without "clusters" (see scenario_json.h).
@@ -88,10 +103,7 @@ Scenario read_scenario(const json& j, const std::vector<std::string>& extra_keys
   s.mission = std::get<Mission>(std::move(mission));
   s.name = s.mission.name;
   s.truth = s.mission.prior;
-  if (auto it = j.find("truth"); it != j.end()) {
-    if (random) fail("/truth", "cannot be combined with random_clusters (prior = truth, drawn per run)");
-    s.truth = read_truth(*it, "/truth");
-  }
+  if (auto it = j.find("truth"); it != j.end()) read_truth(*it, "/truth", random, s);
   if (auto it = j.find("random_start"); it != j.end())
     s.random_start = boolean(*it, "/random_start");
   if (random) s.random_clusters = read_random_clusters(j.at("random_clusters"), "/random_clusters");
@@ -114,7 +126,11 @@ std::variant<Scenario, ParamError> scenario_from_json(const json& j, const std::
 json scenario_to_json(const Scenario& s) {
   json j = mission_to_json(s.mission);
   j["name"] = s.name;
-  if (!s.random_clusters) j["truth"] = {{"clusters", clusters_to_json(s.truth.clusters)}};
+  json truth = json::object();
+  if (!s.random_clusters) truth["clusters"] = clusters_to_json(s.truth.clusters);
+  if (s.truth_motion) truth["motion"] = motion_to_json(*s.truth_motion);
+  if (s.truth_survival) truth["survival"] = *s.truth_survival;
+  if (!truth.empty()) j["truth"] = std::move(truth);
   j["random_start"] = s.random_start;
   if (const auto& r = s.random_clusters)
     j["random_clusters"] = {{"min_clusters", r->min_clusters},

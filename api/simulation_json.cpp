@@ -72,6 +72,7 @@ nlohmann::json summary_json(const SimulationSummary& s) {
                    {"ospa2_mean", s.ospa2_mean},
                    {"found", s.found},
                    {"truth", s.truth},
+                   {"truth_died", s.truth_died},
                    {"steps", s.steps},
                    {"p_all_found_final", s.p_all_found_final}};
   if (!s.stop.empty()) j["stop"] = s.stop;  // the stop rule ended the run before T

@@ -355,6 +355,74 @@ TEST_CASE("expected objects keep their existence over time, found ones decay by 
   }
 }
 
+TEST_CASE("with P_S = 1 a found object left unseen for 300 steps keeps its existence exactly", "[filter][survival]") {
+  // The world's objects do not leave (science brief section 2), and the model says so: a GM
+  // track out of view keeps r to the last bit; only its position spreads, by the random walk.
+  Mission m = test::small_mission({1.0});  // no prior objects
+  REQUIRE(m.survival == 1.0);
+  REQUIRE(m.motion.sigma == 0.1);
+  m.birth.enabled = false;
+  Glmb g;
+  Gaussian found;
+  found.mean << 900, 900, 0, 0;
+  found.cov = Vec4(25, 25, 0, 0).asDiagonal();
+  g.tracks.push_back(Track{Label::birth(0, 0), std::make_shared<TrackDensity>(found)});
+  g.hyps = {Hypothesis{{}, std::log(0.2)}, Hypothesis{{0}, std::log(0.8)}};
+  GlmbFilter f(m, std::move(g), 3);
+  const double r0 = to_lmb(f.belief()).components.at(0).r;
+  REQUIRE(r0 == Approx(0.8).epsilon(1e-12));
+  for (int t = 1; t <= 300; ++t) REQUIRE(f.step(scan_at(t, Vec2(100, 100))) == std::nullopt);
+  const Lmb lmb = to_lmb(f.belief());
+  REQUIRE(lmb.components.size() == 1);
+  const LmbComponent& c = lmb.components.front();
+  CHECK(c.r == r0);
+  REQUIRE(c.gm.size() == 1);
+  CHECK_THAT(c.gm.front().g.cov(0, 0), WithinAbs(25.0 + 300 * 0.01, 1e-9));
+  CHECK_THAT(c.gm.front().g.cov(1, 1), WithinAbs(25.0 + 300 * 0.01, 1e-9));
+  CHECK(c.gm.front().g.mean == found.mean);
+  const auto est = estimate(f.belief(), lmb);
+  REQUIRE(est.size() == 1);
+  CHECK(est.front().r == r0);
+}
+
+TEST_CASE("with P_S = 1 a clutter-born track dies by negative information under the sensor", "[filter][survival]") {
+  // Nothing dies by time, so a false track must die where the sensor looks and sees nothing:
+  // a clutter point makes a birth, a second one at the same place confirms it, and then 20
+  // empty scans with the place in view leave r below 0.05.
+  Mission m = test::small_mission({1.0});  // no prior objects: every track is a birth
+  REQUIRE(m.survival == 1.0);
+  m.sensor.clutter_rate = 1.0;
+  GlmbFilter f(m, 5);
+  const Vec2 agent(600, 600), clutter(630, 610);
+  REQUIRE(f.step(scan_at(0, agent, {clutter})) == std::nullopt);
+  REQUIRE(f.pending_births().size() == 1);
+  REQUIRE(f.step(scan_at(1, agent, {clutter + Vec2(1, -1)})) == std::nullopt);
+  const auto r_of_births = [&] {
+    double r = 0.0;
+    for (const auto& c : to_lmb(f.belief()).components) r = std::max(r, c.r);
+    return r;
+  };
+  const double confirmed = r_of_births();
+  INFO("r after the confirming clutter point: " << confirmed);
+  CHECK(confirmed > 0.05);  // the clutter made a track worth killing
+  double r = confirmed;
+  for (int t = 2; t < 22; ++t) {
+    REQUIRE(f.step(scan_at(t, agent)) == std::nullopt);
+    const double now = r_of_births();
+    CHECK(now <= r);  // every empty look lowers it
+    r = now;
+  }
+  CHECK(r < 0.05);
+  // Out of view, the same track would have kept its existence (no time decay at P_S = 1).
+  GlmbFilter g(m, 5);
+  REQUIRE(g.step(scan_at(0, agent, {clutter})) == std::nullopt);
+  REQUIRE(g.step(scan_at(1, agent, {clutter + Vec2(1, -1)})) == std::nullopt);
+  for (int t = 2; t < 22; ++t) REQUIRE(g.step(scan_at(t, Vec2(100, 100))) == std::nullopt);
+  double kept = 0.0;
+  for (const auto& c : to_lmb(g.belief()).components) kept = std::max(kept, c.r);
+  CHECK(kept == Approx(confirmed).epsilon(1e-9));
+}
+
 TEST_CASE("every prior kind and the near-constant-velocity model run through the filter", "[filter]") {
   Mission m;
   m.motion.model = MotionKind::NearConstantVelocity;

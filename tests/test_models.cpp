@@ -61,13 +61,17 @@ TEST_CASE("the generator's normals follow the standard normal distribution, tail
 }
 
 TEST_CASE("random walk and near-constant velocity predictions", "[motion]") {
-  MotionModel rw(MotionParams{});
+  CHECK(MotionParams{}.sigma == 0.1);  // the default: objects that drift slowly
+  MotionParams walk;
+  walk.sigma = 1.0;
+  MotionModel rw(walk);
   Gaussian g;
   g.mean << 1, 2, 0, 0;
   g.cov = Vec4(4, 4, 0, 0).asDiagonal();
   const Gaussian p = rw.predict(g);
   CHECK(p.mean == g.mean);
   CHECK_THAT(p.cov(0, 0), WithinAbs(5.0, 1e-12));
+  CHECK_THAT(MotionModel(MotionParams{}).predict(g).cov(0, 0), WithinAbs(4.01, 1e-12));
   CHECK(p.cov(2, 2) == 0.0);
 
   MotionParams np;

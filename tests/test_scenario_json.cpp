@@ -77,9 +77,11 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 
 }  // namespace
 
-TEST_CASE("the built-in scenarios are the paper's six, in order") {
-  const std::vector<std::string> expected{"base",         "bimodal",       "high-variance",
-                                          "overestimate", "underestimate", "random"};
+TEST_CASE("the built-in scenarios are the paper's six, in order, then their walking family") {
+  const std::vector<std::string> expected{"base",          "bimodal",         "high-variance",
+                                          "overestimate",  "underestimate",   "random",
+                                          "base-walking",  "bimodal-walking", "high-variance-walking",
+                                          "overestimate-walking", "underestimate-walking", "random-walking"};
   CHECK(api::builtin_scenario_names() == expected);
   CHECK(api::builtin_scenario_text("nope") == nullptr);
   CHECK(api::builtin_scenario_text("") == nullptr);
@@ -105,8 +107,25 @@ TEST_CASE("every built-in scenario parses, validates and has the paper's setup")
     std::ifstream in(std::string(UNISAT_SOURCE_DIR) + "/data/scenarios/" + name + ".json");
     REQUIRE(in);
     CHECK(json::parse(in) == builtin_json(name));
+    // The world and the model agree: objects that do not leave, drifting slowly (the paper's
+    // six) or walking (their family), and nothing told to the filter differs from the world.
+    const bool walking = name.ends_with("-walking");
+    CHECK(s.mission.motion.model == unisat::MotionKind::RandomWalk);
+    CHECK(s.mission.motion.sigma == (walking ? 1.0 : 0.1));
+    CHECK(s.mission.survival == 1.0);
+    CHECK(s.mission.prior_survival == 1.0);
+    CHECK(!s.truth_motion);
+    CHECK(!s.truth_survival);
+    CHECK(!s.mismatched_world());
+    if (walking) {
+      // The same scenario as its slow twin but for the name and the objects' sigma.
+      json twin = builtin_json(name.substr(0, name.size() - std::string("-walking").size()));
+      twin["name"] = name;
+      twin["motion"]["sigma"] = 1.0;
+      CHECK(twin == builtin_json(name));
+    }
 
-    if (name == "random") {
+    if (name.starts_with("random")) {
       REQUIRE(s.random_clusters);
       continue;
     }
@@ -235,6 +254,66 @@ TEST_CASE("scenario_to_json round-trips through scenario_from_json") {
   }
 }
 
+TEST_CASE("a scenario's world is the model unless its truth states a mismatch") {
+  SECTION("no truth section: the world moves and lasts as the filter is told") {
+    const Scenario s = builtin("base");
+    CHECK(s.world_motion().sigma == s.mission.motion.sigma);
+    CHECK(s.world_motion().model == s.mission.motion.model);
+    CHECK(s.world_survival() == s.mission.survival);
+    CHECK(!s.mismatched_world());
+  }
+  SECTION("a mission's survival is the world's and, unless set apart, the expected objects' too") {
+    json j = builtin_json("base");
+    j["survival"] = 0.99;
+    const Scenario s = std::get<Scenario>(api::scenario_from_json(j));
+    CHECK(s.mission.survival == 0.99);
+    CHECK(s.mission.prior_survival == 0.99);
+    CHECK(s.world_survival() == 0.99);
+    CHECK(!s.mismatched_world());
+    j["prior_survival"] = 1.0;  // told that expected objects never leave: a mismatch
+    const Scenario t = std::get<Scenario>(api::scenario_from_json(j));
+    CHECK(t.mission.prior_survival == 1.0);
+    CHECK(t.mismatched_world());
+  }
+  SECTION("truth/motion and truth/survival are the world's; missing motion fields are the mission's") {
+    json j = builtin_json("base");
+    j["truth"] = {{"motion", {{"sigma", 1.0}}}, {"survival", 0.999}};
+    const Scenario s = std::get<Scenario>(api::scenario_from_json(j));
+    REQUIRE(s.truth_motion);
+    CHECK(s.world_motion().sigma == 1.0);
+    CHECK(s.world_motion().model == s.mission.motion.model);
+    CHECK(s.world_motion().dt == s.mission.motion.dt);
+    CHECK(s.mission.motion.sigma == 0.1);  // the filter is still told 0.1
+    CHECK(s.world_survival() == 0.999);
+    CHECK(s.mission.survival == 1.0);
+    CHECK(s.mismatched_world());
+    // The truth's clusters stay the prior's, and the round trip keeps the stated world only.
+    CHECK(cardinalities(s.truth) == cardinalities(s.mission.prior));
+    const json out = api::scenario_to_json(s);
+    CHECK(out.at("truth").at("survival") == 0.999);
+    CHECK(out.at("truth").at("motion").at("sigma") == 1.0);
+    const Scenario back = std::get<Scenario>(api::scenario_from_json(out));
+    CHECK(back.world_survival() == 0.999);
+    CHECK(back.world_motion().sigma == 1.0);
+    CHECK(!api::scenario_to_json(builtin("base")).at("truth").contains("motion"));
+    CHECK(!api::scenario_to_json(builtin("base")).at("truth").contains("survival"));
+  }
+  SECTION("a random scenario may state its world without clusters") {
+    json j = builtin_json("random");
+    j["truth"] = {{"survival", 0.995}};
+    const Scenario s = std::get<Scenario>(api::scenario_from_json(j));
+    CHECK(s.world_survival() == 0.995);
+    CHECK(api::scenario_to_json(s).at("truth") == json{{"survival", 0.995}});
+  }
+  SECTION("an empty truth section states nothing") {
+    json j = builtin_json("base");
+    j["truth"] = json::object();
+    const Scenario s = std::get<Scenario>(api::scenario_from_json(j));
+    CHECK(!s.mismatched_world());
+    CHECK(cardinalities(s.truth) == cardinalities(s.mission.prior));
+  }
+}
+
 TEST_CASE("scenario defaults") {
   json j = builtin_json("base");
   j.erase("random_start");
@@ -305,12 +384,23 @@ TEST_CASE("scenario_from_json errors name the field") {
     j["random_clusters"]["a/b"] = 1;
     CHECK(parse_error(j).field == "/random_clusters/a~1b");
   }
-  SECTION("truth needs clusters") {
+  SECTION("truth is an object") {
     json j = builtin_json("base");
-    j["truth"] = json::object();
-    CHECK(parse_error(j).field == "/truth/clusters");
     j["truth"] = json::array();
     CHECK(parse_error(j).field == "/truth");
+  }
+  SECTION("a bad world") {
+    json j = builtin_json("base");
+    j["truth"] = {{"survival", 1.5}};
+    CHECK(parse_error(j).field == "/truth/survival");
+    j["truth"] = {{"survival", "always"}};
+    CHECK(parse_error(j).field == "/truth/survival");
+    j["truth"] = {{"motion", {{"sigma", -1}}}};
+    CHECK(parse_error(j).field == "/truth/motion/sigma");
+    j["truth"] = {{"motion", {{"model", "teleport"}}}};
+    CHECK(parse_error(j).field == "/truth/motion/model");
+    j["truth"] = {{"motion", {{"dt", 2}}}};
+    CHECK(parse_error(j).field == "/truth/motion/dt");
   }
   SECTION("scenario-only fields") {
     json j = builtin_json("base");
@@ -327,7 +417,7 @@ TEST_CASE("scenario_from_json errors name the field") {
     CHECK(parse_error(j).field == "/random_clusters/buffer");
     j = builtin_json("random");
     j["truth"] = {{"clusters", j["clusters"]}};
-    CHECK(parse_error(j).field == "/truth");
+    CHECK(parse_error(j).field == "/truth/clusters");
   }
   SECTION("mission errors keep their pointers") {
     json j = builtin_json("bimodal");

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "engine/core/cancel.h"
@@ -166,3 +167,122 @@ TEST_CASE("a lawnmower team sweeps one band of lanes per aircraft, and together 
   CHECK(lanes[0] == std::set<int>{0, 1, 2, 3});
   CHECK(lanes[1] == std::set<int>{4, 5, 6, 7});
 }
+
+namespace {
+
+/// A world of `n` objects for sure in one wide cluster, with small filter clouds (the truth is
+/// what these tests look at).
+SimulationSetup crowd(std::uint64_t seed, int n, int steps) {
+  SimulationSetup s;
+  s.scenario.name = "crowd";
+  std::vector<double> rho(static_cast<std::size_t>(n) + 1, 0.0);
+  rho.back() = 1.0;
+  s.scenario.mission.prior.clusters.push_back(test::gaussian_cluster("c", Vec2(600, 600), 150, rho));
+  s.scenario.mission.filter.particles = 20;
+  s.scenario.mission.birth.enabled = false;
+  s.scenario.mission.duration_steps = steps;
+  s.scenario.truth = s.scenario.mission.prior;
+  s.planner = "random";
+  s.seed = seed;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a world with P_S < 1 loses its objects at that rate, and its filter is told so", "[simulation][world]") {
+  // Five seeded runs of 20 objects each, P_S = 0.99 a step: the objects left after t steps are
+  // binomial(100, 0.99^t); the count at 100, 250 and 499 steps lies within 3 sigma of its mean.
+  const int runs = 5, n = 20;
+  std::map<int, int> alive{{100, 0}, {250, 0}, {499, 0}};
+  int died = 0;
+  for (int k = 0; k < runs; ++k) {
+    SimulationSetup s = crowd(40 + static_cast<std::uint64_t>(k), n, 500);
+    s.scenario.mission.survival = s.scenario.mission.prior_survival = 0.99;
+    REQUIRE(!s.validate());
+    Simulation sim(s);
+    CHECK(sim.world_survival() == 0.99);
+    CHECK(sim.filter().mission().survival == 0.99);
+    std::size_t last = 0;
+    while (!sim.done()) {
+      const StepRecord& r = sim.step();
+      if (r.t == 0) REQUIRE(r.truth.size() == static_cast<std::size_t>(n));
+      if (r.t > 0) CHECK(r.truth.size() <= last);  // nothing is born in this world
+      last = r.truth.size();
+      if (alive.contains(r.t)) alive[r.t] += static_cast<int>(r.truth.size());
+    }
+    const SimulationSummary sum = sim.summary();
+    CHECK(sum.truth == static_cast<int>(last));
+    CHECK(sum.truth + sum.truth_died == n);
+    died += sum.truth_died;
+  }
+  for (const auto& [t, count] : alive) {
+    const double p = std::pow(0.99, t), total = runs * n;
+    const double mean = total * p, sd = std::sqrt(total * p * (1 - p));
+    INFO("t = " << t << ": " << count << " alive, binomial mean " << mean << " sd " << sd);
+    CHECK(std::abs(count - mean) <= 3 * sd + 1e-9);
+  }
+  CHECK(died >= 90);  // 0.99^499 leaves 0.7% of them on average
+
+  SECTION("P_S = 1: nothing dies, and the truth stream draws as before") {
+    SimulationSetup s = crowd(41, n, 200);
+    Simulation sim(s);
+    CHECK(sim.world_survival() == 1.0);
+    while (!sim.done()) CHECK(sim.step().truth.size() == static_cast<std::size_t>(n));
+    CHECK(sim.summary().truth_died == 0);
+  }
+}
+
+TEST_CASE("world and filter read the same survival and motion unless the scenario states a mismatch", "[simulation][world]") {
+  // The truth's step-to-step displacement has the world's sigma: 0.1 m (the model's) by
+  // default, 1 m when the scenario's truth says the objects walk while the filter is told 0.1.
+  const auto spread = [](const SimulationSetup& s) {
+    Simulation sim(s);
+    std::vector<TruthObject> before;
+    double sum2 = 0.0;
+    int count = 0;
+    while (!sim.done()) {
+      const StepRecord& r = sim.step();
+      if (!before.empty())
+        for (std::size_t i = 0; i < r.truth.size(); ++i) {
+          const Vec2 d = r.truth[i].pos() - before[i].pos();
+          sum2 += d.squaredNorm() / 2.0;
+          ++count;
+        }
+      before = r.truth;
+    }
+    return std::sqrt(sum2 / count);
+  };
+  SimulationSetup matched = crowd(7, 10, 150);
+  REQUIRE(matched.scenario.mission.motion.sigma == 0.1);
+  {
+    Simulation sim(matched);
+    CHECK(sim.world_motion().params().sigma == sim.filter().motion().params().sigma);
+    CHECK(sim.world_motion().params().model == sim.filter().motion().params().model);
+    CHECK(sim.world_survival() == sim.filter().mission().survival);
+    CHECK(!matched.scenario.mismatched_world());
+  }
+  CHECK(spread(matched) == Approx(0.1).epsilon(0.1));
+
+  SimulationSetup walking = matched;
+  MotionParams w = matched.scenario.mission.motion;
+  w.sigma = 1.0;
+  walking.scenario.truth_motion = w;
+  walking.scenario.truth_survival = 1.0;
+  REQUIRE(!walking.validate());
+  CHECK(walking.scenario.mismatched_world());
+  {
+    Simulation sim(walking);
+    CHECK(sim.world_motion().params().sigma == 1.0);
+    CHECK(sim.filter().motion().params().sigma == 0.1);  // what the filter is told
+  }
+  CHECK(spread(walking) == Approx(1.0).epsilon(0.1));
+
+  SimulationSetup dying = matched;
+  dying.scenario.truth_survival = 0.95;  // objects leave, the filter is told they do not
+  Simulation sim(dying);
+  CHECK(sim.world_survival() == 0.95);
+  CHECK(sim.filter().mission().survival == 1.0);
+  while (!sim.done()) sim.step();
+  CHECK(sim.summary().truth_died > 0);
+}
+

@@ -22,11 +22,16 @@ struct Mission {
   Workspace workspace;
   PopulationPrior prior;
   MotionParams motion;
-  double survival = 0.99;  ///< P_S per step of found objects (GM tracks and births)
-  /// P_S per step of objects expected but not yet found (SMC tracks of the prior). 1 by
-  /// default: the prior's cardinality holds for the whole mission, and an expected object
-  /// that is never found fades through negative observations (science brief section 3),
-  /// not through the passing of time.
+  /// P_S per step of found objects (GM tracks and births). 1 by default: the paper's objects do
+  /// not leave (science brief section 2), so a found object out of view keeps its existence
+  /// and only its position spreads; a false track dies by negative observations, where the
+  /// sensor looks and sees nothing. In a simulation it is also the world's: each true object
+  /// lasts a step with this probability (Scenario::world_survival).
+  double survival = 1.0;
+  /// P_S per step of objects expected but not yet found (SMC tracks of the prior): the same
+  /// as `survival` unless a definition sets it apart (the mission JSON's default is
+  /// "survival"). An expected object that is never found fades through negative observations
+  /// (science brief section 3).
   double prior_survival = 1.0;
   SensorParams sensor;
   BirthParams birth;

@@ -20,7 +20,9 @@ enum class MotionKind { RandomWalk, NearConstantVelocity };
 struct MotionParams {
   MotionKind model = MotionKind::RandomWalk;
   /// Process noise: m per step for the random walk, m/s^(3/2) for near-constant velocity.
-  double sigma = 1.0;
+  /// 0.1 m per step by default: the paper's objects drift slowly (a person who has stopped,
+  /// grazing animals); walking objects are about 1 m per step.
+  double sigma = 0.1;
   /// Step length in seconds.
   double dt = 1.0;
   /// Standard deviation (m/s) of the initial velocity of prior particles and births

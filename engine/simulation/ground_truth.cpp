@@ -31,6 +31,13 @@ std::vector<TruthObject> draw_truth(const PopulationPrior& truth, const MotionMo
   return out;
 }
 
+int apply_survival(std::vector<TruthObject>& objects, double survival, Rng& rng) {
+  if (survival >= 1.0) return 0;
+  const auto before = objects.size();
+  std::erase_if(objects, [&](const TruthObject&) { return !(rng.uniform() < survival); });
+  return static_cast<int>(before - objects.size());
+}
+
 void move_truth(std::vector<TruthObject>& objects, const MotionModel& motion, const Workspace& ws, Rng& rng) {
   for (auto& o : objects) {
     double px = o.state(0), py = o.state(1), vx = o.state(2), vy = o.state(3);

@@ -1,6 +1,8 @@
 // Ground truth for simulation (science brief section 7): for each cluster draw
-// n ~ rho_c and n positions from its spatial density, then move the objects with the
-// motion model, kept inside the workspace. All draws come from the caller's generator.
+// n ~ rho_c and n positions from its spatial density, then, every step, each object lasts
+// with the world's survival P_S (it dies with 1 - P_S, as the filter's model says) and the
+// ones that last move by the motion model, kept inside the workspace. All draws come from the
+// caller's generator.
 #pragma once
 
 #include <vector>
@@ -25,6 +27,10 @@ int sample_cardinality(const std::vector<double>& pmf, Rng& rng);
 /// Objects drawn from the true clusters, clamped to the workspace.
 std::vector<TruthObject> draw_truth(const PopulationPrior& truth, const MotionModel& motion,
                                     const Workspace& ws, Rng& rng);
+
+/// One step of survival: each object is removed with probability 1 - survival (one uniform draw
+/// per object, in order); survival 1 draws nothing and removes nothing. Returns how many died.
+int apply_survival(std::vector<TruthObject>& objects, double survival, Rng& rng);
 
 /// One step of motion for every object; positions are clamped to the workspace.
 void move_truth(std::vector<TruthObject>& objects, const MotionModel& motion, const Workspace& ws, Rng& rng);

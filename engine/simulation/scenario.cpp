@@ -43,9 +43,23 @@ PopulationPrior RandomClusters::draw(const Workspace& ws, Rng& rng) const {
 Validation Scenario::validate() const {
   if (auto e = mission.validate()) return e;
   if (auto e = truth.validate()) return e->prefixed("/truth");
+  if (truth_motion) {
+    if (auto e = truth_motion->validate()) return e->prefixed("/truth/motion");
+    if (truth_motion->dt != mission.motion.dt)
+      return ParamError{"/truth/motion/dt", "must equal the mission's motion dt (a step of the world is a step of the filter)"};
+  }
+  if (truth_survival && (!is_finite(*truth_survival) || *truth_survival <= 0.0 || *truth_survival > 1.0))
+    return ParamError{"/truth/survival", "must be in (0, 1]"};
   if (random_clusters)
     if (auto e = random_clusters->validate(mission.workspace)) return e->prefixed("/random_clusters");
   return std::nullopt;
+}
+
+bool Scenario::mismatched_world() const {
+  const MotionParams& w = world_motion();
+  const MotionParams& m = mission.motion;
+  return w.model != m.model || w.sigma != m.sigma || w.dt != m.dt || w.velocity_sigma != m.velocity_sigma ||
+         world_survival() != mission.survival || mission.prior_survival != mission.survival;
 }
 
 Scenario with_team(Scenario s, int n) {

@@ -30,12 +30,28 @@ struct RandomClusters {
   PopulationPrior draw(const Workspace& ws, Rng& rng) const;
 };
 
+/// A scenario is a world and the model the filter and the planner are told of it. The world and
+/// the model agree (science brief section 2): the true objects move by the mission's motion and
+/// each lasts a step with the mission's survival P_S (`Mission::survival`, that of found
+/// objects), so a world with P_S < 1 loses objects as the filter expects. A scenario may state
+/// a mismatch on purpose: `truth_motion` and `truth_survival` are then the world's, and the
+/// mission's motion and survival only what the filter is told. The true clusters are the
+/// mission's prior unless `truth` says otherwise (the paper's Overestimate and Underestimate).
 struct Scenario {
   std::string name;
   Mission mission;          ///< the prior given to the filter and the planner
   PopulationPrior truth;    ///< the true clusters (equal to mission.prior unless stated)
   bool random_start = true; ///< the agent starts at a uniform random point of the workspace
   std::optional<RandomClusters> random_clusters;
+  std::optional<MotionParams> truth_motion;  ///< the world's motion where it differs from the model's
+  std::optional<double> truth_survival;      ///< the world's P_S per step where it differs
+
+  /// How the true objects move: truth_motion, else the mission's.
+  const MotionParams& world_motion() const { return truth_motion ? *truth_motion : mission.motion; }
+  /// Probability that a true object lasts one step: truth_survival, else Mission::survival.
+  double world_survival() const { return truth_survival ? *truth_survival : mission.survival; }
+  /// Whether the world differs from what the filter is told (a stated mismatch).
+  bool mismatched_world() const;
 
   Validation validate() const;
 };

@@ -40,7 +40,8 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
 Simulation::Simulation(const SimulationSetup& setup)
     : setup_(setup),
       mission_(resolve_mission(setup, truth_prior_)),
-      motion_(mission_.motion),
+      motion_(setup.scenario.world_motion()),
+      world_survival_(setup.scenario.world_survival()),
       sensors_(sensor_models(mission_)),
       agents_(unisat::agent_models(mission_)),
       truth_rng_(Rng(setup.seed).split(0)),
@@ -62,6 +63,7 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
   StepRecord rec;
   rec.t = t_;
   if (t_ > 0) {
+    deaths_ += apply_survival(objects_, world_survival_, truth_rng_);
     move_truth(objects_, motion_, mission_.workspace, truth_rng_);
     for (std::size_t i = 0; i < agents_.size(); ++i) positions_[i] = agents_[i].step(positions_[i], actions_[i]);
   }
@@ -130,6 +132,7 @@ SimulationSummary Simulation::summary() const {
   s.stay_fraction = plans_ > 0 ? static_cast<double>(stays_) / (plans_ * static_cast<double>(agents_.size())) : 0.0;
   for (const auto& e : last_.estimates) s.found += e.kind == TrackKind::Gm ? 1 : 0;
   s.truth = static_cast<int>(objects_.size());
+  s.truth_died = deaths_;
   return s;
 }
 

@@ -1,6 +1,8 @@
 // A simulated mission (science brief section 7): ground truth drawn from the scenario's
-// true clusters, the agent flying the planner's actions, the simulated sensor, the belief
-// filter, and OSPA(2) between the true tracks and the estimates, step by step.
+// true clusters, moving and dying as the scenario's world says (its motion and survival, the
+// filter's own unless the scenario states a mismatch), the agent flying the planner's actions,
+// the simulated sensor, the belief filter, and OSPA(2) between the true tracks that exist and
+// the estimates, step by step.
 //
 // Every random stream is derived from the one seed and kept apart, so that the same seed
 // gives the same world (truth, agent start, random clusters) whichever planner flies it:
@@ -74,7 +76,8 @@ struct SimulationSummary {
   double p_all_found_final = 0.0;
   std::string stop;  ///< the stop rule's reason when it ended the run before T
   int found = 0;   ///< GM estimates at the end
-  int truth = 0;   ///< true objects
+  int truth = 0;   ///< true objects at the end (what OSPA(2) scores then)
+  int truth_died = 0;  ///< true objects that died during the run (world survival < 1)
   int steps = 0;
   std::vector<double> ospa2_curve;
 };
@@ -101,12 +104,17 @@ class Simulation {
   /// The last step's LMB and the rest of what the engine computed for it.
   const EngineStep& engine_step() const { return engine_step_; }
   const PopulationPrior& truth_prior() const { return truth_prior_; }
+  /// The world's motion and survival (what the truth does; Scenario::world_motion/survival).
+  const MotionModel& world_motion() const { return motion_; }
+  double world_survival() const { return world_survival_; }
 
  private:
   SimulationSetup setup_;
   PopulationPrior truth_prior_;  // before mission_: the constructor fills both together
   Mission mission_;
-  MotionModel motion_;
+  MotionModel motion_;       // the world's: how the truth moves (Scenario::world_motion)
+  double world_survival_;    // the world's P_S per step (Scenario::world_survival)
+  int deaths_ = 0;
   std::vector<SensorModel> sensors_;
   std::vector<AgentModel> agents_;
   Rng truth_rng_;

@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "                       [--steps T] [--ospa-tracks found|all]\n"
     "  Simulates one mission: one JSON line per step (agent, action, candidates with values,\n"
     "  estimates, OSPA(2)), then {\"summary\": {...}}. NAME is one of the built-in scenarios:\n"
-    "  base, bimodal, high-variance, overestimate, underestimate, random.\n"
+    "  base, bimodal, high-variance, overestimate, underestimate, random (objects that drift\n"
+    "  slowly) and base-walking ... random-walking (the same six, objects that walk).\n"
     "  A definition over the cost budget is refused (exit 2) as the server refuses it:\n"
     "  [--max-particles N] [--max-hypotheses N] [--max-plan-work N] [--max-tick-kb N] (docs/operations.md)";
 

@@ -19,9 +19,9 @@ export const DEFAULTS = Object.freeze({
   planner: 'unisat',
   planner_params: { horizon: 40, sample_interval: 10, replan_interval: 10, grid_cell: 20, lane_spacing: 0 },
   filter: { particles: 1000, max_hypotheses: 1000 },
-  survival: 0.99,
+  survival: 1,
   birth: { enabled: true, r_b: 0.05 },
-  motion: { sigma: 1 },
+  motion: { sigma: 0.1 },
 });
 
 export const PLANNERS = ['unisat', 'multiobjective', 'multiobjective-informed', 'lawnmower', 'random'];
