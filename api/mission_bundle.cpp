@@ -392,15 +392,24 @@ MissionBundle read_bundle(const json& j) {
     fail("/format", std::string("must be \"") + kBundleFormat + "\": this is not a mission bundle");
   const auto version_it = j.find("version");
   if (version_it == j.end()) fail("/version", "is required");
-  if (const int version = json_reader::integer(*version_it, "/version"); version != kBundleVersion)
+  const int version = json_reader::integer(*version_it, "/version");
+  if (version < 1 || version > kBundleVersion)
     fail("/version", "version " + std::to_string(version) +
-                         " is not supported: this server reads version " +
+                         " is not supported: this server reads versions 1 to " +
                          std::to_string(kBundleVersion));
   const Object o = Object::exactly(
       j, "", {"format", "version", "mission", "definition", "scans", "ticks", "events"});
   MissionBundle b;
   b.mission = read_mission(o.field("mission"), "/mission");
-  auto request = mission_request_from_json(o.field("definition"));
+  json definition = o.field("definition");
+  if (version == 1) {
+    // Version 1 is from before the goal-directed planner took the name "unisat": its "unisat"
+    // is the paper's planner, "unisat-paper" now (as the database's migration 2 renames it).
+    if (b.mission.planner == "unisat") b.mission.planner = "unisat-paper";
+    if (definition.is_object())
+      if (auto p = definition.find("planner"); p != definition.end() && *p == "unisat") *p = "unisat-paper";
+  }
+  auto request = mission_request_from_json(definition);
   if (const auto* e = std::get_if<ParamError>(&request)) throw Bad{e->prefixed("/definition")};
   b.request = std::get<MissionRequest>(std::move(request));
   b.definition_json = text_of(mission_request_to_json(b.request));

@@ -1,8 +1,9 @@
 // The export/import bundle of a whole mission (GET /missions/{id}/export, POST
 // /missions/import): everything the database holds about it, as one JSON document.
 //
-// Format (version 1):
-//   {"format": "unisat-mission-bundle", "version": 1,
+// Format (version 2; version 1, from before "unisat" named the goal-directed planner, is read
+// too: its planner "unisat" is read as "unisat-paper"):
+//   {"format": "unisat-mission-bundle", "version": 2,
 //    "mission": {"name", "state", "source", "planner", "seed", "scenario" (a string or null),
 //                "speed", "created_ms", "updated_ms", "error" (a string, "" when none)},
 //    "definition": <the stored definition: what mission_request_to_json produces>,
@@ -30,7 +31,7 @@
 namespace unisat::api {
 
 inline constexpr const char* kBundleFormat = "unisat-mission-bundle";
-inline constexpr int kBundleVersion = 1;
+inline constexpr int kBundleVersion = 2;
 /// Most particles one label of one tick may have in a bundle.
 inline constexpr int kMaxBundleParticles = 1000000;
 

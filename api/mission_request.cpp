@@ -50,7 +50,8 @@ std::string read_planner(const json& v, const std::string& at) {
 }
 
 PlannerParams read_planner_params(const json& v, const std::string& at) {
-  const Object o(v, at, {"horizon", "sample_interval", "replan_interval", "grid_cell", "lane_spacing", "reward"});
+  const Object o(v, at, {"horizon", "sample_interval", "replan_interval", "grid_cell", "lane_spacing", "reward",
+                         "tree_depth", "tree_beam"});
   PlannerParams p;
   p.threads = 0;
   o.opt("horizon", p.horizon, json_reader::integer);
@@ -58,12 +59,14 @@ PlannerParams read_planner_params(const json& v, const std::string& at) {
   o.opt("replan_interval", p.replan_interval, json_reader::integer);
   o.opt("grid_cell", p.grid_cell_m, json_reader::num);
   o.opt("lane_spacing", p.lane_spacing_m, json_reader::num);
-  o.opt("reward", p.reward, [](const json& x, const std::string& ptr) {
+  o.opt("reward", p.reward, [](const json& x, const std::string& ptr) -> std::optional<UnisatReward> {
     const std::string s = json_reader::str(x, ptr);
     if (s == "information") return UnisatReward::Information;
     if (s == "posterior_entropy") return UnisatReward::PosteriorEntropy;
     fail(ptr, "must be information or posterior_entropy");
   });
+  o.opt("tree_depth", p.tree_depth, json_reader::integer);
+  o.opt("tree_beam", p.tree_beam, json_reader::integer);
   if (auto e = p.validate()) throw Bad{e->prefixed(at)};
   return p;
 }
@@ -219,12 +222,16 @@ std::variant<MissionRequest, ParamError> mission_request_from_json(const json& j
 }
 
 json planner_params_to_json(const PlannerParams& p) {
-  return {{"horizon", p.horizon},
-          {"sample_interval", p.sample_interval},
-          {"replan_interval", p.replan_interval},
-          {"grid_cell", p.grid_cell_m},
-          {"lane_spacing", p.lane_spacing_m},
-          {"reward", p.reward == UnisatReward::Information ? "information" : "posterior_entropy"}};
+  json j{{"horizon", p.horizon},
+         {"sample_interval", p.sample_interval},
+         {"replan_interval", p.replan_interval},
+         {"grid_cell", p.grid_cell_m},
+         {"lane_spacing", p.lane_spacing_m},
+         {"tree_depth", p.tree_depth},
+         {"tree_beam", p.tree_beam}};
+  // Unset: the planner's own (planner.h); a definition that names one keeps it.
+  if (p.reward) j["reward"] = *p.reward == UnisatReward::Information ? "information" : "posterior_entropy";
+  return j;
 }
 
 std::variant<PlannerParams, ParamError> planner_params_from_json(const json& j, const std::string& at) {

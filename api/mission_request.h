@@ -12,7 +12,8 @@
 //
 // Server fields: "source" (default "simulated"), "planner" (default "unisat"; one of
 // planner_names()), "planner_params": {"horizon", "sample_interval", "replan_interval",
-// "grid_cell", "lane_spacing"} (PlannerParams' defaults), "seed" (default 1, an integer in
+// "grid_cell", "lane_spacing", "tree_depth", "tree_beam", "reward"?} (PlannerParams' defaults;
+// "reward" "information" or "posterior_entropy", absent: the planner's own), "seed" (default 1, an integer in
 // 0..2^53), "speed" (ticks per second of a simulated mission, 0 = as fast as possible,
 // default 10; at most 1000), "origin" (optional {"lat", "lon", "alt"?}: the WGS84 point of
 // local (0, 0, 0), for the GeoJSON and CoT exports; api/geodetic.h), "search_area" (optional, a

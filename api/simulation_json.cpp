@@ -10,6 +10,7 @@ nlohmann::json candidates_json(const StepRecord& r, const PlanResult& plan) {
   nlohmann::json cands = nlohmann::json::array();
   for (const auto& c : plan.candidates) {
     nlohmann::json cj{{"action", c.action}, {"value", c.value}};
+    if (!c.name.empty()) cj["action_name"] = c.name;
     if (!c.objectives.empty()) cj["objectives"] = c.objectives;
     if (r.replanned) {
       nlohmann::json path = nlohmann::json::array();
@@ -41,7 +42,7 @@ nlohmann::json step_json(const StepRecord& r, const std::vector<AgentModel>& age
   nlohmann::json j{{"t", r.t},
                    {"agent", {{"x", lead.agent_m.x()}, {"y", lead.agent_m.y()}}},
                    {"action", lead.action},
-                   {"action_name", agents.front().action_name(lead.action)},
+                   {"action_name", action_name(lead.plan, lead.action, agents.front())},
                    {"replanned", r.replanned},
                    {"candidates", candidates_json(r, lead.plan)},
                    {"detections", std::move(det)},
@@ -58,7 +59,7 @@ nlohmann::json step_json(const StepRecord& r, const std::vector<AgentModel>& age
       team.push_back({{"name", agents[i].params().name},
                       {"agent", {{"x", a.agent_m.x()}, {"y", a.agent_m.y()}}},
                       {"action", a.action},
-                      {"action_name", agents[i].action_name(a.action)},
+                      {"action_name", action_name(a.plan, a.action, agents[i])},
                       {"candidates", candidates_json(r, a.plan)},
                       {"detections", detections_json(r.scans.scans[i])}});
     }

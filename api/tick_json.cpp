@@ -26,7 +26,7 @@ json plan_json(const TickContext& ctx, const AgentModel& agent, const PlanResult
     const auto step = static_cast<std::size_t>(std::max(1, ctx.sample_interval));
     for (std::size_t i = step - 1; i < c.path.size(); i += step) path.push_back(point(c.path[i]));
     if (!c.path.empty() && c.path.size() % step != 0) path.push_back(point(c.path.back()));
-    json cj{{"action", c.action}, {"action_name", agent.action_name(c.action)}, {"value", c.value}};
+    json cj{{"action", c.action}, {"action_name", action_name(plan, c.action, agent)}, {"value", c.value}};
     if (!c.objectives.empty()) cj["objectives"] = c.objectives;
     cj["path"] = std::move(path);
     cands.push_back(std::move(cj));
@@ -37,7 +37,7 @@ json plan_json(const TickContext& ctx, const AgentModel& agent, const PlanResult
   json j{{"planned_at", planned_at},
          {"from", point(from)},
          {"best", plan.best},
-         {"action_name", agent.action_name(plan.best)},
+         {"action_name", action_name(plan, plan.best, agent)},
          {"waypoints", std::move(waypoints)},
          {"candidates", std::move(cands)}};
   if (outlook) j["outlook"] = outlook_json(*outlook);
@@ -75,7 +75,7 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const TeamScan& s
          {"t", step.t},
          {"agent", {{"x", lead.agent_m.x()}, {"y", lead.agent_m.y()}}},
          {"action", lead.action},
-         {"action_name", lead_model.action_name(lead.action)},
+         {"action_name", action_name(lead.plan, lead.action, lead_model)},
          {"replanned", step.replanned},
          {"plan", json()},
          {"detections", std::move(det)},
@@ -103,7 +103,7 @@ json tick_json(const TickContext& ctx, const EngineStep& step, const TeamScan& s
               {"scanned", a.scanned},
               {"silent", a.silent},
               {"action", a.action},
-              {"action_name", model.action_name(a.action)},
+              {"action_name", action_name(a.plan, a.action, model)},
               {"plan", json()},
               {"detections", std::move(adet)}};
       if (!a.plan.candidates.empty()) aj["plan"] = plan_json(ctx, model, a.plan, step.planned_at, a.planned_from, std::nullopt);

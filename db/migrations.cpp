@@ -99,10 +99,19 @@ std::string newer(int version, int ours) {
          std::to_string(ours);
 }
 
+// Version 2. "unisat" names the goal-directed UniSaT planner from this version on; the missions
+// stored before flew the paper's, now "unisat-paper" (engine/planning/planner.h). Their
+// definitions say so, so that a resume or a re-run flies the planner they flew.
+constexpr const char* kSchemaV2 = R"sql(
+UPDATE missions SET planner = 'unisat-paper' WHERE planner = 'unisat';
+UPDATE missions SET definition_json = json_set(definition_json, '$.planner', 'unisat-paper')
+  WHERE json_valid(definition_json) AND json_extract(definition_json, '$.planner') = 'unisat';
+)sql";
+
 }  // namespace
 
 const std::vector<const char*>& migration_scripts() {
-  static const std::vector<const char*> scripts = {kSchemaV1};
+  static const std::vector<const char*> scripts = {kSchemaV1, kSchemaV2};
   return scripts;
 }
 

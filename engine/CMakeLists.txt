@@ -37,6 +37,7 @@ add_library(unisat_engine
   planning/planner.cpp
   planning/simple_planners.cpp
   planning/team_planner.cpp
+  planning/candidate_paths.cpp
   planning/unisat_planner.cpp
   simulation/ground_truth.cpp
   simulation/monte_carlo.cpp

@@ -53,6 +53,7 @@ foreach(t
     test_association
     test_base64
     test_belief_init
+    test_candidate_paths
     test_cli_bench
     test_cli_filter
     test_cli_ospa2

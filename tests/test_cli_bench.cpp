@@ -23,10 +23,21 @@ TEST_CASE("simulate writes a line per step and a summary, the same for the same 
     if (last.contains("summary")) break;
     CHECK(last.at("t") == steps);
     CHECK(last.at("agent").contains("x"));
-    CHECK(last.at("candidates").size() == 13);
+    // The 13 straight candidates, then one per area or group of found tracks (candidate_paths.h).
+    const auto& cands = last.at("candidates");
+    CHECK(cands.size() >= 13);
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      CHECK(cands[k].at("action") == k);
+      CHECK(!cands[k].at("action_name").get<std::string>().empty());
+    }
+    CHECK(cands[0].at("action_name") == "stay");
     CHECK(last.at("ospa2").get<double>() >= 0.0);
     CHECK(last.at("estimates").is_array());
-    if (steps % 10 == 0) CHECK(last.at("candidates")[0].at("path").size() == 40);
+    if (steps % 10 == 0) {
+      // One common horizon: every path as long, and at least the paper's 40 steps.
+      CHECK(cands[0].at("path").size() >= 40);
+      for (const auto& c : cands) CHECK(c.at("path").size() == cands[0].at("path").size());
+    }
     ++steps;
   }
   CHECK(steps == 25);

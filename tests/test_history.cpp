@@ -382,7 +382,7 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
   }
   const json bundle = json::parse(bundle_text);
   CHECK(bundle.at("format") == "unisat-mission-bundle");
-  CHECK(bundle.at("version") == 1);
+  CHECK(bundle.at("version") == 2);
   CHECK(bundle.at("ticks").size() == 15);
   CHECK(bundle.at("scans").size() == 15);
 
@@ -397,7 +397,7 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
   };
   const std::vector<Broken> broken{
       {"unknown format", [](json& j) { j["format"] = "zip"; }, "/format"},
-      {"unknown version", [](json& j) { j["version"] = 2; }, "/version"},
+      {"unknown version", [](json& j) { j["version"] = 3; }, "/version"},
       {"no definition", [](json& j) { j.erase("definition"); }, "/definition"},
       {"bad definition", [](json& j) { j["definition"]["sensor"]["p_d"] = 2; }, "/definition/sensor/p_d"},
       {"ticks out of order", [](json& j) { std::swap(j["ticks"][3], j["ticks"][4]); }, "/ticks/4/t"},

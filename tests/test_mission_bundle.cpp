@@ -150,6 +150,23 @@ ParamError error_of(const json& j) {
 
 }  // namespace
 
+TEST_CASE("a version-1 bundle's unisat is the paper's planner, unisat-paper", "[mission_bundle]") {
+  // Version 1 bundles come from before "unisat" named the goal-directed planner.
+  json j = json::parse(write_bundle());
+  j["version"] = 1;
+  const MissionBundle b = ok(j);
+  CHECK(b.mission.planner == "unisat-paper");
+  CHECK(b.request.planner == "unisat-paper");
+  CHECK(json::parse(b.definition_json).at("planner") == "unisat-paper");
+  // A version-2 bundle's unisat is unisat.
+  j["version"] = 2;
+  CHECK(ok(j).request.planner == "unisat");
+  // Other planners are what they were.
+  j["version"] = 1;
+  j["mission"]["planner"] = j["definition"]["planner"] = "multiobjective";
+  CHECK(ok(j).request.planner == "multiobjective");
+}
+
 TEST_CASE("a written bundle reads back field for field", "[mission_bundle]") {
   const std::string text = write_bundle();
   const json j = json::parse(text);  // valid JSON
@@ -264,8 +281,10 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
       {"not an object", [](json& j) { j = json::array(); }, "", nullptr},
       {"wrong format", [](json& j) { j["format"] = "unisat-mission"; }, "/format", nullptr},
       {"no format", [](json& j) { j.erase("format"); }, "/format", nullptr},
-      {"version 2", [](json& j) { j["version"] = 2; }, "/version",
-       "version 2 is not supported: this server reads version 1"},
+      {"version 3", [](json& j) { j["version"] = 3; }, "/version",
+       "version 3 is not supported: this server reads versions 1 to 2"},
+      {"version 0", [](json& j) { j["version"] = 0; }, "/version",
+       "version 0 is not supported: this server reads versions 1 to 2"},
       {"version as text", [](json& j) { j["version"] = "1"; }, "/version", nullptr},
       {"version 1.5", [](json& j) { j["version"] = 1.5; }, "/version", nullptr},
       {"an unknown top-level field", [](json& j) { j["comment"] = "hi"; }, "/comment", nullptr},

@@ -47,12 +47,34 @@ TEST_CASE("the base mission's cost, figure by figure", "[mission_cost]") {
   CHECK(c.labels == 13);               // 3 + 2 + 4 + 2 + 2: the largest count of each cluster
   CHECK(c.particles == 13 * 1000);
   CHECK(c.hypotheses == 4 + 3 + 5 + 3 + 3);
-  CHECK(c.candidates == 13);
-  CHECK(c.sample_points == 4);         // horizon 40 / sample interval 10
-  CHECK(c.plan_work == 13 * 4 * 13000.0);
+  // "unisat" (the default): the 13 straight candidates, one per area (5 clusters) and up to 4
+  // groups of found tracks; its common horizon at most the flight across the diagonal
+  // (1730 m: 173 steps) plus H = 40, rounded up to 220 steps: 22 sample points.
+  CHECK(c.candidates == 13 + 5 + 4);
+  CHECK(c.sample_points == 22);
+  CHECK(c.plan_work == 22 * 22 * 13000.0);
   CHECK(c.tick_bytes == CostBudget::kTickFixedBytes + 13 * (CostBudget::kTickLabelBytes + 256 * 12.0) +
-                            (13 * (4 + 2) + 40) * CostBudget::kTickPointBytes);
+                            (22 * (22 + 2) + 220) * CostBudget::kTickPointBytes);
   CHECK_FALSE(check_of(base_definition()));
+  // The paper's planner: 13 candidates over horizon 40 / sample interval 10 = 4 points.
+  json paper = base_definition();
+  paper["planner"] = "unisat-paper";
+  const MissionCost pc = cost_of(paper);
+  CHECK(pc.candidates == 13);
+  CHECK(pc.sample_points == 4);
+  CHECK(pc.plan_work == 13 * 4 * 13000.0);
+  CHECK(pc.tick_bytes == CostBudget::kTickFixedBytes + 13 * (CostBudget::kTickLabelBytes + 256 * 12.0) +
+                             (13 * (4 + 2) + 40) * CostBudget::kTickPointBytes);
+  // The tree (depth 3, beam 3): 13 first segments and 3 x 13 at each of the two later levels,
+  // each over one segment's 4 points; its 39 leaves are 120 steps long.
+  json tree = base_definition();
+  tree["planner"] = "unisat-tree";
+  const MissionCost tc = cost_of(tree);
+  CHECK(tc.candidates == 13 * (1 + 3 * 2));
+  CHECK(tc.sample_points == 4);
+  CHECK(tc.plan_work == 13 * 7 * 4 * 13000.0);
+  CHECK(tc.tick_bytes == CostBudget::kTickFixedBytes + 13 * (CostBudget::kTickLabelBytes + 256 * 12.0) +
+                             (39 * (12 + 2) + 120) * CostBudget::kTickPointBytes);
   // The multi-objective baseline's filter starts empty: no prior particles; its plan works on
   // the occupancy grid (61 x 62 cells of 20 m).
   json mo = base_definition();
@@ -92,7 +114,8 @@ TEST_CASE("each over-budget definition names its field, its figure and the budge
     const auto e = check_of(hostile_plan());
     REQUIRE(e);
     CHECK(e->field == "/planner_params/sample_interval");
-    CHECK(e->reason == "needs 4.7e10 particle evaluations per plan (361 candidates x 10000 sample points x 1.3e4 "
+    // 361 straight candidates, 5 areas and 4 groups; 173 steps across the diagonal + 10 000.
+    CHECK(e->reason == "needs 4.9e10 particle evaluations per plan (370 candidates x 10173 sample points x 1.3e4 "
                        "particles or cells); the budget is 5.0e8 (--max-plan-work)");
     json heads = base_definition();
     heads["agent"]["headings"] = 360;

@@ -68,7 +68,7 @@ TEST_CASE("UniSaT prefers flying over a high-cardinality cluster to empty space"
   m.filter.particles = 500;
   GlmbFilter f(m, 1);
   const Belief b = belief_of(f.belief());
-  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  auto p = make_planner("unisat-paper", m, PlannerParams{}, 1);
   const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
   REQUIRE(r.candidates.size() == 13);
   CHECK(r.candidates[kEast].value > 0.0);
@@ -81,7 +81,7 @@ TEST_CASE("UniSaT prefers the cluster that is expected to hold more objects", "[
   const Mission m = two_cluster_mission();
   GlmbFilter f(m, 2);
   const Belief b = belief_of(f.belief());
-  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  auto p = make_planner("unisat-paper", m, PlannerParams{}, 1);
   const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
   CHECK(r.candidates[kEast].value > r.candidates[kWest].value);
   CHECK(r.best == kEast);
@@ -91,7 +91,7 @@ TEST_CASE("UniSaT keeps a found uncertain track in view rather than leave it", "
   Mission m = test::small_mission({0.0, 1.0});
   const Belief b = one_found_track(400.0);  // 20 m standard deviation
   REQUIRE(b.est.size() == 1);
-  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  auto p = make_planner("unisat-paper", m, PlannerParams{}, 1);
   const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
   CHECK(r.candidates[kStay].value > 0.0);
   for (Action a = 1; a < 13; ++a) CHECK(r.candidates[kStay].value > r.candidates[static_cast<std::size_t>(a)].value);
@@ -121,7 +121,7 @@ TEST_CASE("staying over a found track earns the closed form's value again at eve
     }
     PlannerParams pp;
     pp.horizon = horizon;
-    auto p = make_planner("unisat", m, pp, 1);
+    auto p = make_planner("unisat-paper", m, pp, 1);
     const PlanResult r = p->plan(b.request(Vec2(600, 600)), nullptr);
     INFO("horizon " << horizon);
     CHECK_THAT(r.candidates[kStay].value, WithinAbs(expected, 1e-9));
@@ -135,7 +135,7 @@ TEST_CASE("planning gives the same values on one thread and on several", "[plann
   PlannerParams one, many;
   one.threads = 1;
   many.threads = 4;
-  for (const char* name : {"unisat", "multiobjective"}) {
+  for (const char* name : {"unisat", "unisat-paper", "unisat-tree", "multiobjective"}) {
     const PlanResult a = make_planner(name, m, one, 1)->plan(b.request(Vec2(500, 620)), nullptr);
     const PlanResult c = make_planner(name, m, many, 1)->plan(b.request(Vec2(500, 620)), nullptr);
     REQUIRE(a.candidates.size() == c.candidates.size());
@@ -149,19 +149,19 @@ TEST_CASE("a cancelled evaluation says so", "[planner]") {
   GlmbFilter f(m, 3);
   const Belief b = belief_of(f.belief());
   std::atomic<bool> cancel{true};
-  for (const char* name : {"unisat", "multiobjective"}) {
+  for (const char* name : {"unisat", "unisat-paper", "unisat-tree", "multiobjective"}) {
     const PlanResult r = make_planner(name, m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &cancel);
     CHECK(r.status == PlanStatus::Cancelled);
   }
   std::atomic<bool> go{false};
-  CHECK(make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &go).status == PlanStatus::Ok);
+  CHECK(make_planner("unisat-paper", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), &go).status == PlanStatus::Ok);
 }
 
 TEST_CASE("a cancelled outlook throws, and an outlook not cancelled is the one without a flag", "[planner]") {
   const Mission m = two_cluster_mission();
   GlmbFilter f(m, 3);
   const Belief b = belief_of(f.belief());
-  const PlanResult r = make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
+  const PlanResult r = make_planner("unisat-paper", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
   const std::vector<std::vector<Vec2>> paths{chosen_path(r)};
   REQUIRE_FALSE(paths.front().empty());
   std::atomic<bool> cancel{true}, go{false};
@@ -182,7 +182,7 @@ TEST_CASE("the outlook counts the objects its plan detects as found", "[planner]
   m.filter.particles = 500;
   GlmbFilter f(m, 3);
   const Belief b = belief_of(f.belief());
-  const PlanResult r = make_planner("unisat", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
+  const PlanResult r = make_planner("unisat-paper", m, PlannerParams{}, 1)->plan(b.request(Vec2(600, 600)), nullptr);
   REQUIRE(r.best == kEast);
   const PlanOutlook o = plan_outlook(b.request(Vec2(600, 600)), {chosen_path(r)}, m, PlannerParams{});
   REQUIRE(o.now.areas.size() == 1);
@@ -196,31 +196,51 @@ TEST_CASE("the outlook counts the objects its plan detects as found", "[planner]
   const Mission two = two_cluster_mission();
   GlmbFilter g(two, 3);
   const Belief bt = belief_of(g.belief());
-  const PlanResult rt = make_planner("unisat", two, PlannerParams{}, 1)->plan(bt.request(Vec2(600, 600)), nullptr);
+  const PlanResult rt = make_planner("unisat-paper", two, PlannerParams{}, 1)->plan(bt.request(Vec2(600, 600)), nullptr);
   const PlanOutlook ot = plan_outlook(bt.request(Vec2(600, 600)), {chosen_path(rt)}, two, PlannerParams{});
   CHECK(ot.end.expected_remaining < ot.now.expected_remaining);
   CHECK(ot.end.areas[0].found > 0.5);
 }
 
-TEST_CASE("every planner offers the 13 actions with paths inside the workspace", "[planner]") {
+TEST_CASE("every planner offers its candidates, the 13 straight ones first, with paths inside the workspace", "[planner]") {
   const Mission m = two_cluster_mission();
   GlmbFilter f(m, 4);
   const Belief b = belief_of(f.belief());
   PlannerParams pp;
+  const AgentModel agent(m.agents[0], m.workspace, m.motion.dt);
   for (const auto& name : planner_names()) {
+    INFO(name);
     auto p = make_planner(name, m, pp, 9);
     REQUIRE(p);
     CHECK(p->name() == name);
     CHECK(p->replan_interval() >= 1);
-    const PlanResult r = p->plan(b.request(Vec2(5, 1220)), nullptr);  // a corner: paths get clipped
-    REQUIRE(r.candidates.size() == 13);
-    CHECK((r.best >= 0 && r.best < 13));
-    for (std::size_t k = 0; k < 13; ++k) {
+    const Vec2 corner(5, 1220);  // a corner: paths get clipped
+    const PlanResult r = p->plan(b.request(corner), nullptr);
+    const bool tree = name == "unisat-tree", goals = name == "unisat";
+    const std::size_t n = r.candidates.size();
+    if (tree) CHECK(n == static_cast<std::size_t>(13 * pp.tree_beam));
+    else if (goals) CHECK(n == 13 + 2);  // each of the two clusters is an area goal
+    else CHECK(n == 13);
+    CHECK((r.best >= 0 && r.best < static_cast<int>(n)));
+    const std::size_t length = r.candidates.front().path.size();
+    CHECK(length >= static_cast<std::size_t>(pp.horizon));
+    if (tree) CHECK(length == static_cast<std::size_t>(pp.tree_depth * pp.horizon));
+    for (std::size_t k = 0; k < n; ++k) {
       const auto& c = r.candidates[k];
       CHECK(c.action == static_cast<Action>(k));
-      REQUIRE(c.path.size() == static_cast<std::size_t>(pp.horizon));
+      CHECK(!c.name.empty());
+      CHECK(c.straight == (!tree && k < 13));
+      REQUIRE(c.path.size() == length);  // one horizon for every candidate
       for (const auto& q : c.path) CHECK(m.workspace.contains(q));
+      for (std::size_t i = 1; i < c.path.size(); ++i) CHECK((c.path[i] - c.path[i - 1]).norm() <= 10.0 + 1e-9);
       CHECK(std::isfinite(c.value));
+      if (c.straight) {
+        // The paper's trajectory over its horizon (held at its end past it).
+        const auto straight = agent.trajectory(corner, c.action, pp.horizon);
+        for (std::size_t i = 0; i < straight.size(); ++i) CHECK(c.path[i] == straight[i]);
+        for (std::size_t i = straight.size(); i < c.path.size(); ++i) CHECK(c.path[i] == straight.back());
+        CHECK(c.name == agent.action_name(c.action));
+      }
     }
   }
   CHECK(make_planner("nope", m, pp, 1) == nullptr);
@@ -351,4 +371,159 @@ TEST_CASE("the rollout treats each part of a mixed label by its own kind", "[pla
   const double s = 0.6 + 0.4 * std::pow(0.9, 10);
   CHECK_THAT(p.components()[0].r, WithinAbs(0.4 * s, 1e-12));
   CHECK_THAT(p.components()[0].smc_weight, WithinAbs(0.6 / s, 1e-12));
+}
+
+TEST_CASE("goal-directed candidates value a cluster beyond the straight candidates' reach", "[planner][goals]") {
+  // A cluster of 3 expected objects 1270 m from the agent: no straight 40-step candidate
+  // (400 m, the sensor out to 520 m) sees it, so the paper's planner scores all 13 alike; the
+  // goal-directed planner flies to it over a common horizon long enough to get there and dwell.
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("far", Vec2(1000, 1000), 25, {0.0, 0.0, 0.0, 1.0}));
+  m.filter.particles = 500;
+  GlmbFilter f(m, 6);
+  const Belief b = belief_of(f.belief());
+  const Vec2 start(100, 100);
+  auto paper = make_planner("unisat-paper", m, PlannerParams{}, 1);
+  const PlanResult rp = paper->plan(b.request(start), nullptr);
+  for (const auto& c : rp.candidates) CHECK(c.value == 0.0);
+  auto goals = make_planner("unisat", m, PlannerParams{}, 1);
+  const PlanResult rg = goals->plan(b.request(start), nullptr);
+  REQUIRE(rg.candidates.size() == 14);
+  const PlanCandidate& go = rg.candidates[13];
+  CHECK(go.name == "far: hover");  // a 25 m cluster is tighter than r_in / 2: hover over it
+  CHECK_FALSE(go.straight);
+  CHECK(go.value > rg.candidates[0].value);
+  CHECK(rg.best == 13);
+  // The common horizon: 128 steps to the goal plus H = 40, rounded up to a sample interval.
+  const int steps = static_cast<int>(std::ceil((Vec2(1000, 1000) - start).norm() / 10.0 - 1e-9));
+  CHECK(go.path.size() == static_cast<std::size_t>((steps + 40 + 9) / 10 * 10));
+  CHECK((go.path.back() - Vec2(1000, 1000)).norm() < 5.0);
+  for (const auto& c : rg.candidates) CHECK(c.path.size() == go.path.size());
+  // The straight ones see nothing over the common horizon: each is worth what seeing nothing
+  // is (minus the predicted entropies, the planner's posterior form), all alike.
+  for (std::size_t k = 0; k < 13; ++k) CHECK(rg.candidates[k].value == rg.candidates[0].value);
+  // With the information form the same: nothing seen is worth 0, the goal more.
+  PlannerParams info;
+  info.reward = UnisatReward::Information;
+  const PlanResult ri = make_planner("unisat", m, info, 1)->plan(b.request(start), nullptr);
+  for (std::size_t k = 0; k < 13; ++k) CHECK(ri.candidates[k].value == 0.0);
+  CHECK(ri.candidates[13].value > 0.0);
+}
+
+TEST_CASE("a depth-1 tree is the paper's planner", "[planner][tree]") {
+  const Mission m = two_cluster_mission();
+  GlmbFilter f(m, 2);
+  const Belief b = belief_of(f.belief());
+  PlannerParams pp;
+  pp.tree_depth = 1;
+  auto tree = make_planner("unisat-tree", m, pp, 1);
+  auto paper = make_planner("unisat-paper", m, pp, 1);
+  const PlanResult rt = tree->plan(b.request(Vec2(600, 600)), nullptr), rp = paper->plan(b.request(Vec2(600, 600)), nullptr);
+  REQUIRE(rt.candidates.size() == rp.candidates.size());
+  for (std::size_t k = 0; k < rp.candidates.size(); ++k) {
+    CHECK(rt.candidates[k].value == rp.candidates[k].value);
+    CHECK(rt.candidates[k].path == rp.candidates[k].path);
+  }
+  CHECK(rt.best == rp.best);
+  SECTION("deeper, it scores sequences of headings and keeps the best prefixes") {
+    pp.tree_depth = 2;
+    pp.tree_beam = 2;
+    auto deep = make_planner("unisat-tree", m, pp, 1);
+    const PlanResult rd = deep->plan(b.request(Vec2(600, 600)), nullptr);
+    REQUIRE(rd.candidates.size() == 26);
+    // The first segment of every leaf is one of the two best of depth 1: east, then the next.
+    for (const auto& c : rd.candidates) {
+      REQUIRE(c.path.size() == 80);
+      const bool east_first = c.name.starts_with(rp.candidates[kEast].name + ", ");
+      CHECK((east_first || c.name.find(", ") != std::string::npos));
+    }
+    CHECK(rd.candidates[rd.best].value >= rp.candidates[rp.best].value);
+  }
+}
+
+namespace {
+
+/// What a candidate of `length` steps is worth when it sees nothing: 0 in the information form,
+/// minus the sum of the predicted entropies at its sample points in the posterior form.
+double value_unseen(const Belief& b, const Mission& m, int length, UnisatReward reward) {
+  if (reward == UnisatReward::Information) return 0.0;
+  const MotionModel motion(m.motion);
+  const SensorModel sensor(m.sensor);
+  BeliefRollout r = rollout_from(b.request(Vec2(600, 600)), m, motion, sensor);
+  double v = 0.0;
+  for (int j = 10; j <= length; j += 10) {
+    r.predict(10);
+    v -= r.entropy();
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("under matched survival re-observing a found track never has a negative value", "[planner][survival]") {
+  // P_S = 1 (the world's objects do not leave): a found track keeps its existence however long
+  // it goes unseen and only spreads. For every UniSaT planner and either form of the reward, a
+  // candidate that has the track in view at a sample point is worth more than one that sees
+  // nothing over the same horizon, and the chosen one keeps it in view.
+  for (double sigma : {0.1, 1.0}) {
+    for (double var : {1.0, 25.0, 400.0, 1.0e4}) {
+      for (double r : {1.0, 0.95, 0.9}) {
+        Mission m = test::small_mission({0.0, 1.0});
+        m.motion.sigma = sigma;
+        REQUIRE(m.survival == 1.0);
+        Glmb g;
+        Gaussian track;
+        track.mean << 600, 600, 0, 0;
+        track.cov = Vec4(var, var, 0, 0).asDiagonal();
+        g.tracks.push_back(Track{Label::birth(3, 0), std::make_shared<TrackDensity>(track)});
+        g.hyps = {Hypothesis{{0}, std::log(r)}};
+        if (r < 1.0) g.hyps.push_back(Hypothesis{{}, std::log(1.0 - r)});
+        const Belief b = belief_of(g);
+        REQUIRE(b.est.size() == 1);
+        for (const char* name : {"unisat", "unisat-paper", "unisat-tree"})
+          for (const UnisatReward reward : {UnisatReward::Information, UnisatReward::PosteriorEntropy}) {
+            INFO(name << (reward == UnisatReward::Information ? ", information" : ", posterior") << ": sigma "
+                      << sigma << ", variance " << var << ", r " << r);
+            PlannerParams pp;
+            pp.reward = reward;
+            auto p = make_planner(name, m, pp, 1);
+            const PlanResult res = p->plan(b.request(Vec2(600, 600)), nullptr);
+            const std::vector<Vec2>& best = chosen_path(res);
+            const double none = value_unseen(b, m, static_cast<int>(best.size()), reward);
+            CHECK(res.candidates[static_cast<std::size_t>(res.best)].value > none);
+            CHECK((best[9] - Vec2(600, 600)).norm() <= m.sensor.r_in);  // it keeps the track in view
+            for (const auto& c : res.candidates) {
+              bool over = false;  // at a sample point, where the rollout looks
+              for (std::size_t j = 10; j <= c.path.size(); j += 10)
+                over = over || (c.path[j - 1] - Vec2(600, 600)).norm() <= m.sensor.r_in;
+              if (over) CHECK(c.value > none);
+            }
+          }
+      }
+    }
+  }
+}
+
+TEST_CASE("a team's goal-directed plan sends two aircraft to two far clusters", "[planner][goals][team]") {
+  Mission m;
+  m.prior.clusters.push_back(test::gaussian_cluster("north-east", Vec2(1050, 1050), 40, {0.0, 0.0, 1.0}));
+  m.prior.clusters.push_back(test::gaussian_cluster("south-east", Vec2(1050, 150), 40, {0.0, 0.0, 1.0}));
+  m.filter.particles = 400;
+  m.agents.resize(2);
+  m.agents[1].name = "uav2";
+  REQUIRE(!m.validate());
+  GlmbFilter f(m, 8);
+  const Belief b = belief_of(f.belief());
+  auto p = make_planner("unisat", m, PlannerParams{}, 1);
+  const TeamPlanResult team = plan_team(*p, b.request(Vec2(0, 0)), {Vec2(100, 600), Vec2(100, 600)}, 3, nullptr);
+  REQUIRE(team.status == PlanStatus::Ok);
+  std::vector<std::string> chosen;
+  for (const auto& a : team.agents) {
+    REQUIRE(a.candidates.size() == 15);  // 13 straight, two areas
+    chosen.push_back(a.candidates[static_cast<std::size_t>(a.best)].name);
+  }
+  INFO(chosen[0] << " / " << chosen[1]);
+  const auto area = [](const std::string& n) { return n.substr(0, n.find(':')); };
+  CHECK(((area(chosen[0]) == "north-east" && area(chosen[1]) == "south-east") ||
+         (area(chosen[0]) == "south-east" && area(chosen[1]) == "north-east")));
 }

@@ -68,8 +68,14 @@ TEST_CASE("a simulated mission is created, stepped, resumed, paused and stopped 
   for (double p : belief.at("cardinality")) total += p;
   CHECK(total == Approx(1.0).margin(1e-9));
   const json plan = c.get("/api/v1/missions/" + id + "/plan").json();
-  CHECK(plan.at("plan").at("candidates").size() == 13);
-  CHECK(plan.at("plan").at("waypoints").size() == 40);  // one per step of the 40-step horizon
+  // The 13 straight candidates and one per area or group of found tracks, over one common
+  // horizon: the chosen path's waypoints, one per step of it.
+  const json& cands = plan.at("plan").at("candidates");
+  CHECK(cands.size() >= 13);
+  CHECK(plan.at("plan").at("waypoints").size() >= 40);
+  bool chosen = false;
+  for (const auto& k : cands) chosen = chosen || k.at("action") == plan.at("plan").at("best");
+  CHECK(chosen);
 
   // Stored ticks by range, in order; particles of a tick, cut to max.
   const json ticks = c.get("/api/v1/missions/" + id + "/ticks?from=0&to=3").json();
@@ -228,7 +234,7 @@ TEST_CASE("a live mission driven by posted scans gives the same belief as unisat
     CHECK(tick.at("hypotheses") == e.at("hypotheses"));
     CHECK(tick.at("lmb") == e.at("lmb"));
     CHECK(tick.at("estimates") == e.at("estimates"));
-    CHECK(r.json().at("plan").at("plan").at("candidates").size() == 13);
+    CHECK(r.json().at("plan").at("plan").at("candidates").size() >= 13);  // the straight 13 and the goals
     last = line;
     ++i;
   }

@@ -286,3 +286,29 @@ TEST_CASE("world and filter read the same survival and motion unless the scenari
   CHECK(sim.summary().truth_died > 0);
 }
 
+TEST_CASE("the agent flies its plan's chosen path, whatever the planner", "[simulation][planner]") {
+  for (const auto& planner : planner_names()) {
+    INFO(planner);
+    SimulationSetup s = setup(planner, 5, 45);
+    Simulation sim(s);
+    PlanResult plan;
+    int planned_at = 0;
+    Vec2 at = Vec2::Zero();
+    while (!sim.done()) {
+      const StepRecord& r = sim.step();
+      if (r.t > 0) {
+        const auto& path = chosen_path(plan);
+        const std::size_t k = static_cast<std::size_t>(r.t - 1 - planned_at);
+        REQUIRE(k < path.size());
+        CHECK(r.agents[0].agent_m == path[k]);
+        CHECK((r.agents[0].agent_m - at).norm() <= s.scenario.mission.agents[0].speed_mps + 1e-9);
+      }
+      if (r.replanned) {
+        plan = r.agents[0].plan;
+        planned_at = r.t;
+        CHECK(r.agents[0].action == plan.candidates[static_cast<std::size_t>(plan.best)].action);
+      }
+      at = r.agents[0].agent_m;
+    }
+  }
+}

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <limits>
 #include <optional>
 #include <random>
@@ -854,7 +855,7 @@ TEST_CASE("SIGKILL during a migration leaves the file at the version before it o
           "[db]") {
   TempDb base("migrate-kill-base.db");
   {
-    auto s = open_ok(base.path);  // version 1, with a mission and a tick in it
+    auto s = open_ok(base.path);  // this binary's version, with a mission and a tick in it
     REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
     REQUIRE(s->write_tick(tick_write("m-1", 0)).empty());
   }
@@ -882,12 +883,13 @@ TEST_CASE("SIGKILL during a migration leaves the file at the version before it o
     CHECK(raw.text("PRAGMA quick_check") == "ok");
     const auto version = raw.integer("PRAGMA user_version");
     const auto big = raw.integer("SELECT count(*) FROM sqlite_master WHERE name IN ('big', 'big_by_h')");
-    if (version == 1) {
+    const int ours = db::current_schema_version(), slow = ours + 1;
+    if (version == ours) {
       ++interrupted;
       CHECK(!finished);
       CHECK(big == 0);  // nothing of the interrupted migration is left
     } else {
-      CHECK(version == 2);
+      CHECK(version == slow);
       CHECK(big == 2);
       CHECK(raw.integer("SELECT count(*) FROM big") == 200000);
     }
@@ -896,7 +898,7 @@ TEST_CASE("SIGKILL during a migration leaves the file at the version before it o
     CHECK(raw.integer("SELECT count(*) FROM ticks WHERE mission_id = 'm-1'") == 1);
     // The next open migrates what is left.
     CHECK(db::apply_migrations(raw.db, scripts).empty());
-    CHECK(raw.integer("PRAGMA user_version") == 2);
+    CHECK(raw.integer("PRAGMA user_version") == slow);
     CHECK(raw.integer("SELECT count(*) FROM big") == 200000);
   }
   INFO("migration unkilled: " << whole.count() << " us");
@@ -1489,4 +1491,29 @@ TEST_CASE("every SQL statement of the store is a string literal: values reach SQ
   }
   CHECK(calls >= 20);
   CHECK(src.find("sqlite3_exec(") == src.find("sqlite3_exec(db_.handle, \"ROLLBACK\""));  // the only raw one
+}
+
+TEST_CASE("migration 2: the missions stored before flew the paper's planner, now unisat-paper", "[db]") {
+  TempDb f("migrate-planner.db");
+  {
+    Raw raw(f.path);
+    REQUIRE(db::apply_migrations(raw.db, {db::migration_scripts()[0]}).empty());  // a version-1 file
+    for (const char* planner : {"unisat", "multiobjective"}) {
+      const std::string id = std::string("m-") + planner;
+      raw.exec("INSERT INTO missions (id, name, state, source, planner, seed, scenario, definition_json, speed, "
+               "created_ms, updated_ms) VALUES ('" + id + "', 'x', 'finished', 'simulated', '" + planner +
+               "', 1, 'base', '{\"planner\": \"" + planner + "\", \"seed\": 1}', 0, 1, 1)");
+    }
+  }
+  auto s = open_ok(f.path);
+  CHECK(s->schema_version() == db::current_schema_version());
+  const auto paper = s->mission("m-unisat");
+  REQUIRE(paper);
+  CHECK(paper->planner == "unisat-paper");
+  CHECK(nlohmann::json::parse(paper->definition_json).at("planner") == "unisat-paper");
+  CHECK(nlohmann::json::parse(paper->definition_json).at("seed") == 1);
+  const auto other = s->mission("m-multiobjective");
+  REQUIRE(other);
+  CHECK(other->planner == "multiobjective");
+  CHECK(nlohmann::json::parse(other->definition_json).at("planner") == "multiobjective");
 }

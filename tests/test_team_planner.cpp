@@ -93,7 +93,7 @@ TEST_CASE("a team of one's plan is the planner's own plan", "[team]") {
 TEST_CASE("two aircraft at one start split over the two clusters instead of searching the same one", "[team]") {
   const Mission m = two_cluster_team(2);
   const Belief b = belief_of(m);
-  for (const char* name : {"unisat", "multiobjective-informed"}) {
+  for (const char* name : {"unisat-paper", "multiobjective-informed"}) {
     INFO(name);
     // Alone, an aircraft flies to the east cluster.
     auto solo = make_planner(name, two_cluster_team(1), PlannerParams{}, 5);
@@ -118,7 +118,7 @@ TEST_CASE("the team's rollout counts what the team learns once", "[team]") {
   // (agent 0 learns most of it), west is worth as much as alone (nothing of agent 0's there).
   const Mission m = two_cluster_team(2);
   const Belief b = belief_of(m);
-  auto p = make_planner("unisat", m, PlannerParams{}, 5);
+  auto p = make_planner("unisat-paper", m, PlannerParams{}, 5);
   PlanRequest lead = b.request();
   lead.agent_m = Vec2(600, 600);
   const PlanResult first = p->plan(lead, nullptr);
@@ -146,7 +146,7 @@ TEST_CASE("planners that ignore the team plan each agent once, and the rounds ar
     CHECK(p.calls == 3);
   }
   for (int bound : {1, 2}) {
-    Counting p(make_planner("unisat", m, PlannerParams{}, 5));
+    Counting p(make_planner("unisat-paper", m, PlannerParams{}, 5));
     const TeamPlanResult team = plan_team(p, b.request(), {Vec2(600, 600), Vec2(600, 600), Vec2(600, 600)}, bound, nullptr);
     CHECK(team.rounds <= bound);
     CHECK(p.calls >= 3);
@@ -162,7 +162,7 @@ namespace {
 /// r_out at the first sample point) plan as a team with `planner`, in both orders; true when,
 /// both times, the near one's chosen path keeps the object within r_in at every sample point.
 bool nearest_keeps_found_object(int gap, double survival = 1.0, double sigma = 0.1,
-                                const std::string& planner = "unisat") {
+                                const std::string& planner = "unisat-paper") {
   Mission m;
   m.survival = m.prior_survival = survival;
   m.motion.sigma = sigma;
@@ -213,8 +213,8 @@ bool nearest_keeps_found_object(int gap, double survival = 1.0, double sigma = 0
 TEST_CASE("a found object is kept in view by the aircraft nearest it, in either order of the team", "[team]") {
   // The world's objects do not leave and the model says so (P_S = 1): fresh, and unseen for
   // 10, 30, 60 and 300 steps, drifting (0.1 m a step) or walking (1 m a step), the near
-  // aircraft keeps it in view.
-  for (const char* planner : {"unisat"})
+  // aircraft keeps it in view, with the paper's candidates and the goal-directed ones.
+  for (const char* planner : {"unisat-paper", "unisat"})
     for (double sigma : {0.1, 1.0})
       for (int gap : {0, 10, 30, 60, 300}) CHECK(nearest_keeps_found_object(gap, 1.0, sigma, planner));
 }
@@ -236,7 +236,7 @@ TEST_CASE("in a world whose objects leave, a long-unseen track is left (the PIMS
 TEST_CASE("a silent aircraft is planned against the others, but no other counts on its path", "[team][silent]") {
   const Mission m = two_cluster_team(2);
   const Belief b = belief_of(m);
-  auto solo = make_planner("unisat", two_cluster_team(1), PlannerParams{}, 5);
+  auto solo = make_planner("unisat-paper", two_cluster_team(1), PlannerParams{}, 5);
   PlanRequest req = b.request();
   req.agent_m = Vec2(600, 600);
   const PlanResult alone = solo->plan(req, nullptr);
@@ -246,7 +246,7 @@ TEST_CASE("a silent aircraft is planned against the others, but no other counts 
     const int lead = 1 - silent;
     std::vector<bool> counted(2, true);
     counted[static_cast<std::size_t>(silent)] = false;
-    auto p = make_planner("unisat", m, PlannerParams{}, 5);
+    auto p = make_planner("unisat-paper", m, PlannerParams{}, 5);
     const TeamPlanResult team = plan_team(*p, b.request(), {Vec2(600, 600), Vec2(600, 600)}, 3, nullptr, counted);
     REQUIRE(team.status == PlanStatus::Ok);
     // The counted aircraft plans as if alone: the silent one's path is not in its rollout.
@@ -262,7 +262,7 @@ TEST_CASE("a silent aircraft is planned against the others, but no other counts 
 TEST_CASE("the mission engine stops counting on an aircraft that sent no scan for a replanning interval", "[team][silent]") {
   Mission m = two_cluster_team(2);
   m.agents[0].start_m = m.agents[1].start_m = Vec2(600, 600);
-  MissionEngine engine(m, "unisat", PlannerParams{}, 4);
+  MissionEngine engine(m, "unisat-paper", PlannerParams{}, 4);
   const auto scan = [](int agent, int t) { return test::agent_scan(agent, t, Vec2(600, 600)); };
   EngineStep out;
   // Both scan up to t = 9, then only uav1: at t = 10 uav2's last scan (9) is in the interval.
@@ -281,7 +281,7 @@ TEST_CASE("the mission engine stops counting on an aircraft that sent no scan fo
   CHECK_FALSE(out.agents[0].silent);
   CHECK(out.agents[1].silent);
   CHECK(out.agents[1].last_scan_t == 9);
-  auto alone = make_planner("unisat", m, PlannerParams{}, 4);
+  auto alone = make_planner("unisat-paper", m, PlannerParams{}, 4);
   PlanRequest req;
   req.t = 20;
   req.lmb = &out.lmb;
@@ -348,7 +348,7 @@ TEST_CASE("a lawnmower team splits the lanes again over the aircraft still scann
 TEST_CASE("a cancelled team plan says so", "[team]") {
   const Mission m = two_cluster_team(2);
   const Belief b = belief_of(m);
-  auto p = make_planner("unisat", m, PlannerParams{}, 5);
+  auto p = make_planner("unisat-paper", m, PlannerParams{}, 5);
   std::atomic<bool> cancel{true};
   CHECK(plan_team(*p, b.request(), {Vec2(600, 600), Vec2(600, 600)}, 3, &cancel).status == PlanStatus::Cancelled);
 }

@@ -39,6 +39,9 @@ json wide_cluster(int labels, int particles, int headings, int horizon, int samp
   d["filter"]["particles"] = particles;
   d["agent"]["headings"] = headings;
   d["planner_params"] = {{"horizon", horizon}, {"sample_interval", sample_interval}, {"replan_interval", 1}};
+  // The paper's planner: its plan is exactly headings + 1 candidates of horizon / sample_interval
+  // points (mission_cost.h), the arithmetic these tests size their work by.
+  d["planner"] = "unisat-paper";
   return d;
 }
 

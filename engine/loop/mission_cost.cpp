@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/planning/candidate_paths.h"
+
 namespace unisat {
 namespace {
 
@@ -58,19 +60,44 @@ MissionCost mission_cost(const Scenario& s, const std::string& planner, const Pl
   }
   const bool mo = is_multiobjective(planner);
   c.particles = mo ? 0.0 : c.labels * n_per_label;
-  const bool rolls_out = planner == "unisat" || mo;
+  const bool goals = planner == "unisat", tree = planner == "unisat-tree";
+  const bool rolls_out = goals || tree || planner == "unisat-paper" || mo;
   const double team = m.team_size();
-  double per_round = 0;
-  for (const auto& a : m.agents) per_round += a.headings + 1;
+  const double segment_points = std::floor(static_cast<double>(p.horizon) / p.sample_interval);
+  // The goal-directed planner's common horizon is at most the flight across the workspace's
+  // diagonal (at the slowest aircraft's speed) plus H, rounded up to a sample interval.
+  double horizon = p.horizon;
+  if (goals) {
+    const Workspace::Bounds wb = m.workspace.bounds();
+    double slowest = 0;
+    for (const auto& a : m.agents) slowest = slowest > 0 ? std::min(slowest, a.speed_mps) : a.speed_mps;
+    const double step = slowest * m.motion.dt;
+    const double far = step > 0 ? std::ceil(std::hypot(wb.x_max - wb.x_min, wb.y_max - wb.y_min) / step) : 0.0;
+    horizon = std::ceil((far + p.horizon) / p.sample_interval) * p.sample_interval;
+  }
+  const GoalParams gp;
+  const double areas = std::min<double>(gp.max_areas, s.random_clusters ? s.random_clusters->max_clusters
+                                                                         : static_cast<double>(m.prior.clusters.size()));
+  // Candidates scored per agent and round: the 13 (headings + 1); for "unisat" also one per area
+  // and per group of found tracks (their caps); for the tree every segment's rollout, the first
+  // level's and beam x (headings + 1) at each later one, each over one segment's sample points.
+  double per_round = 0, leaves = 0;
+  for (const auto& a : m.agents) {
+    const double n = a.headings + 1;
+    per_round += goals ? n + areas + gp.max_track_groups : tree ? n * (1 + p.tree_beam * (p.tree_depth - 1.0)) : n;
+    leaves += tree ? n * std::min<double>(p.tree_beam, n) : goals ? n + areas + gp.max_track_groups : n;
+  }
   c.candidates = per_round * (team > 1 && rolls_out ? p.team_rounds : 1);
-  c.sample_points = std::floor(static_cast<double>(p.horizon) / p.sample_interval);
+  c.sample_points = goals ? std::floor(horizon / p.sample_interval) : segment_points;
+  const double path_steps = tree ? p.tree_depth * static_cast<double>(p.horizon) : horizon;
   double cells = 0;
   if (mo)
     cells = std::ceil(m.workspace.width_m / p.grid_cell_m) * std::ceil(m.workspace.height_m / p.grid_cell_m);
   c.plan_work = rolls_out ? c.candidates * c.sample_points * team * (c.particles + cells) : 0.0;
   const double stored = std::min(static_cast<double>(stored_particles), n_per_label);
   const double labels_in_tick = mo ? 0.0 : c.labels;
-  const double path_points = rolls_out ? per_round * (c.sample_points + 2) + team * p.horizon : team * p.horizon;
+  const double path_points = rolls_out ? leaves * (std::floor(path_steps / p.sample_interval) + 2) + team * path_steps
+                                       : team * p.horizon;
   c.tick_path_bytes = path_points * CostBudget::kTickPointBytes;
   c.tick_bytes = CostBudget::kTickFixedBytes +
                  labels_in_tick * (CostBudget::kTickLabelBytes + stored * CostBudget::kSampleBytes) + c.tick_path_bytes;

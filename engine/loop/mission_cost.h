@@ -10,10 +10,14 @@
 //   plan work   W = candidates x sample points x n x (P + cells), an upper bound of the
 //               particle (or occupancy cell) evaluations of one plan: every particle taken as
 //               under each of the team's n sensors at every sample point of every candidate.
-//               candidates = the sum over the agents of headings + 1, times team_rounds for a
-//               team of more than one (team_planner.h); sample points = floor(horizon /
-//               sample_interval); cells = the occupancy grid's for the multi-objective
-//               baselines; 0 for lawnmower and random.
+//               candidates = the sum over the agents of headings + 1 (for "unisat" plus its
+//               caps of goals: min(clusters, GoalParams::max_areas) + max_track_groups; for
+//               "unisat-tree" (headings + 1)(1 + beam (depth - 1)) segment rollouts), times
+//               team_rounds for a team of more than one (team_planner.h); sample points =
+//               floor(horizon / sample_interval) ("unisat": of its longest common horizon, the
+//               flight across the workspace's diagonal plus H; the tree: of one segment);
+//               cells = the occupancy grid's for the multi-objective baselines; 0 for
+//               lawnmower and random.
 //   tick bytes  B = the stored particle samples (12 bytes a point, min(--particles, N) points
 //               per label) plus the tick message: kTickFixedBytes, kTickLabelBytes per label
 //               (its LMB entry, estimate and cardinality entry), kTickPointBytes per point of

@@ -60,6 +60,15 @@ Validation MissionEngine::step(const Scan& scan, EngineStep& out, const std::ato
   return std::nullopt;
 }
 
+Vec2 next_position(const AgentStep& a, int planned_at, int t, const AgentModel& model) {
+  const std::vector<Vec2>& path = chosen_path(a.plan);
+  const int k = t - planned_at;
+  if (k >= 0 && k < static_cast<int>(path.size())) return path[static_cast<std::size_t>(k)];
+  const bool straight = a.plan.candidates.empty() || a.plan.candidates[static_cast<std::size_t>(a.plan.best)].straight;
+  if (straight && a.action >= 0 && a.action < model.num_actions()) return model.step(a.agent_m, a.action);
+  return path.empty() ? a.agent_m : path.back();
+}
+
 Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std::atomic<bool>* cancel) {
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point t0) {
@@ -108,7 +117,8 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     if (p.status == PlanStatus::Cancelled) throw Cancelled();
     for (std::size_t i = 0; i < agents_.size(); ++i) {
       agents_[i].plan = std::move(p.agents[i]);
-      agents_[i].action = agents_[i].plan.best;
+      const PlanResult& pl = agents_[i].plan;
+      agents_[i].action = pl.candidates.empty() ? 0 : pl.candidates[static_cast<std::size_t>(pl.best)].action;
       agents_[i].planned_from = agents_[i].agent_m;
     }
     planned_at_ = scan.t;

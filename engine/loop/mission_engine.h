@@ -32,7 +32,10 @@ std::uint64_t filter_seed(std::uint64_t mission_seed);
 struct AgentStep {
   Vec2 agent_m = Vec2::Zero();  ///< its position: the scan's, or the last known when it did not scan
   bool scanned = false;         ///< a scan of it was in this step
-  Action action = 0;            ///< the action to fly from this step to the next
+  /// The chosen candidate's action (its index among the plan's candidates): for a straight one
+  /// (PlanCandidate::straight) the heading, 0 "stay"; else a path of another kind
+  /// (goal-directed, a tree's sequence) that next_position follows.
+  Action action = 0;
   PlanResult plan;              ///< its plan in force (fresh when replanned)
   Vec2 planned_from = Vec2::Zero();  ///< its position when the plan was made (paths start after it)
   int last_scan_t = -1;         ///< time step of its last scan, -1 before its first
@@ -42,6 +45,13 @@ struct AgentStep {
   /// plan is the one it would fly were it back. Never for a team of one.
   bool silent = false;
 };
+
+/// Where agent `a` (at a.agent_m at time step t) is at t + 1 when it flies its plan in force,
+/// made at `planned_at`: the chosen candidate's path point t - planned_at (a path holds the
+/// positions after each step from planned_from), or, past the path's end, one more step of its
+/// heading for one of the paper's straight candidates and its last point for any other path.
+/// For a straight candidate this is model.step(a.agent_m, a.action) bit for bit.
+Vec2 next_position(const AgentStep& a, int planned_at, int t, const AgentModel& model);
 
 /// What one scan (or one team's scans) did to the belief and the plan.
 struct EngineStep {

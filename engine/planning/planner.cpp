@@ -20,6 +20,8 @@ Validation PlannerParams::validate() const {
     return ParamError{"/replan_interval", "must be an integer in 1..10000"};
   if (threads < 0 || threads > 256) return ParamError{"/threads", "must be an integer in 0..256"};
   if (team_rounds < 1 || team_rounds > 20) return ParamError{"/team_rounds", "must be an integer in 1..20"};
+  if (tree_depth < 1 || tree_depth > 6) return ParamError{"/tree_depth", "must be an integer in 1..6"};
+  if (tree_beam < 1 || tree_beam > 13) return ParamError{"/tree_beam", "must be an integer in 1..13"};
   if (!is_finite(grid_cell_m) || grid_cell_m < 1.0) return ParamError{"/grid_cell", "must be a number >= 1"};
   if (!is_finite(lane_spacing_m) || lane_spacing_m < 0.0)
     return ParamError{"/lane_spacing", "must be a number >= 0"};
@@ -46,7 +48,9 @@ Validation PlannerParams::validate_for(const std::string& planner, const Mission
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const Mission& mission,
                                       const PlannerParams& params, std::uint64_t seed) {
-  if (name == "unisat") return std::make_unique<UnisatPlanner>(mission, params);
+  if (name == "unisat") return std::make_unique<UnisatPlanner>(mission, params, UnisatCandidates::Goals);
+  if (name == "unisat-paper") return std::make_unique<UnisatPlanner>(mission, params, UnisatCandidates::Paper);
+  if (name == "unisat-tree") return std::make_unique<UnisatPlanner>(mission, params, UnisatCandidates::Tree);
   if (name == "multiobjective") return std::make_unique<MultiObjectivePlanner>(mission, params);
   if (name == "multiobjective-informed") return std::make_unique<MultiObjectivePlanner>(mission, params, true);
   if (name == "lawnmower") return std::make_unique<LawnmowerPlanner>(mission, params);
@@ -70,18 +74,28 @@ void parallel_for(int n, int threads, const std::function<void(int)>& evaluate) 
     });
 }
 
-PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
-                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator) {
+std::vector<PathCandidate> straight_paths(const AgentModel& agent, const Vec2& start_m, int steps) {
+  std::vector<PathCandidate> out(static_cast<std::size_t>(agent.num_actions()));
+  for (int a = 0; a < agent.num_actions(); ++a)
+    out[static_cast<std::size_t>(a)] = PathCandidate{a, agent.action_name(a), agent.trajectory(start_m, a, steps)};
+  return out;
+}
+
+PlanResult evaluate_paths(std::vector<PathCandidate> paths, int horizon, const PlannerParams& params,
+                          const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator) {
   PlanResult res;
-  res.candidates.resize(static_cast<std::size_t>(agent.num_actions()));
+  res.candidates.resize(paths.size());
   std::atomic<bool> stopped{false};
-  parallel_for(agent.num_actions(), params.threads, [&](int a) {
-    PlanCandidate& c = res.candidates[static_cast<std::size_t>(a)];
-    c.action = a;
-    c.path = agent.trajectory(start_m, a, params.horizon);
+  parallel_for(static_cast<int>(paths.size()), params.threads, [&](int k) {
+    PathCandidate& from = paths[static_cast<std::size_t>(k)];
+    PlanCandidate& c = res.candidates[static_cast<std::size_t>(k)];
+    c.action = from.action;
+    c.name = std::move(from.name);
+    c.path = std::move(from.path);
+    c.straight = from.straight;
     PointEvaluator eval = make_evaluator();
     int last = 0;
-    for (int j = params.sample_interval; j <= params.horizon; j += params.sample_interval) {
+    for (int j = params.sample_interval; j <= horizon; j += params.sample_interval) {
       if (cancel && cancel->load(std::memory_order_relaxed)) {
         stopped = true;
         return;
@@ -92,6 +106,12 @@ PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& p
   });
   res.status = stopped ? PlanStatus::Cancelled : PlanStatus::Ok;
   return res;
+}
+
+PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
+                                 const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator) {
+  return evaluate_paths(straight_paths(agent, start_m, params.horizon), params.horizon, params, cancel,
+                        make_evaluator);
 }
 
 std::vector<AgentModel> agent_models(const Mission& mission) {
@@ -128,6 +148,15 @@ BeliefRollout rollout_from(const PlanRequest& req, const Mission& mission, const
   for (const auto& e : *req.estimates) estimated.emplace(e.label, e.moments);
   return BeliefRollout(*req.lmb, estimated, motion, sensor, mission.survival, mission.prior_survival,
                        EntropyParams::of(mission.filter));
+}
+
+std::string action_name(const PlanResult& plan, Action a, const AgentModel& agent) {
+  for (const auto& c : plan.candidates)
+    if (c.action == a) {
+      if (!c.name.empty()) return c.name;
+      break;
+    }
+  return a >= 0 && a < agent.num_actions() ? agent.action_name(a) : "path " + std::to_string(a);
 }
 
 int argmax(const std::vector<PlanCandidate>& c) {

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,13 @@ struct PlannerParams {
   int threads = 0;            ///< candidate evaluation threads; 0 = hardware concurrency
   double grid_cell_m = 20.0;  ///< occupancy grid cell of the multi-objective baseline
   double lane_spacing_m = 0;  ///< lawnmower lane spacing; 0 = 2 r_in
-  UnisatReward reward = UnisatReward::Information;  ///< UniSaT's value
+  /// UniSaT's value; unset, the planner's own: the posterior form for "unisat" (its long common
+  /// horizon values what is found early at every later point), the information (eq. 8) for
+  /// "unisat-paper" and "unisat-tree" (unisat_planner.h).
+  std::optional<UnisatReward> reward;
   int team_rounds = 3;        ///< a team's plan: at most this many rounds over the agents (team_planner.h)
+  int tree_depth = 3;         ///< unisat-tree: straight segments of `horizon` steps in a sequence
+  int tree_beam = 3;          ///< unisat-tree: prefixes kept after each segment
 
   Validation validate() const;
   /// What `planner` would build over `m`'s workspace stays bounded: the multi-objective grid
@@ -51,7 +57,21 @@ struct PlanCandidate {
   Action action = 0;
   double value = 0.0;          ///< higher is better
   std::vector<double> objectives;  ///< planner-specific parts of the value (baseline: search, track)
-  std::vector<Vec2> path;      ///< agent positions over the horizon
+  std::vector<Vec2> path;      ///< agent positions after each step over the horizon
+  /// What it flies: the agent's action name ("stay", "heading 90") for the straight ones, the
+  /// goal's for a goal-directed one ("north-east: orbit"; candidate_paths.h).
+  std::string name;
+  /// One of the agent's straight trajectories (its action is then the heading's, 0 "stay");
+  /// false for a path of another kind (goal-directed, a tree's sequence).
+  bool straight = true;
+};
+
+/// A path to score: a candidate before its value (candidate_paths.h).
+struct PathCandidate {
+  Action action = 0;
+  std::string name;
+  std::vector<Vec2> path;  ///< positions after each step, at least the horizon's length
+  bool straight = true;    ///< PlanCandidate::straight
 };
 
 enum class PlanStatus { Ok, Cancelled };
@@ -101,8 +121,8 @@ class Planner {
 
 /// Names accepted by make_planner.
 inline const std::vector<std::string>& planner_names() {
-  static const std::vector<std::string> names{"unisat", "multiobjective", "multiobjective-informed", "lawnmower",
-                                              "random"};
+  static const std::vector<std::string> names{"unisat", "unisat-paper", "unisat-tree", "multiobjective",
+                                              "multiobjective-informed", "lawnmower", "random"};
   return names;
 }
 
@@ -124,6 +144,10 @@ void parallel_for(int n, int threads, const std::function<void(int)>& evaluate);
 /// Index of the largest value (the smallest index on ties).
 int argmax(const std::vector<PlanCandidate>& c);
 
+/// The name of the candidate of `plan` whose action is `a` (its own name, or the agent's action
+/// name for a straight one without), or agent.action_name(a) when the plan has none.
+std::string action_name(const PlanResult& plan, Action a, const AgentModel& agent);
+
 /// Per-candidate evaluation along a trajectory: called at every sample point in order, with
 /// the agent position there, the steps since the previous point and since the start (the
 /// index + 1 of the point in the path). Holds its own state.
@@ -136,6 +160,13 @@ using PointEvaluator = std::function<void(PlanCandidate& c, const Vec2& agent_m,
 /// caller sets the values' meaning and picks `best`.
 PlanResult evaluate_trajectories(const AgentModel& agent, const PlannerParams& params, const Vec2& start_m,
                                  const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator);
+/// The same over given paths and a horizon of `horizon` steps (every path at least that long):
+/// sample points every params.sample_interval steps up to the horizon, candidates in the
+/// order given, on up to params.threads threads.
+PlanResult evaluate_paths(std::vector<PathCandidate> paths, int horizon, const PlannerParams& params,
+                          const std::atomic<bool>* cancel, const std::function<PointEvaluator()>& make_evaluator);
+/// The agent's straight trajectories over `steps` steps, as paths (action order, action names).
+std::vector<PathCandidate> straight_paths(const AgentModel& agent, const Vec2& start_m, int steps);
 
 /// The agents' models of a mission, and their sensors (Mission::sensor_of), by agent index.
 std::vector<AgentModel> agent_models(const Mission& mission);

@@ -45,6 +45,7 @@ PlanResult LawnmowerPlanner::plan(const PlanRequest& req, const std::atomic<bool
   for (Action a = 0; a < agent.num_actions(); ++a) {
     PlanCandidate c;
     c.action = a;
+    c.name = agent.action_name(a);
     c.path = agent.trajectory(req.agent_m, a, params_.horizon);
     // Value: how much one step of the action closes the distance to the waypoint.
     c.value = d.norm() - (sw.waypoints[sw.next] - agent.step(req.agent_m, a)).norm();
@@ -63,6 +64,7 @@ PlanResult RandomPlanner::plan(const PlanRequest& req, const std::atomic<bool>* 
   for (Action a = 0; a < agent.num_actions(); ++a) {
     PlanCandidate c;
     c.action = a;
+    c.name = agent.action_name(a);
     c.path = agent.trajectory(req.agent_m, a, params_.horizon);
     res.candidates.push_back(std::move(c));
   }

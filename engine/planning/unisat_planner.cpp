@@ -1,26 +1,145 @@
 #include "engine/planning/unisat_planner.h"
 
+#include <algorithm>
+#include <numeric>
 
 namespace unisat {
 
-UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params)
+UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params, UnisatCandidates candidates)
     : mission_(mission),
       params_(params),
+      candidates_(candidates),
       agents_(agent_models(mission)),
       motion_(mission.motion),
       sensors_(sensor_models(mission)) {}
 
+std::string UnisatPlanner::name() const {
+  switch (candidates_) {
+    case UnisatCandidates::Paper: return "unisat-paper";
+    case UnisatCandidates::Tree: return "unisat-tree";
+    case UnisatCandidates::Goals: break;
+  }
+  return "unisat";
+}
+
+UnisatReward UnisatPlanner::reward() const {
+  if (params_.reward) return *params_.reward;
+  return candidates_ == UnisatCandidates::Goals ? UnisatReward::PosteriorEntropy : UnisatReward::Information;
+}
+
+std::vector<PathCandidate> UnisatPlanner::goal_paths(const PlanRequest& req, int& horizon) const {
+  const auto self = static_cast<std::size_t>(req.agent);
+  const AgentModel& agent = agents_[self];
+  const double step_m = agent.params().speed_mps * mission_.motion.dt;
+  const double r_in = mission_.sensor_of(req.agent).r_in;
+  const std::vector<Goal> goals = goal_candidates(*req.lmb, *req.estimates, mission_.prior, mission_.sensor_of(req.agent));
+  int far = 0;
+  for (const Goal& g : goals) far = std::max(far, steps_to(agent, mission_.motion.dt, req.agent_m, g.at_m));
+  const int si = params_.sample_interval;
+  horizon = std::max(params_.horizon, (far + params_.horizon + si - 1) / si * si);
+
+  std::vector<PathCandidate> paths = straight_paths(agent, req.agent_m, params_.horizon);
+  for (auto& p : paths) p.path = held(std::move(p.path), req.agent_m, horizon);
+  for (const Goal& g : goals) {
+    PathCandidate c;
+    c.action = static_cast<Action>(paths.size());
+    const bool orbit = g.kind == Goal::Kind::Area && g.spread_m > r_in / 2.0;
+    c.name = g.name + (orbit ? ": orbit" : ": hover");
+    c.straight = false;
+    c.path = orbit ? orbit_path(mission_.workspace, req.agent_m, g.at_m, r_in, step_m, horizon)
+                   : hover_path(mission_.workspace, req.agent_m, g.at_m, step_m, horizon);
+    paths.push_back(std::move(c));
+  }
+  return paths;
+}
+
 PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* cancel) {
   const auto self = static_cast<std::size_t>(req.agent);
   const BeliefRollout start = rollout_from(req, mission_, motion_, sensors_[self]);
-  PlanResult res = evaluate_trajectories(agents_[self], params_, req.agent_m, cancel, [&]() -> PointEvaluator {
-    return [&, b = start, posterior = params_.reward == UnisatReward::PosteriorEntropy](
+  if (candidates_ == UnisatCandidates::Tree) return plan_tree(req, start, cancel);
+  const auto evaluator = [&]() -> PointEvaluator {
+    return [&, b = start, posterior = reward() == UnisatReward::PosteriorEntropy](
                PlanCandidate& c, const Vec2& u, int steps, int at) mutable {
       b.predict(steps);
       const double reduction = observe_team(b, req, u, at, sensors_);
       c.value += posterior ? -b.entropy() : reduction;
     };
-  });
+  };
+  PlanResult res;
+  if (candidates_ == UnisatCandidates::Goals) {
+    int horizon = params_.horizon;
+    std::vector<PathCandidate> paths = goal_paths(req, horizon);
+    res = evaluate_paths(std::move(paths), horizon, params_, cancel, evaluator);
+  } else {
+    res = evaluate_trajectories(agents_[self], params_, req.agent_m, cancel, evaluator);
+  }
+  res.best = argmax(res.candidates);
+  return res;
+}
+
+PlanResult UnisatPlanner::plan_tree(const PlanRequest& req, const BeliefRollout& start,
+                                    const std::atomic<bool>* cancel) const {
+  const auto self = static_cast<std::size_t>(req.agent);
+  const AgentModel& agent = agents_[self];
+  const bool posterior = reward() == UnisatReward::PosteriorEntropy;
+  const int H = params_.horizon, si = params_.sample_interval;
+  struct Node {
+    std::vector<Vec2> path;
+    std::string name;
+    double value = 0.0;
+    BeliefRollout belief;
+  };
+  std::vector<Node> level{Node{{}, "", 0.0, start}};
+  std::vector<Node> children;
+  for (int depth = 0; depth < params_.tree_depth; ++depth) {
+    const int nh = agent.num_actions();
+    children.clear();
+    children.reserve(level.size() * static_cast<std::size_t>(nh));
+    for (const Node& n : level)
+      for (int a = 0; a < nh; ++a) {
+        const Vec2 from = n.path.empty() ? req.agent_m : n.path.back();
+        Node c{n.path, n.name.empty() ? agent.action_name(a) : n.name + ", " + agent.action_name(a), n.value, n.belief};
+        const std::vector<Vec2> seg = agent.trajectory(from, a, H);
+        c.path.insert(c.path.end(), seg.begin(), seg.end());
+        children.push_back(std::move(c));
+      }
+    std::atomic<bool> stopped{false};
+    const int offset = depth * H;
+    parallel_for(static_cast<int>(children.size()), params_.threads, [&](int k) {
+      Node& c = children[static_cast<std::size_t>(k)];
+      int last = offset;
+      for (int j = offset + si; j <= offset + H; j += si) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) {
+          stopped = true;
+          return;
+        }
+        c.belief.predict(j - last);
+        const double reduction = observe_team(c.belief, req, c.path[static_cast<std::size_t>(j - 1)], j, sensors_);
+        c.value += posterior ? -c.belief.entropy() : reduction;
+        last = j;
+      }
+    });
+    if (stopped) return PlanResult{PlanStatus::Cancelled, 0, {}};
+    if (depth + 1 == params_.tree_depth) break;
+    // Keep the best `tree_beam` prefixes (the first on ties) for the next segment.
+    std::vector<std::size_t> order(children.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return children[x].value > children[y].value; });
+    level.clear();
+    for (std::size_t i = 0; i < order.size() && static_cast<int>(i) < params_.tree_beam; ++i)
+      level.push_back(std::move(children[order[i]]));
+  }
+  PlanResult res;
+  for (std::size_t k = 0; k < children.size(); ++k) {
+    PlanCandidate c;
+    c.action = static_cast<Action>(k);
+    c.straight = false;
+    c.value = children[k].value;
+    c.path = std::move(children[k].path);
+    c.name = std::move(children[k].name);
+    res.candidates.push_back(std::move(c));
+  }
   res.best = argmax(res.candidates);
   return res;
 }

@@ -35,6 +35,18 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
   return m;
 }
 
+/// Whether the plan just made keeps the agent where it is over the `interval` steps it flies
+/// (within one step's flight, `step_m`): the paper's "stay", or a path that hovers where it
+/// already is. What the study's stay share counts.
+bool hovers(const AgentStep& a, double step_m, int interval) {
+  const std::vector<Vec2>& path = chosen_path(a.plan);
+  if (a.action == 0 && (a.plan.candidates.empty() || a.plan.candidates.front().straight)) return true;
+  const std::size_t n = std::min<std::size_t>(path.size(), static_cast<std::size_t>(std::max(interval, 1)));
+  for (std::size_t k = 0; k < n; ++k)
+    if ((path[k] - a.planned_from).norm() > step_m) return false;
+  return n > 0;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SimulationSetup& setup)
@@ -53,7 +65,6 @@ Simulation::Simulation(const SimulationSetup& setup)
     sensor_rngs_.push_back(i == 0 ? Rng(setup.seed).split(1) : Rng(setup.seed).split(1).split(i));
     positions_.push_back(mission_.agents[i].start_m);
   }
-  actions_.assign(mission_.agents.size(), 0);
   engine_ = std::make_unique<MissionEngine>(mission_, setup.planner, setup.planner_params, setup.seed);
   objects_ = draw_truth(truth_prior_, motion_, mission_.workspace, truth_rng_);
 }
@@ -65,7 +76,8 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
   if (t_ > 0) {
     deaths_ += apply_survival(objects_, world_survival_, truth_rng_);
     move_truth(objects_, motion_, mission_.workspace, truth_rng_);
-    for (std::size_t i = 0; i < agents_.size(); ++i) positions_[i] = agents_[i].step(positions_[i], actions_[i]);
+    for (std::size_t i = 0; i < agents_.size(); ++i)
+      positions_[i] = next_position(engine_step_.agents[i], engine_step_.planned_at, t_ - 1, agents_[i]);
   }
   rec.scans.t = t_;
   const std::vector<Vec2> truth_m = positions(objects_);
@@ -82,7 +94,6 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
   rec.hypotheses = engine_step_.hypotheses;
   rec.replanned = engine_step_.replanned;
   rec.agents = engine_step_.agents;
-  for (std::size_t i = 0; i < agents_.size(); ++i) actions_[i] = rec.agents[i].action;
   rec.truth = objects_;
   rec.search = engine_step_.search;
   if (t90_ < 0 && rec.search.p_all_found >= 0.9) t90_ = t_;
@@ -91,7 +102,10 @@ const StepRecord& Simulation::step(const std::atomic<bool>* cancel) {
 
   if (rec.replanned) {
     ++plans_;
-    for (const auto& a : rec.agents) stays_ += a.action == 0 ? 1 : 0;
+    for (std::size_t i = 0; i < rec.agents.size(); ++i) {
+      const double step_m = agents_[i].params().speed_mps * mission_.motion.dt;
+      stays_ += hovers(rec.agents[i], step_m, engine_->planner().replan_interval()) ? 1 : 0;
+    }
   }
 
   std::vector<std::pair<std::string, Vec2>> truth_pts, est_pts, other_pts;

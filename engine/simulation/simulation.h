@@ -67,7 +67,9 @@ struct SimulationSummary {
   double ospa2_all_final = 0.0;    ///< final OSPA(2) on every estimated track
   double ospa2_found_final = 0.0;  ///< final OSPA(2) on the found (GM) tracks only
   int plans = 0;                   ///< planning steps
-  double stay_fraction = 0.0;      ///< share of the agents' plans that chose "stay"
+  /// Share of the agents' plans that hover where the agent is: "stay", or a path that keeps it
+  /// within a step's flight of where it planned over the replanning interval.
+  double stay_fraction = 0.0;
   /// First time step at which P(all found) (the search readout) reached 0.9 and 0.95; -1
   /// when it never did.
   int t_all_found_90 = -1, t_all_found_95 = -1;
@@ -123,7 +125,6 @@ class Simulation {
   EngineStep engine_step_;
   std::vector<TruthObject> objects_;
   std::vector<Vec2> positions_;
-  std::vector<Action> actions_;
   int t_ = 0;
   int duration_ = 0;
   Ospa2Accumulator ospa_;

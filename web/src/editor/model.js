@@ -24,7 +24,7 @@ export const DEFAULTS = Object.freeze({
   motion: { sigma: 0.1 },
 });
 
-export const PLANNERS = ['unisat', 'multiobjective', 'multiobjective-informed', 'lawnmower', 'random'];
+export const PLANNERS = ['unisat', 'unisat-paper', 'unisat-tree', 'multiobjective', 'multiobjective-informed', 'lawnmower', 'random'];
 
 const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
 
