@@ -61,12 +61,21 @@ void BeliefRollout::set_cloud(Component& c, std::shared_ptr<const ParticleCloud>
   }
 }
 
-ParticlesInView BeliefRollout::in_view(const Component& c, const Vec2& agent, const SensorModel& sensor) const {
+const BeliefRollout::Component::View& BeliefRollout::in_view(Component& c, const Vec2& agent,
+                                                               const SensorModel& sensor) const {
+  static const Component::View none{nullptr, nullptr, Vec2::Zero(), std::make_shared<const ParticlesInView>(),
+                                    std::make_shared<const std::vector<double>>()};
   const double R = sensor.params().r_out;
   if (!c.cloud || agent.x() + R < c.box[0] || agent.x() - R > c.box[1] || agent.y() + R < c.box[2] ||
       agent.y() - R > c.box[3])
-    return {};
-  return particles_in_view(*c.cloud, agent, sensor);
+    return none;
+  Component::View& v = c.view;
+  if (v.seen && v.cloud == c.cloud && v.sensor == &sensor && v.at_m == agent) return v;
+  auto seen = std::make_shared<ParticlesInView>(particles_in_view(*c.cloud, agent, sensor));
+  auto log_miss = std::make_shared<std::vector<double>>(seen->size());
+  for (std::size_t k = 0; k < seen->size(); ++k) (*log_miss)[k] = safe_log(1.0 - seen->p_d[k]);
+  v = Component::View{c.cloud, &sensor, agent, std::move(seen), std::move(log_miss)};
+  return v;
 }
 
 void BeliefRollout::refresh_gm(Component& c) const {
@@ -104,6 +113,27 @@ double BeliefRollout::entropy() {
     h += c.h();
   }
   return h;
+}
+
+std::vector<double> BeliefRollout::entropies() {
+  std::vector<double> out;
+  out.reserve(comps_.size());
+  for (auto& c : comps_) {
+    fresh(c);
+    out.push_back(c.h());
+  }
+  return out;
+}
+
+double BeliefRollout::reduction_from(const std::vector<double>& h_seen) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < comps_.size(); ++k) {
+    Component& c = comps_[k];
+    if (!c.observed) continue;
+    fresh(c);
+    d += h_seen[k] - c.h();
+  }
+  return d;
 }
 
 const std::vector<BeliefRollout::Component>& BeliefRollout::components() {
@@ -145,7 +175,10 @@ double BeliefRollout::observe_ideal(const Vec2& agent, const SensorModel& s) {
   for (auto& c : comps_) {
     const Vec2 z = c.est_state.head<2>();
     const bool detect = c.estimated && s.p_d(agent, z.x(), z.y()) > 0.0;
-    const ParticlesInView seen = in_view(c, agent, s);
+    // A copy of the view's pointers: the update below may replace the cloud (and so the view).
+    const Component::View view = in_view(c, agent, s);
+    const ParticlesInView& seen = *view.seen;
+    const std::vector<double>& log_miss = *view.log_miss;
     bool gm_in_view = false;
     std::vector<double> gm_pd(c.gm.size());
     for (std::size_t k = 0; k < c.gm.size(); ++k) {
@@ -154,6 +187,7 @@ double BeliefRollout::observe_ideal(const Vec2& agent, const SensorModel& s) {
     }
     if (seen.empty() && !gm_in_view) continue;  // nothing under the sensor, nothing changes
     fresh(c);
+    c.observed = true;
     const double before = c.h();
 
     if (detect) {
@@ -218,8 +252,8 @@ double BeliefRollout::observe_ideal(const Vec2& agent, const SensorModel& s) {
           const auto i = static_cast<std::size_t>(seen.index[k]);
           const double w = std::exp(lw[i]), pd = seen.p_d[k], f = 1.0 - pd;
           detect_mass += w * pd;
-          in_terms += w * pd * lw[i] - (f > 0.0 ? w * f * std::log(f) : 0.0);
-          (*nw)[i] += safe_log(f);
+          in_terms += w * pd * lw[i] - (f > 0.0 ? w * f * log_miss[k] : 0.0);
+          (*nw)[i] += log_miss[k];
         }
         eta_s = std::max(0.0, 1.0 - detect_mass);
         if (eta_s > 0.0) {

@@ -41,6 +41,13 @@ class BeliefRollout {
 
   /// h(X) of the rolled-out LMB.
   double entropy();
+  /// The entropy of every component, in component order (refreshed).
+  std::vector<double> entropies();
+  /// sum over the components an observation has changed in this rollout of h_seen(k) - h(k):
+  /// with `h_seen` the entropies of the same rollout predicted the same way and never observed
+  /// (entropies() of it), h(X) = sum_k h_seen(k) - this, exactly in exact arithmetic, at the
+  /// cost of the observed components only (every other one is its prediction, h = h_seen).
+  double reduction_from(const std::vector<double>& h_seen);
   /// Prediction by `steps` time steps.
   void predict(int steps);
   /// PIMS update for an agent at `agent_m`; returns the entropy reduction h(before) - h(after).
@@ -67,7 +74,21 @@ class BeliefRollout {
     /// A PIMS detection updated it in this rollout: the filter would hold it as a found
     /// object (its cloud concentrated about the detection, converted to a GM track).
     bool detected = false;
+    /// An observation (a detection or a negative one) changed it in this rollout: else it is
+    /// its prediction alone.
+    bool observed = false;
     Vec4 est_state = Vec4::Zero();               ///< the estimated state (PIMS detection at its position)
+    /// The particles of `cloud` a sensor saw from where it last looked, with log(1 - P_D) of
+    /// each: the clouds do not move in a rollout, so a path that hovers (or holds its end
+    /// point) looks at the same particles again and reuses them.
+    struct View {
+      std::shared_ptr<const ParticleCloud> cloud;  ///< held, so that its address is not reused
+      const SensorModel* sensor = nullptr;
+      Vec2 at_m = Vec2::Zero();
+      std::shared_ptr<const ParticlesInView> seen;
+      std::shared_ptr<const std::vector<double>> log_miss;
+    };
+    View view;
     double h() const { return label_entropy(r, H); }  ///< requires !stale
     const std::vector<double>& weights() const { return log_w ? *log_w : cloud->log_w; }
   };
@@ -76,7 +97,9 @@ class BeliefRollout {
 
  private:
   void set_cloud(Component& c, std::shared_ptr<const ParticleCloud> cloud) const;
-  ParticlesInView in_view(const Component& c, const Vec2& agent_m, const SensorModel& sensor) const;
+  /// The particles of c's cloud under `sensor` at agent_m (none without a cloud or when the
+  /// disc misses its box), cached in c.view.
+  const Component::View& in_view(Component& c, const Vec2& agent_m, const SensorModel& sensor) const;
   void refresh_gm(Component& c) const;
   void refresh_h(Component& c) const;
   void fresh(Component& c) const;  ///< recomputes a stale component's entropies

@@ -2,8 +2,50 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 
 namespace unisat {
+namespace {
+
+/// The rollout predicted to every sample point at `points` (steps after planning, increasing)
+/// and never observed: each point's component entropies and their sum. Every candidate's
+/// rollout predicts the same way, so a component no observation of it changed has the same
+/// entropy as here, and the posterior form's h(X_j | Z) is total[j] minus what the observed
+/// components lost (BeliefRollout::reduction_from): the unobserved ones cost nothing.
+struct Unseen {
+  std::vector<int> points;
+  std::vector<std::vector<double>> h;
+  std::vector<double> total;
+
+  Unseen(BeliefRollout b, std::vector<int> at) : points(std::move(at)) {
+    int last = 0;
+    for (int j : points) {
+      b.predict(j - last);
+      last = j;
+      h.push_back(b.entropies());
+      double sum = 0.0;
+      for (double x : h.back()) sum += x;
+      total.push_back(sum);
+    }
+  }
+  /// The index of sample point `at`.
+  std::size_t index(int at) const {
+    return static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), at) - points.begin());
+  }
+  /// -h(X_at | Z) of `b` at sample point `at`: the posterior form's term.
+  double posterior_term(BeliefRollout& b, int at) const {
+    const std::size_t i = index(at);
+    return -(total[i] - b.reduction_from(h[i]));
+  }
+};
+
+std::vector<int> regular_points(int interval, int horizon) {
+  std::vector<int> out;
+  for (int j = interval; j <= horizon; j += interval) out.push_back(j);
+  return out;
+}
+
+}  // namespace
 
 UnisatPlanner::UnisatPlanner(const Mission& mission, const PlannerParams& params, UnisatCandidates candidates)
     : mission_(mission),
@@ -57,22 +99,21 @@ PlanResult UnisatPlanner::plan(const PlanRequest& req, const std::atomic<bool>* 
   const auto self = static_cast<std::size_t>(req.agent);
   const BeliefRollout start = rollout_from(req, mission_, motion_, sensors_[self]);
   if (candidates_ == UnisatCandidates::Tree) return plan_tree(req, start, cancel);
+  int horizon = params_.horizon;
+  std::vector<PathCandidate> paths = candidates_ == UnisatCandidates::Goals
+                                         ? goal_paths(req, horizon)
+                                         : straight_paths(agents_[self], req.agent_m, params_.horizon);
+  const bool posterior = reward() == UnisatReward::PosteriorEntropy;
+  std::optional<Unseen> unseen;
+  if (posterior) unseen.emplace(start, regular_points(params_.sample_interval, horizon));
   const auto evaluator = [&]() -> PointEvaluator {
-    return [&, b = start, posterior = reward() == UnisatReward::PosteriorEntropy](
-               PlanCandidate& c, const Vec2& u, int steps, int at) mutable {
+    return [&, b = start](PlanCandidate& c, const Vec2& u, int steps, int at) mutable {
       b.predict(steps);
       const double reduction = observe_team(b, req, u, at, sensors_);
-      c.value += posterior ? -b.entropy() : reduction;
+      c.value += posterior ? unseen->posterior_term(b, at) : reduction;
     };
   };
-  PlanResult res;
-  if (candidates_ == UnisatCandidates::Goals) {
-    int horizon = params_.horizon;
-    std::vector<PathCandidate> paths = goal_paths(req, horizon);
-    res = evaluate_paths(std::move(paths), horizon, params_, cancel, evaluator);
-  } else {
-    res = evaluate_trajectories(agents_[self], params_, req.agent_m, cancel, evaluator);
-  }
+  PlanResult res = evaluate_paths(std::move(paths), horizon, params_, cancel, evaluator);
   res.best = argmax(res.candidates);
   return res;
 }
@@ -88,8 +129,15 @@ PlanResult UnisatPlanner::plan_tree(const PlanRequest& req, const BeliefRollout&
     std::string name;
     double value = 0.0;
     BeliefRollout belief;
+    int at = 0;  ///< the step its belief is predicted to
   };
-  std::vector<Node> level{Node{{}, "", 0.0, start}};
+  // The sample points of every level: si, 2 si, ... within each segment of H steps.
+  std::vector<int> points;
+  for (int depth = 0; depth < params_.tree_depth; ++depth)
+    for (int j = depth * H + si; j <= depth * H + H; j += si) points.push_back(j);
+  std::optional<Unseen> unseen;
+  if (posterior) unseen.emplace(start, points);
+  std::vector<Node> level{Node{{}, "", 0.0, start, 0}};
   std::vector<Node> children;
   for (int depth = 0; depth < params_.tree_depth; ++depth) {
     const int nh = agent.num_actions();
@@ -98,7 +146,8 @@ PlanResult UnisatPlanner::plan_tree(const PlanRequest& req, const BeliefRollout&
     for (const Node& n : level)
       for (int a = 0; a < nh; ++a) {
         const Vec2 from = n.path.empty() ? req.agent_m : n.path.back();
-        Node c{n.path, n.name.empty() ? agent.action_name(a) : n.name + ", " + agent.action_name(a), n.value, n.belief};
+        Node c{n.path, n.name.empty() ? agent.action_name(a) : n.name + ", " + agent.action_name(a), n.value, n.belief,
+               n.at};
         const std::vector<Vec2> seg = agent.trajectory(from, a, H);
         c.path.insert(c.path.end(), seg.begin(), seg.end());
         children.push_back(std::move(c));
@@ -107,16 +156,15 @@ PlanResult UnisatPlanner::plan_tree(const PlanRequest& req, const BeliefRollout&
     const int offset = depth * H;
     parallel_for(static_cast<int>(children.size()), params_.threads, [&](int k) {
       Node& c = children[static_cast<std::size_t>(k)];
-      int last = offset;
       for (int j = offset + si; j <= offset + H; j += si) {
         if (cancel && cancel->load(std::memory_order_relaxed)) {
           stopped = true;
           return;
         }
-        c.belief.predict(j - last);
+        c.belief.predict(j - c.at);
+        c.at = j;
         const double reduction = observe_team(c.belief, req, c.path[static_cast<std::size_t>(j - 1)], j, sensors_);
-        c.value += posterior ? -c.belief.entropy() : reduction;
-        last = j;
+        c.value += posterior ? unseen->posterior_term(c.belief, j) : reduction;
       }
     });
     if (stopped) return PlanResult{PlanStatus::Cancelled, 0, {}};

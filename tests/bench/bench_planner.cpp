@@ -1,6 +1,7 @@
-// Planning and mission benchmarks: one planning step (13 candidates, 4 sample points) on
-// base-config beliefs along a recorded scene, on one thread and on all cores; and the wall
-// time of full simulated missions, flown by one, two and three aircraft.
+// Planning and mission benchmarks: one planning step on base-config beliefs along a recorded
+// scene, on one thread and on all cores (unisat: the 13 straight candidates and the goals over
+// the common horizon; unisat-paper: 13 candidates, 4 sample points; the baseline); and the
+// wall time of full simulated missions, flown by one, two and three aircraft.
 //
 // usage: bench_planner MISSION.json REPORT.json
 #include <algorithm>
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
     req.agent_m = s.agent_m;
     req.lmb = &lmb;
     req.estimates = &est;
-    for (const char* name : {"unisat", "multiobjective"})
+    for (const char* name : {"unisat", "unisat-paper", "multiobjective"})
       for (int threads : {1, cores}) {
         PlannerParams pp;
         pp.threads = threads;
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const PlanResult r = p->plan(req, nullptr);
         times[std::string(name) + "/" + std::to_string(threads)].push_back(ms_since(t0));
-        if (r.candidates.size() != 13) return 1;
+        if (r.candidates.size() < 13) return 1;
       }
   }
   std::printf("%-28s %12s %12s\n", "planning step", "median ms", "max ms");
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
   std::printf("%-28s %12s %12s %12s %12s %12s\n", "full mission (500 steps)", "median s", "max s", "plan rounds",
               "filter ms", "plan ms");
   for (int team : {1, 2, 3})
-    for (const char* name : {"unisat", "multiobjective"}) {
+    for (const char* name : {"unisat", "unisat-paper", "multiobjective"}) {
       std::vector<double> secs;
       double rounds = 0, plans = 0, filter_s = 0, plan_s = 0, steps = 0;
       for (std::uint64_t seed = 1; seed <= 5; ++seed) {
