@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """Team sizes against each other in a study run with `unisat bench --team 1,2,3`.
 
-    python3 scripts/study_teams.py RESULTS.json [PLANNER] [--steps T]
+    python3 scripts/study_teams.py RESULTS.json [PLANNER] [--steps T] [--bound 0.9|0.95]
 
 --steps T: the runs' number of steps, for results written without their curves (the
 committed docs/study files) whose config says steps 0 (each scenario's own duration).
 
+--bound: the P(all found) bound whose time is paired (default 0.95; the runs record 0.9 too).
+
 For each scenario and each team size n > 1 against n - 1 (and 1): the paired difference
 (same seed, same world) of the final OSPA(2) on all tracks and of the time until P(all found)
-first reached 0.95, a run that never did counted at its number of steps (censored: the
+first reached the bound, a run that never did counted at its number of steps (censored: the
 difference is then a bound, and the count of runs that reached 0.95 is printed), and of
 P(all found) at the end of the run (results written before runs carried it print "-"), each with
 its 95% margin (Student's t). Then the same pooled over every scenario. A margin that does not
@@ -37,9 +39,12 @@ def mean_ci(d):
     return m, t975(n - 1) * sd / math.sqrt(n)
 
 
+KEY = "t_all_found_95"
+
+
 def t95(r, steps):
-    if r["t_all_found_95"] >= 0:
-        return r["t_all_found_95"]
+    if r[KEY] >= 0:
+        return r[KEY]
     if "ospa2_curve" in r:
         return len(r["ospa2_curve"])
     if steps > 0:
@@ -51,7 +56,12 @@ def main(argv):
     if len(argv) < 2:
         sys.exit(__doc__)
     args = list(argv[1:])
+    global KEY
     steps = 0
+    if "--bound" in args:
+        i = args.index("--bound")
+        KEY = {"0.9": "t_all_found_90", "0.95": "t_all_found_95"}.get(args[i + 1]) or sys.exit("--bound is 0.9 or 0.95")
+        del args[i:i + 2]
     if "--steps" in args:
         i = args.index("--steps")
         steps = int(args[i + 1])
@@ -71,7 +81,8 @@ def main(argv):
             bases.append(base)
     teams = sorted({t for (_, t) in runs})
     pairs = [(n, k) for n in teams for k in teams if k < n and (k == n - 1 or k == 1)]
-    print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=.95, paired':>26s} {'reached':>9s}"
+    bound = ".9" if KEY == "t_all_found_90" else ".95"
+    print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=' + bound + ', paired':>26s} {'reached':>9s}"
           f" {'P(all) at T, paired':>20s}")
     pooled = defaultdict(lambda: ([], [], []))
     for base in bases + ["(pooled)"]:
@@ -91,7 +102,7 @@ def main(argv):
                 pooled[(n, k)][0].extend(d_ospa)
                 pooled[(n, k)][1].extend(d_t)
                 pooled[(n, k)][2].extend(d_p)
-                reached = f"{sum(a[i]['t_all_found_95'] >= 0 for i in common)}/{sum(b[i]['t_all_found_95'] >= 0 for i in common)}"
+                reached = f"{sum(a[i][KEY] >= 0 for i in common)}/{sum(b[i][KEY] >= 0 for i in common)}"
             if len(d_ospa) < 2:
                 continue
             mo, co = mean_ci(d_ospa)

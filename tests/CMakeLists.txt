@@ -181,4 +181,9 @@ if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   set_tests_properties("bench job: the k8s shards merge to the single-process study" PROPERTIES
     TIMEOUT 120 PROCESSORS 2
     ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME "study grid: the map's nine cells, its table and heat map"
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_study_grid.sh")
+  set_tests_properties("study grid: the map's nine cells, its table and heat map" PROPERTIES
+    TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
