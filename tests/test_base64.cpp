@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "api/base64.h"
+#include "api/wire/base64.h"
 
 using unisat::api::base64_decode;
 using unisat::api::base64_encode;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "api/cot.h"
+#include "api/formats/cot.h"
 
 using nlohmann::json;
 using namespace unisat;

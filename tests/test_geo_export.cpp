@@ -1,4 +1,4 @@
-// The geodetic exports of a running server (api/geo_export.h): a mission with an origin gives
+// The geodetic exports of a running server (api/routes/geo_export.h): a mission with an origin gives
 // its tracks as GeoJSON (read back by GDAL's ogrinfo) and as CoT events, and its plan as
 // GeoJSON; a mission without one is 409, bad formats 422, unknown ticks 404.
 #include <catch2/catch.hpp>
@@ -11,7 +11,7 @@
 #include <regex>
 #include <sstream>
 
-#include "api/cot.h"
+#include "api/formats/cot.h"
 #include "cli_runner.h"
 #include "http_client.h"
 #include "mission_helpers.h"

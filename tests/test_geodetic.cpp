@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "api/geodetic.h"
+#include "api/formats/geodetic.h"
 
 using nlohmann::json;
 using namespace unisat;

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <string>
 
-#include "api/tracks_geojson.h"
+#include "api/formats/tracks_geojson.h"
 #include "cli_runner.h"
 
 using nlohmann::json;

@@ -1,6 +1,6 @@
 // The network front (server/http/http_server.h) against a real server on a loopback port with toy
 // handlers: the request as handlers see it, limits, keep-alive and pipelining, late, dropped
-// and failing handlers, the WebSocket queues of api/ws_connection.h, and shutdown. Timing
+// and failing handlers, the WebSocket queues of api/routes/ws_connection.h, and shutdown. Timing
 // bounds are generous liveness bounds, not performance claims.
 #include <catch2/catch.hpp>
 
@@ -20,8 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "api/http_message.h"
-#include "api/ws_connection.h"
+#include "api/routes/http_message.h"
+#include "api/routes/ws_connection.h"
 #include "http_client.h"
 #include "server/http/http_server.h"
 
@@ -164,7 +164,7 @@ HttpServer::HttpHandler no_http() {
 
 }  // namespace
 
-// ---- api/http_message ----
+// ---- api/routes/http_message ----
 
 TEST_CASE("problem() is an RFC 9457 problem+json with the status's reason phrase", "[http]") {
   const HttpResponse p = problem(422, "must be positive", "/clusters/0/weight");

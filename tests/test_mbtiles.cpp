@@ -1,4 +1,4 @@
-// Offline basemaps (db/mbtiles.h, server/runtime/basemap_set.h, api/basemap_routes.h): an
+// Offline basemaps (db/mbtiles.h, server/runtime/basemap_set.h, api/routes/basemap_routes.h): an
 // MBTiles file made here with GDAL (gdal_translate -of MBTILES on a generated raster, gdaladdo
 // for the zoom levels) is served by `unisat serve --basemap` at /tiles/{z}/{x}/{y} (XYZ, the
 // file's TMS rows flipped) byte for byte, with its content type and caching headers, 404

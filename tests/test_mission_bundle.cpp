@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "api/mission_bundle.h"
-#include "api/mission_json.h"
+#include "api/wire/mission_bundle.h"
+#include "api/wire/mission_json.h"
 
 using nlohmann::json;
 using namespace unisat;
@@ -46,7 +46,7 @@ json moments(const std::string& label, const char* kind, double r, double x, dou
           {"cov", {{25.0, 1.5}, {1.5, 36.0}}}};
 }
 
-/// A tick message of the stream's shape (api/tick_json.h).
+/// A tick message of the stream's shape (api/wire/tick_json.h).
 json tick_message(int t, bool with_ospa2) {
   json j{{"type", "tick"},
          {"t", t},
@@ -68,7 +68,7 @@ json tick_message(int t, bool with_ospa2) {
   return j;
 }
 
-/// A plan in force (api/tick_json.h) whose one candidate flies `path`.
+/// A plan in force (api/wire/tick_json.h) whose one candidate flies `path`.
 json plan(const json& path) {
   return {{"planned_at", 0},
           {"from", {600.0, 600.25}},

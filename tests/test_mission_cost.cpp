@@ -9,8 +9,8 @@
 #include <chrono>
 #include <fstream>
 
-#include "api/mission_request.h"
-#include "api/scenario_json.h"
+#include "api/wire/mission_request.h"
+#include "api/wire/scenario_json.h"
 #include "cli_runner.h"
 #include "cost_definitions.h"
 #include "engine/loop/mission_cost.h"

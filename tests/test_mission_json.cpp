@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 
 using nlohmann::json;
 using unisat::AssociationMethod;

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <vector>
 
-#include "api/geodetic.h"
-#include "api/mission_request.h"
+#include "api/formats/geodetic.h"
+#include "api/wire/mission_request.h"
 #include "engine/models/workspace.h"
 
 using nlohmann::json;

@@ -1,4 +1,4 @@
-// The OpenAPI document (api/openapi.json, served at /api/v1/openapi.json) against the server:
+// The OpenAPI document (api/routes/openapi.json, served at /api/v1/openapi.json) against the server:
 // its paths and methods are exactly the router's routes, it lints clean with Redocly, and every
 // documented route of a real `unisat serve` answers a status the document lists, with a body
 // of the documented media type and schema.
@@ -23,15 +23,15 @@
 #include <variant>
 #include <vector>
 
-#include "api/basemap_routes.h"
-#include "api/mission_routes.h"
-#include "api/router.h"
+#include "api/routes/basemap_routes.h"
+#include "api/routes/mission_routes.h"
+#include "api/routes/router.h"
 #include "cli_runner.h"
 #include "db/store.h"
 #include "http_client.h"
-#include "server/telemetry/metrics.h"
 #include "server/runtime/basemap_set.h"
 #include "server/runtime/mission_manager.h"
+#include "server/telemetry/metrics.h"
 #include "server_process.h"
 
 using nlohmann::json;

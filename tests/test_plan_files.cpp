@@ -1,4 +1,4 @@
-// The plan as autopilot files (api/plan_files.h): a QGroundControl .plan and the QGC WPL 110
+// The plan as autopilot files (api/formats/plan_files.h): a QGroundControl .plan and the QGC WPL 110
 // text, from the same geodetic conversion as GeoJSON. Their waypoints go back to the plan's
 // local metres within 1 cm; the .plan has the documented structure (file type, version, items
 // with command 16 and frame 3); the WPL parses line by line with 12 tab-separated fields; and
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "api/geodetic.h"
-#include "api/plan_files.h"
+#include "api/formats/geodetic.h"
+#include "api/formats/plan_files.h"
 #include "http_client.h"
 #include "mission_helpers.h"
 #include "server_process.h"

@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include "api/replay_command.h"
+#include "api/routes/replay_command.h"
 
 using namespace unisat;
 using namespace unisat::api;

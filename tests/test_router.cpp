@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/router.h"
+#include "api/routes/router.h"
 
 using namespace unisat::api;
 

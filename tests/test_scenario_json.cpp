@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "api/mission_json.h"
-#include "api/scenario_json.h"
+#include "api/wire/mission_json.h"
+#include "api/wire/scenario_json.h"
 
 using nlohmann::json;
 using unisat::Cluster;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "api/tracks_csv.h"
+#include "api/formats/tracks_csv.h"
 
 using nlohmann::json;
 using namespace unisat::api;
@@ -17,7 +17,7 @@ json estimate(const std::string& label, const char* kind, double r, double x, do
   return {{"label", label}, {"kind", kind}, {"r", r}, {"mean", {x, y}}, {"cov", std::move(cov)}};
 }
 
-/// A tick message of the stored shape (api/tick_json.h), with the given estimates.
+/// A tick message of the stored shape (api/wire/tick_json.h), with the given estimates.
 json tick(int t, json estimates) {
   return {{"type", "tick"},
           {"t", t},

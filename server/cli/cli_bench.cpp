@@ -12,9 +12,9 @@
 
 #include <unistd.h>
 
-#include "api/mission_request.h"
-#include "api/scenario_json.h"
-#include "api/simulation_json.h"
+#include "api/wire/mission_request.h"
+#include "api/wire/scenario_json.h"
+#include "api/wire/simulation_json.h"
 #include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 #include "server/cli/svg_plot.h"

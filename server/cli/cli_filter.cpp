@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "api/belief_json.h"
-#include "api/mission_json.h"
+#include "api/wire/belief_json.h"
+#include "api/wire/mission_json.h"
 #include "engine/belief/entropy.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
@@ -103,7 +103,7 @@ int run_filter(const std::vector<std::string>& argv) {
     const std::string where = *scans_path + ":" + std::to_string(line_no);
     nlohmann::json sj = nlohmann::json::parse(line, nullptr, false);
     if (sj.is_discarded()) return fail(where + ": not valid JSON");
-    // A scan line of a team of one, or a team's {"t", "scans": [...]} (api/mission_json.h).
+    // A scan line of a team of one, or a team's {"t", "scans": [...]} (api/wire/mission_json.h).
     auto scan = api::team_scan_from_json(sj, mission);
     if (auto* e = std::get_if<ParamError>(&scan)) return fail(where + ": " + e->field + ": " + e->reason);
     StepSummary summary;

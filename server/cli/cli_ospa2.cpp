@@ -13,7 +13,7 @@
 #include <utility>
 #include <variant>
 
-#include "api/json_reader.h"
+#include "api/wire/json_reader.h"
 #include "engine/simulation/ospa2.h"
 #include "server/cli/cli_args.h"
 
@@ -35,7 +35,7 @@ constexpr int kMaxTime = 10'000'000;
 
 int fail(const std::string& msg) { return usage_error("ospa2", kUsage, msg); }
 
-// The readers (api/json_reader.h) throw Bad (a JSON pointer and a reason); read_tracks turns it
+// The readers (api/wire/json_reader.h) throw Bad (a JSON pointer and a reason); read_tracks turns it
 // into the message. A key a track file does not know is reported as an "unknown field".
 using api::json_reader::array;
 using api::json_reader::at_index;

@@ -9,25 +9,25 @@
 #include <filesystem>
 #include <memory>
 
-#include "api/cot.h"
-#include "api/geo_export.h"
-#include "api/basemap_routes.h"
-#include "api/mission_routes.h"
-#include "api/router.h"
+#include "api/formats/cot.h"
+#include "api/routes/basemap_routes.h"
+#include "api/routes/geo_export.h"
+#include "api/routes/mission_routes.h"
+#include "api/routes/router.h"
 #include "db/store.h"
-#include "server/http/auth.h"
-#include "server/runtime/basemap_set.h"
-#include "server/runtime/cot_push.h"
 #include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
+#include "server/cli/serve_config.h"
+#include "server/http/auth.h"
 #include "server/http/front.h"
 #include "server/http/http_server.h"
+#include "server/http/origin_policy.h"
+#include "server/http/static_files.h"
+#include "server/runtime/basemap_set.h"
+#include "server/runtime/cot_push.h"
+#include "server/runtime/mission_manager.h"
 #include "server/telemetry/log_format.h"
 #include "server/telemetry/metrics.h"
-#include "server/http/origin_policy.h"
-#include "server/runtime/mission_manager.h"
-#include "server/cli/serve_config.h"
-#include "server/http/static_files.h"
 
 namespace unisat::cli {
 namespace {
@@ -232,7 +232,7 @@ int run_serve(const std::vector<std::string>& argv) {
     mopts.limits.on_tick = [push = cot.get()](const std::string& id, const api::MissionRequest& req,
                                               const nlohmann::json& tick) {
       // A live feed: the events carry the time they are sent (the tick was just stored), where
-      // an export of a stored tick carries the tick's own time (api/geo_export.h).
+      // an export of a stored tick carries the tick's own time (api/routes/geo_export.h).
       if (req.origin)
         push->send(api::cot_events(*req.origin, tick, {id, req.scenario.mission.name}, server::now_ms(),
                                    api::kCotStaleSeconds));

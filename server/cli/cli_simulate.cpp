@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "api/scenario_json.h"
-#include "api/simulation_json.h"
+#include "api/wire/scenario_json.h"
+#include "api/wire/simulation_json.h"
 #include "server/cli/budget_flags.h"
 #include "server/cli/cli_args.h"
 

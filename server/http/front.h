@@ -4,13 +4,13 @@
 // tests/fuzz/fuzz_http_front.cpp drives the same front through a real socket.
 #pragma once
 
-#include "api/http_message.h"
-#include "api/router.h"
-#include "api/ws_connection.h"
+#include "api/routes/http_message.h"
+#include "api/routes/router.h"
+#include "api/routes/ws_connection.h"
 #include "server/http/auth.h"
-#include "server/telemetry/metrics.h"
 #include "server/http/origin_policy.h"
 #include "server/http/static_files.h"
+#include "server/telemetry/metrics.h"
 
 namespace unisat::server {
 

@@ -23,8 +23,8 @@
 #include <string>
 #include <string_view>
 
-#include "api/http_message.h"
-#include "api/ws_connection.h"
+#include "api/routes/http_message.h"
+#include "api/routes/ws_connection.h"
 
 namespace unisat::server {
 
@@ -39,7 +39,7 @@ struct HttpServerOptions {
   std::size_t max_header_bytes = 16u << 10;
   std::chrono::milliseconds read_timeout{30000};
   std::size_t max_connections = 1024;
-  // WebSocket client queues (api/ws_connection.h).
+  // WebSocket client queues (api/routes/ws_connection.h).
   std::size_t ws_event_cap = 1024;
   std::size_t ws_channel_depth = 64;  ///< pending frames per channel
   std::chrono::milliseconds ws_write_timeout{10000};

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <utility>
 
-#include "api/base64.h"
+#include "api/wire/base64.h"
 #include "server/http/ws_session.h"
 
 namespace unisat::server {

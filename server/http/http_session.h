@@ -25,8 +25,8 @@
 #include <optional>
 #include <string>
 
-#include "api/http_message.h"
-#include "api/ws_connection.h"
+#include "api/routes/http_message.h"
+#include "api/routes/ws_connection.h"
 #include "server/http/server_core.h"
 
 namespace unisat::server {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "api/http_message.h"
+#include "api/routes/http_message.h"
 
 namespace unisat::server {
 

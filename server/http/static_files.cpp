@@ -24,7 +24,7 @@ bool StaticFiles::handles(const api::HttpRequest& req) {
   if (req.method != "GET" && req.method != "HEAD") return false;
   const std::string& p = req.path;
   if (p == "/api" || p.rfind("/api/", 0) == 0) return false;
-  if (p.rfind("/tiles/", 0) == 0) return false;  // the basemap's tiles (api/basemap_routes.h)
+  if (p.rfind("/tiles/", 0) == 0) return false;  // the basemap's tiles (api/routes/basemap_routes.h)
   return p != "/healthz" && p != "/readyz" && p != "/metrics";
 }
 

@@ -1,5 +1,5 @@
 // One accepted WebSocket: the handshake, the read loop that feeds on_text, and the bounded
-// outgoing queues of api/ws_connection.h. The route handlers never hold this object: on_open
+// outgoing queues of api/routes/ws_connection.h. The route handlers never hold this object: on_open
 // gets a WsConnection handle that reaches the session through a weak pointer and the server's
 // gate, so a handle kept after the connection or the server is gone is harmless.
 //
@@ -27,7 +27,7 @@
 #include <mutex>
 #include <string>
 
-#include "api/ws_connection.h"
+#include "api/routes/ws_connection.h"
 #include "server/http/server_core.h"
 
 namespace unisat::server {

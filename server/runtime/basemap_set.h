@@ -1,6 +1,6 @@
 // The offline basemaps of `unisat serve --basemap A.mbtiles[,B.mbtiles...]`: every file opened
 // and validated at start (db/mbtiles.h), each named by its file's stem, served by
-// api/basemap_routes.h.
+// api/routes/basemap_routes.h.
 #pragma once
 
 #include <memory>
@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-#include "api/basemap_service.h"
+#include "api/routes/basemap_service.h"
 #include "db/mbtiles.h"
 
 namespace unisat::server {

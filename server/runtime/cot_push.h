@@ -1,6 +1,6 @@
 // The Cursor on Target push (`unisat serve --cot-push udp://HOST:PORT` or tcp://HOST:PORT):
 // after every stored tick of a mission with a geodetic origin, its tracks' CoT events
-// (api/cot.h) go to one configured receiver (a TAK server, a ground station's CoT input).
+// (api/formats/cot.h) go to one configured receiver (a TAK server, a ground station's CoT input).
 // UDP: one datagram per event. TCP: one connection, events written one after the other,
 // reconnected after a second when it breaks. Sending never blocks a mission: events are
 // queued to the pusher's own thread, at most kQueueCap messages, the oldest dropped beyond

@@ -1,8 +1,8 @@
 #include "server/runtime/mission_manager.h"
 
-#include "api/mission_bundle.h"
-#include "api/tracks_csv.h"
-#include "api/areas_csv.h"
+#include "api/formats/areas_csv.h"
+#include "api/formats/tracks_csv.h"
+#include "api/wire/mission_bundle.h"
 
 #include <spdlog/spdlog.h>
 

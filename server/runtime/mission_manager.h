@@ -15,13 +15,13 @@
 #include <mutex>
 #include <string>
 
-#include "api/mission_service.h"
+#include "api/routes/mission_service.h"
 #include "db/store.h"
-#include "server/telemetry/metrics.h"
+#include "engine/loop/mission_cost.h"
 #include "server/runtime/mission_session.h"
 #include "server/runtime/replay_session.h"
 #include "server/runtime/tick_watchdog.h"
-#include "engine/loop/mission_cost.h"
+#include "server/telemetry/metrics.h"
 
 namespace unisat::server {
 

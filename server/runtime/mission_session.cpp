@@ -9,7 +9,7 @@
 #include <ctime>
 #include <new>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "engine/core/cancel.h"
 #include "server/runtime/tick_watchdog.h"
 

@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "api/mission_service.h"
-#include "api/tick_json.h"
+#include "api/routes/mission_service.h"
+#include "api/wire/tick_json.h"
 #include "db/store.h"
 #include "engine/loop/mission_engine.h"
 #include "engine/simulation/simulation.h"
@@ -52,7 +52,7 @@ std::int64_t now_ms();
 std::string iso_time(std::int64_t ms);
 /// Particle samples of a stored tick: the rows, with each label's r from the tick's LMB.
 std::vector<api::ParticleSample> stored_samples(const nlohmann::json& tick, const std::vector<db::ParticleRow>& rows);
-/// The mission resource of a stored row (api/mission_service.h); `duration` in steps,
+/// The mission resource of a stored row (api/routes/mission_service.h); `duration` in steps,
 /// `rerun_of` the mission it re-runs or "".
 nlohmann::json mission_resource(const db::MissionRow& row, int duration, const std::string& rerun_of = "");
 
@@ -66,7 +66,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   ~MissionSession();
 
   const std::string& id() const { return id_; }
-  /// The mission resource (api/mission_service.h).
+  /// The mission resource (api/routes/mission_service.h).
   nlohmann::json resource() const;
   std::string state() const;
   const api::MissionRequest& request() const { return req_; }

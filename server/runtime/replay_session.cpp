@@ -9,9 +9,9 @@
 #include <climits>
 #include <cmath>
 
-#include "api/tick_json.h"
-#include "server/telemetry/log_format.h"
+#include "api/wire/tick_json.h"
 #include "server/runtime/mission_session.h"
+#include "server/telemetry/log_format.h"
 
 namespace unisat::server {
 

@@ -1,7 +1,7 @@
 // A replay of one mission's stored ticks on one WebSocket: the same tick messages (channel 0)
 // and particle frames (channel 1) the live stream sent, read from the database only, paced by
 // mission time (speed 1 = one tick per dt seconds; live missions may skip t, and the gap is
-// kept). The client steers it with commands (api/replay_command.h): pause, resume, seek to a
+// kept). The client steers it with commands (api/routes/replay_command.h): pause, resume, seek to a
 // tick or a time, speed, direction. Every command is answered by a status event:
 //   {"type": "replay", "state": "playing" | "paused" | "ended", "t": T | null, "time": S | null,
 //    "speed", "direction": "forward" | "reverse", "first": T | null, "last": T | null}
@@ -19,8 +19,8 @@
 #include <optional>
 #include <string>
 
-#include "api/mission_service.h"
-#include "api/replay_command.h"
+#include "api/routes/mission_service.h"
+#include "api/routes/replay_command.h"
 #include "db/store.h"
 
 namespace unisat::server {

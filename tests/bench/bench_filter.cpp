@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "clutter_scene.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"

@@ -12,7 +12,7 @@
 #include <map>
 #include <thread>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "engine/simulation/simulation.h"
 #include "scene.h"
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "scene.h"
 
 using namespace unisat;

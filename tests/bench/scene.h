@@ -8,11 +8,11 @@
 #include <optional>
 #include <vector>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 
+#include "engine/models/mission.h"
 #include "engine/planning/coverage_path.h"
 #include "engine/simulation/ground_truth.h"
-#include "engine/models/mission.h"
 #include "engine/simulation/sensor_simulator.h"
 
 namespace unisat::bench {

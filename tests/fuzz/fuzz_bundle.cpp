@@ -13,8 +13,8 @@
 #include <utility>
 #include <variant>
 
-#include "api/mission_bundle.h"
-#include "api/mission_request.h"
+#include "api/wire/mission_bundle.h"
+#include "api/wire/mission_request.h"
 #include "param_error_check.h"
 
 namespace {

@@ -43,14 +43,14 @@
 #include <string_view>
 #include <vector>
 
-#include "api/http_message.h"
-#include "api/router.h"
+#include "api/routes/http_message.h"
+#include "api/routes/router.h"
 #include "server/http/auth.h"
 #include "server/http/front.h"
 #include "server/http/http_server.h"
-#include "server/telemetry/metrics.h"
 #include "server/http/origin_policy.h"
 #include "server/http/static_files.h"
+#include "server/telemetry/metrics.h"
 
 namespace {
 

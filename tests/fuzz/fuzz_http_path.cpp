@@ -52,14 +52,14 @@
 #include <string_view>
 #include <vector>
 
-#include "api/http_message.h"
-#include "api/mission_bundle.h"
-#include "api/mission_request.h"
-#include "api/mission_routes.h"
-#include "api/router.h"
+#include "api/routes/http_message.h"
+#include "api/routes/mission_routes.h"
+#include "api/routes/router.h"
+#include "api/wire/mission_bundle.h"
+#include "api/wire/mission_request.h"
 #include "db/store.h"
-#include "server/telemetry/metrics.h"
 #include "server/runtime/mission_manager.h"
+#include "server/telemetry/metrics.h"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <variant>
 
-#include "api/geodetic.h"
-#include "api/mission_request.h"
+#include "api/formats/geodetic.h"
+#include "api/wire/mission_request.h"
 #include "param_error_check.h"
 
 namespace {

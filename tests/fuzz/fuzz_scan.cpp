@@ -11,7 +11,7 @@
 #include <string>
 #include <variant>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "param_error_check.h"
 
 namespace {

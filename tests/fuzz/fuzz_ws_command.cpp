@@ -15,7 +15,7 @@
 #include <string_view>
 #include <variant>
 
-#include "api/replay_command.h"
+#include "api/routes/replay_command.h"
 #include "param_error_check.h"
 
 namespace {

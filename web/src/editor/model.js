@@ -6,7 +6,7 @@
 import { axesFromCov, covFromAxes } from './geometry.js';
 import { newTeam, putTeam, takeTeam } from './team.js';
 
-// The defaults of api/openapi.json (CustomMissionDefinition and its parts).
+// The defaults of api/routes/openapi.json (CustomMissionDefinition and its parts).
 export const DEFAULTS = Object.freeze({
   name: 'mission',
   source: 'simulated',

@@ -1,6 +1,6 @@
 // The mission's geodetic origin typed in the editor (the definition's "origin": {lat, lon, alt},
 // docs/mission-format.md): latitude and longitude (decimal degrees, as positions.js reads them)
-// and altitude (m, -1000 to 100000 as api/geodetic.cpp checks it; empty = 0), applied when a
+// and altitude (m, -1000 to 100000 as api/formats/geodetic.cpp checks it; empty = 0), applied when a
 // field is committed (Enter or leaving it) with both latitude and longitude given, and a "Clear
 // origin" button (emptying both latitude and longitude clears it too). A bad value is refused
 // beside the fields with a message naming it, and nothing changes. Setting or clearing it keeps

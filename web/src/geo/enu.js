@@ -1,6 +1,6 @@
 // The mission's local frame in the browser: metres (x east, y north) on the tangent plane at
 // a geodetic origin {lat, lon, alt}, with the same exact WGS84 formulas as the server's
-// api/geodetic.h (geodetic <-> ECEF <-> ENU; a 2-D position sits on the plane z = 0, and a
+// api/formats/geodetic.h (geodetic <-> ECEF <-> ENU; a 2-D position sits on the plane z = 0, and a
 // latitude/longitude goes to the plane's point on its ellipsoid normal), so a place read from
 // a file or shown on the map is where the server's GeoJSON puts it.
 const A = 6378137.0;
