@@ -3,7 +3,7 @@
 #   docker build -f docker/Dockerfile -t unisat:0.1.0 .
 # or, without a Docker daemon, `make image` (scripts/image.sh: buildah, then a smoke test)
 # or `docker compose -f docker/compose.yaml up --build`. The build stage runs
-# scripts/build-release.sh, the same script CI runs without Docker (tests/test_packaging.sh
+# scripts/build-release.sh, the same script CI runs without Docker (tests/docker/test_packaging.sh
 # checks that this file builds only through it and that the runtime packages exist).
 
 # ---- build: the release binary and the browser app, installed into /opt/unisat -------------

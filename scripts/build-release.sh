@@ -6,7 +6,7 @@
 #   PREFIX/share/unisat/scenarios/*.json   the built-in scenarios (also embedded in the binary),
 #                                          as files to copy and edit (`--scenario FILE`)
 # The one build script of docker/Dockerfile and CI: the image runs all of it, and
-# tests/test_packaging.sh runs the layout phase on the build tree ctest runs in.
+# tests/docker/test_packaging.sh runs the layout phase on the build tree ctest runs in.
 #
 #   scripts/build-release.sh PREFIX                     configure, build, install the layout
 #   scripts/build-release.sh --configure-only           configure only

@@ -7,35 +7,38 @@ include(Catch)
 # benchmarks -O3.
 set(UNISAT_TEST_OPT -O0)
 
-add_library(unisat_catch_main OBJECT catch_main.cpp)
+add_library(unisat_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(unisat_catch_main PUBLIC Catch2::Catch2)
 target_compile_options(unisat_catch_main PRIVATE ${UNISAT_TEST_OPT})
 
 # The tests' HTTP and WebSocket clients (http_client.h), compiled once: Beast's templates cost
 # ~45 s of compile time in each test file that instantiated them under the sanitizers.
 find_package(Boost 1.74 REQUIRED)
-add_library(unisat_test_client STATIC http_client.cpp)
+add_library(unisat_test_client STATIC support/http_client.cpp)
 target_link_libraries(unisat_test_client PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                                          PRIVATE unisat_warnings)
+target_include_directories(unisat_test_client PUBLIC ${PROJECT_SOURCE_DIR})
 if(UNISAT_SANITIZE)
   # -O0 like the test files: at -O2 under the sanitizers it took 160 s to compile (two compiles
   # at once, measured). The Release tree keeps -O3: the benchmarks' WebSocket viewers use it.
   target_compile_options(unisat_test_client PRIVATE -O0)
 endif()
 
-# One test executable per component, named after it.
-function(unisat_test name)
+# One test executable per component, named after it; registered by its path under tests/ without
+# ".cpp" (engine/belief/test_lmb), the target and the ctest prefix are the file's name (test_lmb).
+function(unisat_test path)
+  get_filename_component(name ${path} NAME)
   # ctest splits a test name at ';' into entries whose filters match nothing (and pass).
-  file(STRINGS ${name}.cpp _semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  file(STRINGS ${path}.cpp _semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
   if(_semicolon_names)
-    message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name contains ';' (ctest would split it)")
+    message(FATAL_ERROR "tests/${path}.cpp: a TEST_CASE name contains ';' (ctest would split it)")
   endif()
   # A name starting with '-' is taken by Catch for an option: the test prints its usage and passes.
-  file(STRINGS ${name}.cpp _dash_names REGEX "TEST_CASE\\(\"-")
+  file(STRINGS ${path}.cpp _dash_names REGEX "TEST_CASE\\(\"-")
   if(_dash_names)
-    message(FATAL_ERROR "tests/${name}.cpp: a TEST_CASE name starts with '-' (Catch would read it as an option)")
+    message(FATAL_ERROR "tests/${path}.cpp: a TEST_CASE name starts with '-' (Catch would read it as an option)")
   endif()
-  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
+  add_executable(${name} ${path}.cpp $<TARGET_OBJECTS:unisat_catch_main>)
   target_link_libraries(${name} PRIVATE unisat_cli unisat_test_client Catch2::Catch2 unisat_warnings)
   target_compile_definitions(${name} PRIVATE UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              UNISAT_BINARY="$<TARGET_FILE:unisat>")
@@ -49,71 +52,72 @@ function(unisat_test name)
 endfunction()
 
 foreach(t
-    test_assignment
-    test_association
-    test_base64
-    test_belief_init
-    test_candidate_paths
-    test_cli_bench
-    test_cli_filter
-    test_cli_ospa2
-    test_cot
-    test_cot_push
-    test_entropy
-    test_faults
-    test_geo_export
-    test_geodetic
-    test_geojson
-    test_glmb_filter
-    test_history
-    test_hostile_input
-    test_http_server
-    test_lmb
-    test_mbtiles
-    test_mission_bundle
-    test_mission_cost
-    test_mission_json
-    test_mission_request
-    test_models
-    test_monte_carlo
-    test_murty
-    test_openapi
-    test_plan_files
-    test_planner
-    test_team_planner
-    test_polygon
-    test_ospa2
-    test_replay_command
-    test_router
-    test_scenario_json
-    test_search_areas
-    test_search_readout
-    test_serve_config
-    test_server
-    test_simulation
-    test_spatial_density
-    test_static_files
-    test_store
-    test_tick_watchdog
-    test_tracks_csv
-    test_workspace
+    engine/belief/test_association
+    engine/belief/test_belief_init
+    engine/belief/test_entropy
+    engine/belief/test_glmb_filter
+    engine/belief/test_lmb
+    engine/belief/test_murty
+    engine/belief/test_search_areas
+    engine/core/test_assignment
+    engine/loop/test_mission_cost
+    engine/models/test_models
+    engine/models/test_polygon
+    engine/models/test_spatial_density
+    engine/models/test_workspace
+    engine/planning/test_candidate_paths
+    engine/planning/test_planner
+    engine/planning/test_team_planner
+    engine/simulation/test_monte_carlo
+    engine/simulation/test_ospa2
+    engine/simulation/test_simulation
+    api/formats/test_cot
+    api/formats/test_geodetic
+    api/formats/test_geojson
+    api/formats/test_plan_files
+    api/formats/test_tracks_csv
+    api/routes/test_geo_export
+    api/routes/test_openapi
+    api/routes/test_replay_command
+    api/routes/test_router
+    api/wire/test_base64
+    api/wire/test_mission_bundle
+    api/wire/test_mission_json
+    api/wire/test_mission_request
+    api/wire/test_scenario_json
+    server/cli/test_cli_bench
+    server/cli/test_cli_filter
+    server/cli/test_cli_ospa2
+    server/cli/test_serve_config
+    server/http/test_http_server
+    server/http/test_static_files
+    server/runtime/test_cot_push
+    server/runtime/test_tick_watchdog
+    server/test_faults
+    server/test_history
+    server/test_hostile_input
+    server/test_search_readout
+    server/test_server
+    db/test_mbtiles
+    db/test_store
   )
   unisat_test(${t})
+  get_filename_component(_target ${t} NAME)
   # One precompiled header for every test (same flags): the first test builds it.
   if(UNISAT_PCH AND _unisat_pch_owner)
-    target_precompile_headers(${t} REUSE_FROM ${_unisat_pch_owner})
+    target_precompile_headers(${_target} REUSE_FROM ${_unisat_pch_owner})
   elseif(UNISAT_PCH)
-    target_precompile_headers(${t} PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp> <Eigen/Dense> <string>
+    target_precompile_headers(${_target} PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp> <Eigen/Dense> <string>
                               <vector> <functional> <filesystem>)
-    set(_unisat_pch_owner ${t})
+    set(_unisat_pch_owner ${_target})
   endif()
 endforeach()
 # GCC 12's <regex> (used by test_openapi's schema checker for "pattern") gives a false
 # -Wmaybe-uninitialized in std::function under the sanitizers; it is libstdc++'s, not ours.
-set_source_files_properties(test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(api/routes/test_openapi.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The same false positive from Beast's response parser (boost::none in basic_parser) under the
 # sanitizers in test_history's inlining; Beast's, not ours.
-set_source_files_properties(test_history.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(server/test_history.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(test_store PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
 
@@ -136,7 +140,7 @@ add_executable(bench_planner bench/bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE unisat_api unisat_warnings)
 set_target_properties(bench_planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The server benchmarks run a real `unisat serve` (tests/server_process.h).
+# The server benchmarks run a real `unisat serve` (tests/support/server_process.h).
 add_executable(bench_history bench/bench_history.cpp)
 target_link_libraries(bench_history PRIVATE unisat_cli unisat_test_client unisat_warnings)
 target_compile_definitions(bench_history PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
@@ -173,16 +177,16 @@ endif()
 # Release tree only: the layout needs the web app, and the sanitizer build has none.
 if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   add_test(NAME "packaging: runtime layout, image start command and Dockerfile steps"
-           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_packaging.sh")
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/docker/test_packaging.sh")
   set_tests_properties("packaging: runtime layout, image start command and Dockerfile steps" PROPERTIES
     TIMEOUT 60 ENVIRONMENT "UNISAT_BUILD_DIR=${PROJECT_BINARY_DIR};UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME "bench job: the k8s shards merge to the single-process study"
-           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_bench_job.sh")
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/docker/test_bench_job.sh")
   set_tests_properties("bench job: the k8s shards merge to the single-process study" PROPERTIES
     TIMEOUT 120 PROCESSORS 2
     ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME "study grid: the map's nine cells, its table and heat map"
-           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/test_study_grid.sh")
+           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/scripts/test_study_grid.sh")
   set_tests_properties("study grid: the map's nine cells, its table and heat map" PROPERTIES
     TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

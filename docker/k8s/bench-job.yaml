@@ -1,7 +1,7 @@
 # The Monte Carlo study of docs/study.md (`make bench`: base scenario, unisat vs multiobjective,
 # 100 runs, seed 1) as 8 Kubernetes pods, then one merge: `unisat bench --shard i/8` keeps the
 # runs r with r % 8 == i, and `unisat bench merge` joins the shards into the very result one
-# process gives (tests/test_bench_job.sh runs these commands without Kubernetes and checks it).
+# process gives (tests/docker/test_bench_job.sh runs these commands without Kubernetes and checks it).
 #
 # Needs the image (docker/Dockerfile) where the nodes can pull it: push it to your registry
 # and change `image:` below (or `kind load docker-image unisat:0.1.0`), and a storage class

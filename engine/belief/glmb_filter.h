@@ -24,7 +24,7 @@
 // hypotheses, the heaviest H_max kept) and updated as one GLMB; a factor none of whose rows
 // the sensor can see and none of whose rows can die keeps its weights exactly (its densities
 // are predicted); the others are updated alone. With no truncation the result equals the
-// joint GLMB update of the product (tests/test_glmb_filter.cpp checks it against a brute
+// joint GLMB update of the product (tests/engine/belief/test_glmb_filter.cpp checks it against a brute
 // force enumeration).
 //
 // References: Vo and Vo (2013) "Labeled random finite sets and multi-object conjugate

@@ -25,7 +25,7 @@
 //               (horizon), for every agent.
 //   memory      M = kBaseBytes + P kParticleBytes + sum over hypotheses (kHypothesisBytes + 4
 //               tracks) + kTickCopies B: the mission's peak resident memory, calibrated on
-//               this machine (tests/test_mission_cost.cpp measures it against a real server).
+//               this machine (tests/engine/loop/test_mission_cost.cpp measures it against a real server).
 #pragma once
 
 #include <cstddef>

@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "../cli_runner.h"
-#include "../http_client.h"
-#include "../server_process.h"
+#include "tests/support/cli_runner.h"
+#include "tests/support/http_client.h"
+#include "tests/support/server_process.h"
 
 using nlohmann::json;
 using namespace unisat::test;

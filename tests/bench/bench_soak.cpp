@@ -18,10 +18,10 @@
 #include <thread>
 #include <vector>
 
-#include "../cli_runner.h"
-#include "../http_client.h"
-#include "../server_process.h"
 #include "bench_util.h"
+#include "tests/support/cli_runner.h"
+#include "tests/support/http_client.h"
+#include "tests/support/server_process.h"
 
 using nlohmann::json;
 using namespace unisat::test;
