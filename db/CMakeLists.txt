@@ -1,4 +1,5 @@
-# The SQLite mission store (db/store.h). Depends on SQLite (and spdlog for logging) only: not
+# The SQLite mission store (db/store.h: opened in store.cpp; missions, ticks and the history
+# read back in store_missions.cpp, store_ticks.cpp, store_history.cpp). Depends on SQLite (and spdlog for logging) only: not
 # on the engine, the api or the server.
 find_package(SQLite3 REQUIRED)
 
@@ -6,6 +7,10 @@ add_library(unisat_db
   mbtiles.cpp
   migrations.cpp
   store.cpp
+  store_history.cpp
+  store_missions.cpp
+  store_rows.cpp
+  store_ticks.cpp
 )
 target_include_directories(unisat_db PUBLIC ${PROJECT_SOURCE_DIR})
 # PUBLIC: db/migrations.h takes a sqlite3*, and the tests open files directly.

@@ -1471,26 +1471,39 @@ TEST_CASE("for_each_tick visits every tick in the range in t order across pages,
 
 TEST_CASE("every SQL statement of the store is a string literal: values reach SQL only as bound parameters",
           "[db]") {
-  // A source check: each call of Db::stmt, Db::exec and Db::scalar in db/store.cpp starts its
-  // SQL with a literal ("..." or a column-list macro followed by one), never a built string.
-  std::ifstream f(UNISAT_SOURCE_DIR "/db/store.cpp");
-  const std::string src((std::istreambuf_iterator<char>(f)), {});
-  REQUIRE(src.size() > 1000);
+  // A source check: each call of Db::stmt, Db::exec and Db::scalar in the store's files
+  // (db/store*.cpp and db/store*.h) starts its SQL with a literal ("..." or a column-list macro
+  // followed by one), never a built string.
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(UNISAT_SOURCE_DIR "/db"))
+    if (e.path().filename().string().rfind("store", 0) == 0) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 2);
   int calls = 0;
-  for (const std::string call : {"stmt(", "exec(", "scalar("}) {
-    for (auto at = src.find(call); at != std::string::npos; at = src.find(call, at + 1)) {
-      const char before = at > 0 ? src[at - 1] : ' ';
-      if (before != '.' && before != '>') continue;  // a member call: db.exec(, impl_->db.stmt(
-      const auto arg = src.find_first_not_of(" \n", at + call.size());
-      const std::string head = src.substr(arg, 40);
-      INFO(call << " at offset " << at << ": " << head);
-      // The transaction's BEGIN picks one of two literals.
-      CHECK((head[0] == '"' || head.rfind("write ? \"BEGIN IMMEDIATE\" : \"BEGIN\"", 0) == 0));
-      ++calls;
+  int rollbacks = 0;
+  for (const auto& file : files) {
+    std::ifstream f(file);
+    const std::string src((std::istreambuf_iterator<char>(f)), {});
+    REQUIRE(src.size() > 500);
+    for (const std::string call : {"stmt(", "exec(", "scalar("}) {
+      for (auto at = src.find(call); at != std::string::npos; at = src.find(call, at + 1)) {
+        const char before = at > 0 ? src[at - 1] : ' ';
+        if (before != '.' && before != '>') continue;  // a member call: db.exec(, impl_->db.stmt(
+        const auto arg = src.find_first_not_of(" \n", at + call.size());
+        const std::string head = src.substr(arg, 40);
+        INFO(file.filename().string() << ": " << call << " at offset " << at << ": " << head);
+        // The transaction's BEGIN picks one of two literals.
+        CHECK((head[0] == '"' || head.rfind("write ? \"BEGIN IMMEDIATE\" : \"BEGIN\"", 0) == 0));
+        ++calls;
+      }
     }
+    // The only raw statement: the transaction's ROLLBACK.
+    INFO(file.filename().string());
+    CHECK(src.find("sqlite3_exec(") == src.find("sqlite3_exec(db_.handle, \"ROLLBACK\""));
+    if (src.find("sqlite3_exec(") != std::string::npos) ++rollbacks;
   }
   CHECK(calls >= 20);
-  CHECK(src.find("sqlite3_exec(") == src.find("sqlite3_exec(db_.handle, \"ROLLBACK\""));  // the only raw one
+  CHECK(rollbacks == 1);
 }
 
 TEST_CASE("migration 2: the missions stored before flew the paper's planner, now unisat-paper", "[db]") {
