@@ -25,6 +25,9 @@ add_library(unisat_cli
   runtime/tick_watchdog.cpp
   runtime/mission_manager.cpp
   runtime/mission_session.cpp
+  runtime/mission_session_commands.cpp
+  runtime/mission_session_engine.cpp
+  runtime/mission_session_ticks.cpp
   runtime/replay_session.cpp
   telemetry/metrics.cpp
 )

@@ -11,6 +11,11 @@
 //          definition, seed and scans, and continues exactly as if it had not stopped)
 // A live mission ticks once per posted scan while running. A tick that cannot be stored
 // fails the mission (event "error"); other missions go on.
+//
+// Defined in mission_session.cpp (views, state machine, streams, shutdown),
+// mission_session_commands.cpp (act, post_scan), mission_session_ticks.cpp (the tick loop:
+// pacing, the guarded tick, publishing) and mission_session_engine.cpp (the engine built and
+// rebuilt from the stored inputs).
 #pragma once
 
 #include <boost/asio/steady_timer.hpp>
