@@ -36,14 +36,19 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
 }
 
 /// Whether the plan just made keeps the agent where it is over the `interval` steps it flies
-/// (within one step's flight, `step_m`): the paper's "stay", or a path that hovers where it
-/// already is. What the study's stay share counts.
+/// (every point less than one step's flight, `step_m`, from where it planned from): the paper's
+/// "stay", or a path that hovers where it already is. A path that flies a whole step never
+/// hovers, even when its planner replans after every step (the lawnmower: its one point is a
+/// whole step_m away, which an earlier `> step_m` counted as a hover). What the study's stay
+/// share counts.
+constexpr double kWholeStep = 1.0 - 1e-9;  // a straight step's length, to its rounding
+
 bool hovers(const AgentStep& a, double step_m, int interval) {
   const std::vector<Vec2>& path = chosen_path(a.plan);
   if (a.action == 0 && (a.plan.candidates.empty() || a.plan.candidates.front().straight)) return true;
   const std::size_t n = std::min<std::size_t>(path.size(), static_cast<std::size_t>(std::max(interval, 1)));
   for (std::size_t k = 0; k < n; ++k)
-    if ((path[k] - a.planned_from).norm() > step_m) return false;
+    if ((path[k] - a.planned_from).norm() >= kWholeStep * step_m) return false;
   return n > 0;
 }
 

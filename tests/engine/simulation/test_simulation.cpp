@@ -312,3 +312,30 @@ TEST_CASE("the agent flies its plan's chosen path, whatever the planner", "[simu
     }
   }
 }
+
+TEST_CASE("the stay share counts the plans whose path keeps the agent where it planned, and a lawnmower that flies its lanes hardly ever stays", "[simulation][planner]") {
+  for (const auto& planner : planner_names()) {
+    INFO(planner);
+    const SimulationSetup s = setup(planner, 5, 120);
+    Simulation sim(s);
+    const double step_m = s.scenario.mission.agents[0].speed_mps * s.scenario.mission.motion.dt;
+    std::vector<std::pair<int, AgentStep>> plans;  // (t, the agent's step) at every plan
+    while (!sim.done()) {
+      const StepRecord& r = sim.step();
+      if (r.replanned) plans.emplace_back(r.t, r.agents[0]);
+    }
+    REQUIRE(plans.size() > 1);
+    int hovering = 0;
+    for (std::size_t i = 0; i < plans.size(); ++i) {
+      // The agent flies the chosen path's first points until the next plan (the planner's interval).
+      const int interval = plans[i < plans.size() - 1 ? i + 1 : i].first - plans[i < plans.size() - 1 ? i : i - 1].first;
+      const auto& path = chosen_path(plans[i].second.plan);
+      const std::size_t n = std::min<std::size_t>(path.size(), static_cast<std::size_t>(interval));
+      bool stays = n > 0;
+      for (std::size_t k = 0; k < n; ++k) stays = stays && (path[k] - plans[i].second.planned_from).norm() < step_m * (1 - 1e-9);
+      hovering += stays ? 1 : 0;
+    }
+    CHECK(sim.summary().stay_fraction == Approx(static_cast<double>(hovering) / static_cast<double>(plans.size())));
+    if (planner == "lawnmower") CHECK(sim.summary().stay_fraction < 0.05);  // was 1 when a whole step counted as a hover
+  }
+}
