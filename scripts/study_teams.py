@@ -1,12 +1,16 @@
 #!/usr/bin/env python3
 """Team sizes against each other in a study run with `unisat bench --team 1,2,3`.
 
-    python3 scripts/study_teams.py RESULTS.json [PLANNER] [--steps T] [--bound 0.9|0.95]
+    python3 scripts/study_teams.py RESULTS.json [PLANNER] [--steps T] [--bound 0.9|0.95] [--levels]
 
 --steps T: the runs' number of steps, for results written without their curves (the
 committed docs/study files) whose config says steps 0 (each scenario's own duration).
 
 --bound: the P(all found) bound whose time is paired (default 0.95; the runs record 0.9 too).
+
+--levels: first a markdown table of each scenario and team size on its own: the final OSPA(2)
+on all tracks, objects found at the end of the true ones, the stay share, P(all found) at T,
+and the time to the bound censored at T (how many runs reached it in brackets).
 
 For each scenario and each team size n > 1 against n - 1 (and 1): the paired difference
 (same seed, same world) of the final OSPA(2) on all tracks and of the time until P(all found)
@@ -58,6 +62,9 @@ def main(argv):
     args = list(argv[1:])
     global KEY
     steps = 0
+    levels = "--levels" in args
+    if levels:
+        args.remove("--levels")
     if "--bound" in args:
         i = args.index("--bound")
         KEY = {"0.9": "t_all_found_90", "0.95": "t_all_found_95"}.get(args[i + 1]) or sys.exit("--bound is 0.9 or 0.95")
@@ -80,6 +87,22 @@ def main(argv):
         if base not in bases:
             bases.append(base)
     teams = sorted({t for (_, t) in runs})
+    if levels:
+        print(f"| scenario | aircraft | OSPA(2) all (m) | found / true | stay | P(all found) at T | t to {KEY[-2:]}% censored [runs] |")
+        print("|---|---|---|---|---|---|---|")
+        for base in bases:
+            for n in teams:
+                rs = [r for _, r in sorted(runs.get((base, n), {}).items())]
+                if len(rs) < 2:
+                    continue
+                o, p = (mean_ci([r[k] for r in rs]) for k in ("ospa2_all_final", "p_all_found_final"))
+                t = mean_ci([t95(r, steps) for r in rs])
+                found = sum(r["found"] for r in rs) / len(rs)
+                truth = sum(r["truth"] for r in rs) / len(rs)
+                stay = sum(r["stay_fraction"] for r in rs) / len(rs)
+                print(f"| {base} | {n} | {o[0]:.2f} +- {o[1]:.2f} | {found:.2f} / {truth:.2f} | {stay:.2f} | "
+                      f"{p[0]:.3f} +- {p[1]:.3f} | {t[0]:.0f} +- {t[1]:.0f} [{sum(r[KEY] >= 0 for r in rs)}] |")
+        print()
     pairs = [(n, k) for n in teams for k in teams if k < n and (k == n - 1 or k == 1)]
     bound = ".9" if KEY == "t_all_found_90" else ".95"
     print(f"{'scenario':16s} {'teams':7s} {'OSPA(2) all, paired (m)':>24s} {'t to P(all)>=' + bound + ', paired':>26s} {'reached':>9s}"
