@@ -41,6 +41,7 @@ add_library(unisat_engine
   planning/unisat_planner.cpp
   simulation/ground_truth.cpp
   simulation/monte_carlo.cpp
+  simulation/ospa.cpp
   simulation/ospa2.cpp
   simulation/scenario.cpp
   simulation/sensor_simulator.cpp

@@ -69,6 +69,7 @@ foreach(t
     engine/planning/test_planner
     engine/planning/test_team_planner
     engine/simulation/test_monte_carlo
+    engine/simulation/test_ospa
     engine/simulation/test_ospa2
     engine/simulation/test_simulation
     api/formats/test_cot
