@@ -1,5 +1,6 @@
 # The estimation and planning library: pure C++ (Eigen only), no I/O, no server, no database.
 add_library(unisat_engine
+  belief/adaptive_birth.cpp
   belief/association.cpp
   belief/belief_init.cpp
   belief/entropy.cpp

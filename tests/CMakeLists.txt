@@ -52,6 +52,7 @@ function(unisat_test path)
 endfunction()
 
 foreach(t
+    engine/belief/test_adaptive_birth
     engine/belief/test_association
     engine/belief/test_belief_init
     engine/belief/test_entropy

@@ -53,6 +53,8 @@ const Names<MotionKind> kMotionNames = {
 const Names<SmcEntropy> kSmcEntropyNames = {{"weights", SmcEntropy::Weights}, {"histogram", SmcEntropy::Histogram}};
 const Names<AssociationMethod> kAssociationNames = {{"gibbs", AssociationMethod::Gibbs},
                                                     {"murty", AssociationMethod::Murty}};
+const Names<BirthRule> kBirthRuleNames = {{"spread", BirthRule::Spread},
+                                          {"per_measurement", BirthRule::PerMeasurement}};
 
 template <class E>
 auto choice(const Names<E>& names) {
@@ -192,10 +194,12 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   o.opt("prior_survival", m.prior_survival, num);
   o.opt("sensor", m.sensor, sensor_params);
   o.opt("birth", m.birth, [](const json& v, const std::string& p) {
-    Object s(v, p, {"enabled", "r_b", "sigma"});
+    Object s(v, p, {"enabled", "rule", "r_b", "lambda_b", "sigma"});
     BirthParams r;
     s.opt("enabled", r.enabled, boolean);
+    s.opt("rule", r.rule, choice(kBirthRuleNames));
     s.opt("r_b", r.r_b, num);
+    s.opt("lambda_b", r.lambda_b, num);
     s.opt("sigma", r.sigma_m, num);
     return r;
   });
@@ -368,7 +372,12 @@ json mission_to_json(const Mission& m) {
       {"survival", m.survival},
       {"prior_survival", m.prior_survival},
       {"sensor", sensor_json(s)},
-      {"birth", {{"enabled", m.birth.enabled}, {"r_b", m.birth.r_b}, {"sigma", m.birth.sigma_m}}},
+      {"birth",
+       {{"enabled", m.birth.enabled},
+        {"rule", name_of(kBirthRuleNames, m.birth.rule)},
+        {"r_b", m.birth.r_b},
+        {"lambda_b", m.birth.lambda_b},
+        {"sigma", m.birth.sigma_m}}},
       {"filter",
        {{"particles", f.particles},
         {"max_hypotheses", f.max_hypotheses},

@@ -10,7 +10,7 @@
 //    "motion": {"model": "random_walk" | "near_constant_velocity", "sigma", "dt",
 //    "velocity_sigma"}, "survival" (P_S of found objects), "prior_survival" (P_S of objects
 //    expected, not yet found; default: "survival"), "sensor": {"p_d", "r_in", "r_out", "sigma", "clutter_rate"},
-//    "birth": {"enabled", "r_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"}
+//    "birth": {"enabled", "rule", "r_b", "lambda_b", "sigma"}, "agent": {"start": [x, y], "speed", "headings"}
 //    (a team of one) or "agents": [{"name", "start", "speed", "headings", "sensor"?: {...}}]
 //    (a team of 1..8 sharing the one belief; names unique, default "uav<i>"; an agent without a
 //    sensor has the mission's), not both,

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "engine/belief/adaptive_birth.h"
 #include "engine/belief/association.h"
 #include "engine/belief/measurement_update.h"
 #include "engine/core/cancel.h"
@@ -242,13 +243,14 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     rng_ = rng_before;
   };
   std::vector<BirthCandidate> next;
+  std::vector<double> unexplained;  // u(z) of each candidate in next
   UpdateTally tally;
   int offset = 0;
   try {
     for (std::size_t k = 0; k < ts.scans.size(); ++k) {
       const Scan& scan = ts.scans[k];
       const int steps = k == 0 ? scan.t - glmb_.t : 0;
-      if (auto e = update(scan, steps, k == 0, offset, next, tally, cancel)) {
+      if (auto e = update(scan, steps, k == 0, offset, next, unexplained, tally, cancel)) {
         restore();
         return e->prefixed("/scans/" + std::to_string(k));
       }
@@ -258,7 +260,15 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     restore();
     throw;
   }
-  births_ = std::move(next);
+  // The candidates' existences, over the whole tick's measurements (adaptive_birth.h); the
+  // negligible ones are dropped.
+  const std::vector<double> r_b = birth_existence(mission_.birth, unexplained);
+  births_.clear();
+  for (std::size_t i = 0; i < next.size(); ++i) {
+    if (r_b[i] < 1e-6) continue;
+    next[i].log_r = std::log(r_b[i]);
+    births_.push_back(std::move(next[i]));
+  }
   ++updates_;
   if (summary) {
     summary->t = ts.t;
@@ -275,7 +285,8 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
 }
 
 Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int birth_offset,
-                              std::vector<BirthCandidate>& next, UpdateTally& tally, const std::atomic<bool>* cancel) {
+                              std::vector<BirthCandidate>& next, std::vector<double>& next_unexplained,
+                              UpdateTally& tally, const std::atomic<bool>* cancel) {
   const FilterParams& fp = mission_.filter;
   const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
   const int m = static_cast<int>(scan.detections_m.size());
@@ -584,21 +595,22 @@ Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int 
     if (groups[gi].factors.empty() && holds_something(results[gi].factor))
       next_belief.factors.push_back(std::move(results[gi].factor));
 
-  // --- Adaptive birth for the next step: one candidate per measurement inside the
-  // workspace, with existence r_b (1 - r_U(z)) (Reuter et al. 2014, section IV).
+  // --- Adaptive birth for the next step (adaptive_birth.h): a candidate per measurement
+  // inside the search area, carrying how unexplained it is, u(z) = 1 - r_U(z), until step()
+  // has every sensor's candidates and gives them their existence.
   if (mission_.birth.enabled && mission_.birth.r_b > 0.0) {
     const double sb = mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
     const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
     for (int j = 0; j < m; ++j) {
       const Vec2& z = scan.detections_m[static_cast<std::size_t>(j)];
-      const double r = mission_.birth.r_b * std::clamp(1.0 - r_u[static_cast<std::size_t>(j)], 0.0, 1.0);
-      if (r < 1e-6 || !mission_.workspace.contains(z)) continue;
+      const double u = std::clamp(1.0 - r_u[static_cast<std::size_t>(j)], 0.0, 1.0);
+      if (u <= 0.0 || !mission_.workspace.contains(z)) continue;
       BirthCandidate bc;
       bc.label = Label::birth(scan.t, birth_offset + j);
       bc.density.mean << z.x(), z.y(), 0.0, 0.0;
       bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
-      bc.log_r = std::log(r);
       next.push_back(bc);
+      next_unexplained.push_back(u);
     }
   }
 

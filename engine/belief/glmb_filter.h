@@ -129,10 +129,13 @@ class GlmbFilter {
     int groups = 0;
   };
   /// One sensor's update after a prediction by `steps` (0: update only, no births used).
-  /// The new births it makes (labels from `birth_offset` on) are appended to `next_births`.
-  /// On a zero-likelihood scan the belief is left as it was and the error returned.
+  /// The new birth candidates it makes (labels from `birth_offset` on) are appended to
+  /// `next_births`, how unexplained their measurements are (1 - r_U(z)) to `next_unexplained`;
+  /// step() gives them their existence. On a zero-likelihood scan the belief is left as it
+  /// was and the error returned.
   Validation update(const Scan& scan, int steps, bool use_births, int birth_offset,
-                    std::vector<BirthCandidate>& next_births, UpdateTally& tally, const std::atomic<bool>* cancel);
+                    std::vector<BirthCandidate>& next_births, std::vector<double>& next_unexplained,
+                    UpdateTally& tally, const std::atomic<bool>* cancel);
 };
 
 }  // namespace unisat

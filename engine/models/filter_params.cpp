@@ -20,6 +20,8 @@ Validation FilterParams::validate() const {
 
 Validation BirthParams::validate() const {
   if (!is_finite(r_b) || r_b < 0.0 || r_b >= 1.0) return ParamError{"/r_b", "must be in [0, 1)"};
+  if (!is_finite(lambda_b) || lambda_b < 0.0 || lambda_b > 1000.0)
+    return ParamError{"/lambda_b", "must be a number in [0, 1000]"};
   if (!is_finite(sigma_m) || sigma_m < 0.0) return ParamError{"/sigma", "must be a finite number >= 0"};
   return std::nullopt;
 }

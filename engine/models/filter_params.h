@@ -39,11 +39,26 @@ struct FilterParams {
   Validation validate() const;
 };
 
+/// How adaptive birth gives each unexplained measurement its existence (glmb_filter.h).
+enum class BirthRule {
+  /// At most lambda_b births expected per scan, spread over the measurements in proportion to
+  /// how little the tracks explain them: r_B(z) = (1 - r_U(z)) min(r_b, lambda_b / sum_z'
+  /// (1 - r_U(z'))), Reuter et al. (2014, eq. 75) under clutter (adaptive_birth.h). The default.
+  Spread,
+  /// Each measurement a birth of its own, r_B(z) = r_b (1 - r_U(z)): the expected births of a
+  /// scan grow with its clutter (30 false detections, r_b 0.03: 0.9 births a scan). The rule
+  /// before issue 31.
+  PerMeasurement,
+};
+
 struct BirthParams {
   bool enabled = true;
-  /// Largest existence of a birth; a measurement z gives r_B = r_b (1 - r_U(z)), with
-  /// r_U(z) the probability that z was associated to an existing track.
+  BirthRule rule = BirthRule::Spread;
+  /// Largest existence of a birth (r_B,max); r_U(z) is the probability that measurement z was
+  /// associated to an existing track.
   double r_b = 0.05;
+  /// lambda_b: the expected number of objects born (entering unannounced) per scan, Spread only.
+  double lambda_b = 0.2;
   /// Standard deviation (metres) of the birth position around the measurement; 0 means
   /// the sensor's sigma.
   double sigma_m = 0.0;

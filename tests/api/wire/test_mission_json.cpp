@@ -8,6 +8,7 @@
 
 using nlohmann::json;
 using unisat::AssociationMethod;
+using unisat::BirthRule;
 using unisat::GaussianSpatial;
 using unisat::GridSpatial;
 using unisat::Mission;
@@ -32,7 +33,7 @@ const char* kExample = R"({"name": "base",
  "survival": 0.99,
  "prior_survival": 1.0,
  "sensor": {"p_d": 0.8825, "r_in": 80, "r_out": 120, "sigma": 5, "clutter_rate": 0.01},
- "birth": {"enabled": true, "r_b": 0.05, "sigma": 0},
+ "birth": {"enabled": true, "rule": "spread", "r_b": 0.05, "lambda_b": 0.1, "sigma": 0},
  "agent": {"start": [600, 600], "speed": 10, "headings": 12},
  "filter": {"particles": 1000, "max_hypotheses": 1000, "association": "gibbs",
             "prune_threshold": 1e-9, "gm_threshold": 10, "resample_ess_ratio": 0.5, "smc_entropy": "weights", "entropy_cell": 10,
@@ -98,7 +99,9 @@ TEST_CASE("mission_from_json reads the documented example") {
   CHECK(m.sensor.sigma == 5.0);
   CHECK(m.sensor.clutter_rate == 0.01);
   CHECK(m.birth.enabled);
+  CHECK(m.birth.rule == BirthRule::Spread);
   CHECK(m.birth.r_b == 0.05);
+  CHECK(m.birth.lambda_b == 0.1);
   CHECK(m.birth.sigma_m == 0.0);
   CHECK(m.agents[0].start_m == Vec2(600, 600));
   CHECK(m.agents[0].speed_mps == 10.0);
@@ -148,7 +151,9 @@ TEST_CASE("mission_from_json fills defaults") {
   CHECK(m.sensor.sigma == d.sensor.sigma);
   CHECK(m.sensor.clutter_rate == d.sensor.clutter_rate);
   CHECK(m.birth.enabled == d.birth.enabled);
+  CHECK(m.birth.rule == d.birth.rule);
   CHECK(m.birth.r_b == d.birth.r_b);
+  CHECK(m.birth.lambda_b == d.birth.lambda_b);
   CHECK(m.birth.sigma_m == d.birth.sigma_m);
   CHECK(m.agents[0].start_m == d.agents[0].start_m);
   CHECK(m.agents[0].speed_mps == d.agents[0].speed_mps);
@@ -193,7 +198,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   m.survival = 0.95 + 1e-15;
   m.prior_survival = 0.999;
   m.sensor = {0.7, 33.3, 99.9, 4.4, 1e-6};
-  m.birth = {false, 0.0123, 7.7};
+  m.birth = {false, BirthRule::PerMeasurement, 0.0123, 0.37, 7.7};
   m.agents[0].start_m = Vec2(1.0 / 7.0, 100.0 / 3.0);
   m.agents[0].speed_mps = 12.345;
   m.agents[0].headings = 7;
@@ -217,6 +222,8 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   CHECK(back2.filter.smc_entropy == SmcEntropy::Histogram);
   CHECK(back2.filter.gate == 0.99);
   CHECK(!back2.birth.enabled);
+  CHECK(back2.birth.rule == BirthRule::PerMeasurement);
+  CHECK(back2.birth.lambda_b == 0.37);
   CHECK(back2.prior.clusters[0].cardinality == m.prior.clusters[0].cardinality);
   const auto& o = std::get<std::shared_ptr<MixtureSpatial>>(back2.prior.clusters[0].spatial);
   const auto& in = std::get<std::shared_ptr<MixtureSpatial>>(o->components[0].density);
@@ -402,6 +409,9 @@ TEST_CASE("mission_from_json rejects bad input with the exact pointer") {
       {"gate above one", [](json& j) { j["filter"]["gate"] = 1.5; }, "/filter/gate"},
       {"birth sigma negative", [](json& j) { j["birth"]["sigma"] = -1; }, "/birth/sigma"},
       {"birth enabled a string", [](json& j) { j["birth"]["enabled"] = "yes"; }, "/birth/enabled"},
+      {"birth rule unknown", [](json& j) { j["birth"]["rule"] = "poisson"; }, "/birth/rule"},
+      {"birth lambda_b negative", [](json& j) { j["birth"]["lambda_b"] = -0.1; }, "/birth/lambda_b"},
+      {"birth lambda_b a string", [](json& j) { j["birth"]["lambda_b"] = "0.1"; }, "/birth/lambda_b"},
       {"motion model unknown", [](json& j) { j["motion"]["model"] = "brownian"; }, "/motion/model"},
       {"motion dt zero", [](json& j) { j["motion"]["dt"] = 0; }, "/motion/dt"},
       {"association unknown", [](json& j) { j["filter"]["association"] = "jpda"; },
