@@ -42,6 +42,7 @@ asan: setup
 bench: build
 	@mkdir -p $(BUILD)/bench
 	$(BUILD)/bench_filter data/missions/base.json $(BUILD)/bench/filter.json
+	$(BUILD)/bench_demo_scene $(BUILD)/bench/demo-scene.json
 	$(BUILD)/bench_planner data/missions/base.json $(BUILD)/bench/planner.json
 	$(BUILD)/bench_stream 50 30 $(BUILD)/bench/stream.json
 	$(BUILD)/bench_history $(BUILD)/bench/history.json

@@ -1,0 +1,193 @@
+// The filter on the scene of the GM-GLMB demo of Vo and Vo's RFS toolbox (demo_scene.h): 100
+// scans of a 2 km square seen whole, 12 objects appearing and disappearing, P_D 0.98, 30
+// clutter a scan, every object entering by adaptive birth (no birth places given). Per seed:
+// the mean |count error| and the mean OSPA (c = 100 m, p = 1, per scan, as the demo reports)
+// over the 100 scans, and the step time (update + LMB + estimate, what a tick computes before
+// planning). Seeds 1..N draw the scans and seed the filter.
+//
+// usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement]
+//                         [--lambda-b X] [--r-b X] [--per-step]
+// (defaults: 10 seeds, the scene's mission as demo_scene.h states it, both birth rules: the
+// mission's default and the rule before issue 31)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "demo_scene.h"
+#include "engine/belief/estimator.h"
+#include "engine/belief/glmb_filter.h"
+#include "engine/belief/lmb.h"
+#include "engine/simulation/ospa.h"
+
+using namespace unisat;
+
+namespace {
+
+struct SeedFigures {
+  double count_error = 0, ospa = 0, ospa_loc = 0, ospa_card = 0;
+  double median_ms = 0, p90_ms = 0, max_ms = 0, mean_ms = 0;
+  int over = 0, under = 0;  // scans with too many, too few estimates
+  std::vector<int> est_count, true_count;
+  std::vector<double> ospa_per_step;
+};
+
+SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
+  bench::DemoScene scene = bench::demo_scene(seed);
+  scene.mission.birth = birth;
+  Glmb empty;
+  empty.hyps.push_back(Hypothesis{{}, 0.0});
+  GlmbFilter f(scene.mission, empty, seed);
+  SeedFigures fig;
+  std::vector<double> ms;
+  for (std::size_t t = 0; t < scene.scans.size(); ++t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (f.step(scene.scans[t])) std::abort();
+    const Lmb lmb = to_lmb(f.belief());
+    const auto est = estimate(f.belief(), lmb);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    std::vector<Vec2> pos;
+    for (const auto& e : est) pos.push_back(e.moments.pos_mean());
+    const auto& truth = scene.truth[t];
+    const Ospa o = ospa(truth, pos, 100.0, 1.0);
+    fig.ospa += o.distance;
+    fig.ospa_loc += o.localisation;
+    fig.ospa_card += o.cardinality;
+    const int n_est = static_cast<int>(pos.size()), n_true = static_cast<int>(truth.size());
+    fig.count_error += std::abs(n_est - n_true);
+    fig.over += n_est > n_true ? 1 : 0;
+    fig.under += n_est < n_true ? 1 : 0;
+    fig.est_count.push_back(n_est);
+    fig.true_count.push_back(n_true);
+    fig.ospa_per_step.push_back(o.distance);
+  }
+  const auto n = static_cast<double>(ms.size());
+  fig.count_error /= n;
+  fig.ospa /= n;
+  fig.ospa_loc /= n;
+  fig.ospa_card /= n;
+  for (double v : ms) fig.mean_ms += v / n;
+  std::sort(ms.begin(), ms.end());
+  fig.median_ms = ms[ms.size() / 2];
+  fig.p90_ms = ms[ms.size() * 9 / 10];
+  fig.max_ms = ms.back();
+  return fig;
+}
+
+const char* rule_name(BirthRule r) { return r == BirthRule::Spread ? "spread" : "per-measurement"; }
+
+/// The table of one birth rule over the seeds; its figures into `out`.
+void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json& out) {
+  std::printf("\nbirth rule %s, r_b %.3g", rule_name(birth.rule), birth.r_b);
+  if (birth.rule == BirthRule::Spread) std::printf(", lambda_b %.3g", birth.lambda_b);
+  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s\n", "seed", "count err", "over",
+              "under", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms", "max ms");
+  out = {{"rule", rule_name(birth.rule)}, {"r_b", birth.r_b}, {"lambda_b", birth.lambda_b}};
+  double ce = 0, os = 0, mean_ms = 0, worst_p90 = 0;
+  for (int s = 1; s <= seeds; ++s) {
+    const SeedFigures f = run(static_cast<std::uint64_t>(s), birth);
+    std::printf("%6d %10.3f %6d %6d %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f\n", s,
+                f.count_error, f.over, f.under, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
+                f.mean_ms, f.p90_ms, f.max_ms);
+    if (per_step)
+      for (std::size_t t = 0; t < f.est_count.size(); ++t)
+        std::printf("  k %3zu  true %2d  est %2d  ospa %6.2f\n", t + 1, f.true_count[t],
+                    f.est_count[t], f.ospa_per_step[t]);
+    ce += f.count_error / seeds;
+    os += f.ospa / seeds;
+    mean_ms += f.mean_ms / seeds;
+    worst_p90 = std::max(worst_p90, f.p90_ms);
+    out["seeds"].push_back({{"seed", s},
+                            {"count_error", f.count_error},
+                            {"over", f.over},
+                            {"under", f.under},
+                            {"ospa", f.ospa},
+                            {"ospa_localisation", f.ospa_loc},
+                            {"ospa_cardinality", f.ospa_card},
+                            {"median_ms", f.median_ms},
+                            {"mean_ms", f.mean_ms},
+                            {"p90_ms", f.p90_ms},
+                            {"max_ms", f.max_ms},
+                            {"estimated_count", f.est_count},
+                            {"ospa_per_step", f.ospa_per_step}});
+  }
+  std::printf("%6s %10.3f %6s %6s %8.2f %8s %8s %10s %10.3f\n", "mean", ce, "", "", os, "", "", "",
+              mean_ms);
+  out["mean"] = {
+      {"count_error", ce}, {"ospa", os}, {"mean_ms", mean_ms}, {"worst_p90_ms", worst_p90}};
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement] "
+               "[--lambda-b X] "
+               "[--r-b X] [--per-step]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  int seeds = 10;
+  bool per_step = false, one_rule = false;
+  BirthParams birth = bench::demo_mission().birth;
+  try {
+    for (int i = 2; i < argc; ++i) {
+      const std::string a = argv[i];
+      const bool has_value = i + 1 < argc;
+      if (a == "--per-step") {
+        per_step = true;
+      } else if (a == "--seeds" && has_value) {
+        seeds = std::stoi(argv[++i]);
+      } else if (a == "--rule" && has_value) {
+        const std::string r = argv[++i];
+        if (r != "spread" && r != "per-measurement") return usage();
+        birth.rule = r == "spread" ? BirthRule::Spread : BirthRule::PerMeasurement;
+        one_rule = true;
+      } else if (a == "--lambda-b" && has_value) {
+        birth.lambda_b = std::stod(argv[++i]);
+      } else if (a == "--r-b" && has_value) {
+        birth.r_b = std::stod(argv[++i]);
+      } else {
+        return usage();
+      }
+    }
+  } catch (const std::exception&) {
+    return usage();
+  }
+  if (seeds < 1) {
+    std::fprintf(stderr, "bench_demo_scene: --seeds must be >= 1\n");
+    return 2;
+  }
+  if (auto e = birth.validate()) {
+    std::fprintf(stderr, "bench_demo_scene: birth%s: %s\n", e->field.c_str(), e->reason.c_str());
+    return 2;
+  }
+  nlohmann::json report;
+  report["scene"] = "GM-GLMB demo of the RFS tracking toolbox (tests/bench/demo_scene.h)";
+  report["ospa"] = {{"cutoff_m", 100.0}, {"order", 1.0}};
+  report["seeds"] = seeds;
+  for (int k = 1; k <= bench::kDemoScans; ++k)
+    report["true_count"].push_back(bench::demo_truth(k).size());
+  std::printf("GM-GLMB demo scene: 100 scans, adaptive birth, OSPA c = 100 m, p = 1, seeds 1..%d\n",
+              seeds);
+  std::vector<BirthParams> rules{birth};
+  if (!one_rule) {
+    BirthParams before = birth;
+    before.rule = BirthRule::PerMeasurement;
+    rules.push_back(before);
+  }
+  for (const BirthParams& b : rules) {
+    nlohmann::json r;
+    run_rule(b, seeds, per_step, r);
+    report["rules"].push_back(r);
+  }
+  std::ofstream(argv[1]) << report.dump(2) << "\n";
+  return 0;
+}
