@@ -35,7 +35,7 @@ BirthParams rule(BirthRule r, double r_b, double lambda_b) {
 
 /// The scene of the GM-GLMB demo of Vo and Vo's toolbox in small (tests/bench/demo_scene.h):
 /// a 2 km square seen whole, 30 false detections a scan over it, sigma 10 m, P_D 0.98,
-/// near-constant velocity, no prior objects.
+/// P_S 0.99, near-constant velocity, no prior objects.
 Mission cluttered_square(BirthRule r) {
   Mission m;
   m.workspace.width_m = m.workspace.height_m = 2000.0;
@@ -47,6 +47,7 @@ Mission cluttered_square(BirthRule r) {
   m.motion.model = MotionKind::NearConstantVelocity;
   m.motion.sigma = 5.0;
   m.motion.velocity_sigma = 10.0;
+  m.survival = 0.99;
   m.sensor.p_d = 0.98;
   m.sensor.r_in = 1450.0;
   m.sensor.r_out = 1500.0;
