@@ -136,7 +136,7 @@ set_target_properties(bench_filter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 
 # The scene of the GM-GLMB demo of Vo and Vo's RFS toolbox (bench/demo_scene.h).
 add_executable(bench_demo_scene bench/bench_demo_scene.cpp)
-target_link_libraries(bench_demo_scene PRIVATE unisat_engine unisat_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(bench_demo_scene PRIVATE unisat_api unisat_warnings)
 set_target_properties(bench_demo_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(record_scene bench/record_scene.cpp)

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "api/mission_json.h"
 #include "demo_scene.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
@@ -125,15 +126,43 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
 int usage() {
   std::fprintf(stderr,
                "usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement] "
-               "[--lambda-b X] "
-               "[--r-b X] [--per-step]\n");
+               "[--lambda-b X] [--r-b X] [--per-step]\n"
+               "       bench_demo_scene --write SEED DIR\n");
   return 2;
+}
+
+/// Seed `seed`'s scene as the files of `unisat filter`: DIR/mission.json, DIR/scans.jsonl and
+/// DIR/truth.jsonl (per scan its t and the true positions).
+int write_scene(std::uint64_t seed, const std::string& dir) {
+  const bench::DemoScene scene = bench::demo_scene(seed);
+  std::ofstream mission(dir + "/mission.json"), scans(dir + "/scans.jsonl"),
+      truth(dir + "/truth.jsonl");
+  if (!mission || !scans || !truth) {
+    std::fprintf(stderr, "bench_demo_scene: cannot write into %s\n", dir.c_str());
+    return 2;
+  }
+  mission << api::mission_to_json(scene.mission).dump(2) << "\n";
+  for (std::size_t t = 0; t < scene.scans.size(); ++t) {
+    scans << api::scan_to_json(scene.scans[t]).dump() << "\n";
+    nlohmann::json objs = nlohmann::json::array();
+    for (const Vec2& x : scene.truth[t]) objs.push_back({x.x(), x.y()});
+    truth << nlohmann::json{{"t", scene.scans[t].t}, {"objects", objs}}.dump() << "\n";
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
+  if (std::string(argv[1]) == "--write") {
+    if (argc != 4) return usage();
+    try {
+      return write_scene(std::stoull(argv[2]), argv[3]);
+    } catch (const std::exception&) {
+      return usage();
+    }
+  }
   int seeds = 10;
   bool per_step = false, one_rule = false;
   BirthParams birth = bench::demo_mission().birth;
