@@ -32,9 +32,10 @@ namespace {
 struct SeedFigures {
   double count_error = 0, ospa = 0, ospa_loc = 0, ospa_card = 0;
   double median_ms = 0, p90_ms = 0, max_ms = 0, mean_ms = 0;
-  int over = 0, under = 0;  // scans with too many, too few estimates
+  double excess = 0, missing = 0;  // the count error's parts: too many, too few estimates
   std::vector<int> est_count, true_count;
   std::vector<double> ospa_per_step;
+  std::vector<double> ms;  ///< every step's time, sorted
 };
 
 SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
@@ -61,14 +62,16 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
     fig.ospa_card += o.cardinality;
     const int n_est = static_cast<int>(pos.size()), n_true = static_cast<int>(truth.size());
     fig.count_error += std::abs(n_est - n_true);
-    fig.over += n_est > n_true ? 1 : 0;
-    fig.under += n_est < n_true ? 1 : 0;
+    fig.excess += std::max(0, n_est - n_true);
+    fig.missing += std::max(0, n_true - n_est);
     fig.est_count.push_back(n_est);
     fig.true_count.push_back(n_true);
     fig.ospa_per_step.push_back(o.distance);
   }
   const auto n = static_cast<double>(ms.size());
   fig.count_error /= n;
+  fig.excess /= n;
+  fig.missing /= n;
   fig.ospa /= n;
   fig.ospa_loc /= n;
   fig.ospa_card /= n;
@@ -77,6 +80,7 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   fig.median_ms = ms[ms.size() / 2];
   fig.p90_ms = ms[ms.size() * 9 / 10];
   fig.max_ms = ms.back();
+  fig.ms = std::move(ms);
   return fig;
 }
 
@@ -86,27 +90,29 @@ const char* rule_name(BirthRule r) { return r == BirthRule::Spread ? "spread" : 
 void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json& out) {
   std::printf("\nbirth rule %s, r_b %.3g", rule_name(birth.rule), birth.r_b);
   if (birth.rule == BirthRule::Spread) std::printf(", lambda_b %.3g", birth.lambda_b);
-  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s\n", "seed", "count err", "over",
-              "under", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms", "max ms");
+  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s\n", "seed", "count err", "excess",
+              "missing", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms", "max ms");
   out = {{"rule", rule_name(birth.rule)}, {"r_b", birth.r_b}, {"lambda_b", birth.lambda_b}};
-  double ce = 0, os = 0, mean_ms = 0, worst_p90 = 0;
+  double ce = 0, ex = 0, mi = 0, os = 0;
+  std::vector<double> all_ms;
   for (int s = 1; s <= seeds; ++s) {
     const SeedFigures f = run(static_cast<std::uint64_t>(s), birth);
-    std::printf("%6d %10.3f %6d %6d %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f\n", s,
-                f.count_error, f.over, f.under, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
+    std::printf("%6d %10.3f %6.3f %6.3f %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f\n", s,
+                f.count_error, f.excess, f.missing, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
                 f.mean_ms, f.p90_ms, f.max_ms);
     if (per_step)
       for (std::size_t t = 0; t < f.est_count.size(); ++t)
         std::printf("  k %3zu  true %2d  est %2d  ospa %6.2f\n", t + 1, f.true_count[t],
                     f.est_count[t], f.ospa_per_step[t]);
     ce += f.count_error / seeds;
+    ex += f.excess / seeds;
+    mi += f.missing / seeds;
     os += f.ospa / seeds;
-    mean_ms += f.mean_ms / seeds;
-    worst_p90 = std::max(worst_p90, f.p90_ms);
+    all_ms.insert(all_ms.end(), f.ms.begin(), f.ms.end());
     out["seeds"].push_back({{"seed", s},
                             {"count_error", f.count_error},
-                            {"over", f.over},
-                            {"under", f.under},
+                            {"excess", f.excess},
+                            {"missing", f.missing},
                             {"ospa", f.ospa},
                             {"ospa_localisation", f.ospa_loc},
                             {"ospa_cardinality", f.ospa_card},
@@ -117,10 +123,16 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
                             {"estimated_count", f.est_count},
                             {"ospa_per_step", f.ospa_per_step}});
   }
-  std::printf("%6s %10.3f %6s %6s %8.2f %8s %8s %10s %10.3f\n", "mean", ce, "", "", os, "", "", "",
-              mean_ms);
-  out["mean"] = {
-      {"count_error", ce}, {"ospa", os}, {"mean_ms", mean_ms}, {"worst_p90_ms", worst_p90}};
+  // The step time over every step of every seed.
+  std::sort(all_ms.begin(), all_ms.end());
+  double mean_ms = 0;
+  for (double v : all_ms) mean_ms += v / static_cast<double>(all_ms.size());
+  const double median_ms = all_ms[all_ms.size() / 2], p90_ms = all_ms[all_ms.size() * 9 / 10];
+  std::printf("%6s %10.3f %6.3f %6.3f %8.2f %8s %8s %10.3f %10.3f %10.3f %10.3f\n", "all", ce, ex,
+              mi, os, "", "", median_ms, mean_ms, p90_ms, all_ms.back());
+  out["mean"] = {{"count_error", ce}, {"excess", ex},           {"missing", mi},
+                 {"ospa", os},        {"median_ms", median_ms}, {"mean_ms", mean_ms},
+                 {"p90_ms", p90_ms},  {"max_ms", all_ms.back()}};
 }
 
 int usage() {
