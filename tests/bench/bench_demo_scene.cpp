@@ -3,16 +3,22 @@
 // clutter a scan, every object entering by adaptive birth (no birth places given). Per seed:
 // the mean |count error| and the mean OSPA (c = 100 m, p = 1, per scan, as the demo reports)
 // over the 100 scans, and the step time (update + LMB + estimate, what a tick computes before
-// planning). Seeds 1..N draw the scans and seed the filter.
+// planning; also in the thread's CPU time, which load on a shared machine changes least).
+// Seeds 1..N draw the scans and seed the filter.
 //
 // usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement]
 //                         [--lambda-b X] [--r-b X] [--per-step]
+//        bench_demo_scene --write SEED DIR
 // (defaults: 10 seeds, the scene's mission as demo_scene.h states it, both birth rules: the
-// mission's default and the rule before issue 31)
+// mission's default and the rule before issue 31). --write puts seed SEED's scene in DIR as
+// mission.json, scans.jsonl and truth.jsonl, for `unisat filter --mission DIR/mission.json
+// --scans DIR/scans.jsonl --seed SEED` (the same filter from the mission's empty prior: the
+// same count at every scan).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -36,7 +42,16 @@ struct SeedFigures {
   std::vector<int> est_count, true_count;
   std::vector<double> ospa_per_step;
   std::vector<double> ms;  ///< every step's time, sorted
+  double cpu_mean_ms =
+      0;  ///< the mean step in the thread's CPU time (what load on the machine changes least)
 };
+
+/// The calling thread's CPU time in milliseconds.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   bench::DemoScene scene = bench::demo_scene(seed);
@@ -47,11 +62,13 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   SeedFigures fig;
   std::vector<double> ms;
   for (std::size_t t = 0; t < scene.scans.size(); ++t) {
+    const double c0 = thread_cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     if (f.step(scene.scans[t])) std::abort();
     const Lmb lmb = to_lmb(f.belief());
     const auto est = estimate(f.belief(), lmb);
     const auto t1 = std::chrono::steady_clock::now();
+    fig.cpu_mean_ms += thread_cpu_ms() - c0;
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     std::vector<Vec2> pos;
     for (const auto& e : est) pos.push_back(e.moments.pos_mean());
@@ -76,6 +93,7 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   fig.ospa_loc /= n;
   fig.ospa_card /= n;
   for (double v : ms) fig.mean_ms += v / n;
+  fig.cpu_mean_ms /= n;
   std::sort(ms.begin(), ms.end());
   fig.median_ms = ms[ms.size() / 2];
   fig.p90_ms = ms[ms.size() * 9 / 10];
@@ -90,16 +108,17 @@ const char* rule_name(BirthRule r) { return r == BirthRule::Spread ? "spread" : 
 void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json& out) {
   std::printf("\nbirth rule %s, r_b %.3g", rule_name(birth.rule), birth.r_b);
   if (birth.rule == BirthRule::Spread) std::printf(", lambda_b %.3g", birth.lambda_b);
-  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s\n", "seed", "count err", "excess",
-              "missing", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms", "max ms");
+  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s %10s\n", "seed", "count err",
+              "excess", "missing", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms",
+              "max ms", "cpu ms");
   out = {{"rule", rule_name(birth.rule)}, {"r_b", birth.r_b}, {"lambda_b", birth.lambda_b}};
-  double ce = 0, ex = 0, mi = 0, os = 0;
+  double ce = 0, ex = 0, mi = 0, os = 0, cpu = 0;
   std::vector<double> all_ms;
   for (int s = 1; s <= seeds; ++s) {
     const SeedFigures f = run(static_cast<std::uint64_t>(s), birth);
-    std::printf("%6d %10.3f %6.3f %6.3f %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f\n", s,
+    std::printf("%6d %10.3f %6.3f %6.3f %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f %10.3f\n", s,
                 f.count_error, f.excess, f.missing, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
-                f.mean_ms, f.p90_ms, f.max_ms);
+                f.mean_ms, f.p90_ms, f.max_ms, f.cpu_mean_ms);
     if (per_step)
       for (std::size_t t = 0; t < f.est_count.size(); ++t)
         std::printf("  k %3zu  true %2d  est %2d  ospa %6.2f\n", t + 1, f.true_count[t],
@@ -108,6 +127,7 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
     ex += f.excess / seeds;
     mi += f.missing / seeds;
     os += f.ospa / seeds;
+    cpu += f.cpu_mean_ms / seeds;
     all_ms.insert(all_ms.end(), f.ms.begin(), f.ms.end());
     out["seeds"].push_back({{"seed", s},
                             {"count_error", f.count_error},
@@ -120,6 +140,7 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
                             {"mean_ms", f.mean_ms},
                             {"p90_ms", f.p90_ms},
                             {"max_ms", f.max_ms},
+                            {"cpu_mean_ms", f.cpu_mean_ms},
                             {"estimated_count", f.est_count},
                             {"ospa_per_step", f.ospa_per_step}});
   }
@@ -128,11 +149,12 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
   double mean_ms = 0;
   for (double v : all_ms) mean_ms += v / static_cast<double>(all_ms.size());
   const double median_ms = all_ms[all_ms.size() / 2], p90_ms = all_ms[all_ms.size() * 9 / 10];
-  std::printf("%6s %10.3f %6.3f %6.3f %8.2f %8s %8s %10.3f %10.3f %10.3f %10.3f\n", "all", ce, ex,
-              mi, os, "", "", median_ms, mean_ms, p90_ms, all_ms.back());
-  out["mean"] = {{"count_error", ce}, {"excess", ex},           {"missing", mi},
-                 {"ospa", os},        {"median_ms", median_ms}, {"mean_ms", mean_ms},
-                 {"p90_ms", p90_ms},  {"max_ms", all_ms.back()}};
+  std::printf("%6s %10.3f %6.3f %6.3f %8.2f %8s %8s %10.3f %10.3f %10.3f %10.3f %10.3f\n", "all",
+              ce, ex, mi, os, "", "", median_ms, mean_ms, p90_ms, all_ms.back(), cpu);
+  out["mean"] = {
+      {"count_error", ce},      {"excess", ex},       {"missing", mi},    {"ospa", os},
+      {"median_ms", median_ms}, {"mean_ms", mean_ms}, {"p90_ms", p90_ms}, {"max_ms", all_ms.back()},
+      {"cpu_mean_ms", cpu}};
 }
 
 int usage() {
