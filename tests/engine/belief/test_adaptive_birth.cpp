@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "engine/belief/adaptive_birth.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
 #include "engine/belief/lmb.h"
+#include "tests/bench/demo_scene.h"
 #include "tests/support/test_support.h"
 
 using namespace unisat;
@@ -33,29 +33,12 @@ BirthParams rule(BirthRule r, double r_b, double lambda_b) {
   return p;
 }
 
-/// The scene of the GM-GLMB demo of Vo and Vo's toolbox in small (tests/bench/demo_scene.h):
-/// a 2 km square seen whole, 30 false detections a scan over it, sigma 10 m, P_D 0.98,
-/// P_S 0.99, near-constant velocity, no prior objects.
+/// The model of the GM-GLMB demo scene of Vo and Vo's toolbox (tests/bench/demo_scene.h): a
+/// 2 km square seen whole, 30 false detections a scan over it, sigma 10 m, P_D 0.98, P_S 0.99,
+/// near-constant velocity, r_b 0.03, lambda_b 0.2, no prior objects.
 Mission cluttered_square(BirthRule r) {
-  Mission m;
-  m.workspace.width_m = m.workspace.height_m = 2000.0;
-  Cluster none;
-  none.name = "none";
-  none.spatial = GaussianSpatial{Vec2(1000, 1000), Mat2::Identity() * 100.0};
-  none.cardinality = {1.0};
-  m.prior.clusters.push_back(none);
-  m.motion.model = MotionKind::NearConstantVelocity;
-  m.motion.sigma = 5.0;
-  m.motion.velocity_sigma = 10.0;
-  m.survival = 0.99;
-  m.sensor.p_d = 0.98;
-  m.sensor.r_in = 1450.0;
-  m.sensor.r_out = 1500.0;
-  m.sensor.sigma = 10.0;
-  m.sensor.clutter_rate =
-      30.0 * std::numbers::pi * 1500.0 * 1500.0 / (2000.0 * 2000.0);  // kappa = 30 / 2000^2
-  m.birth = rule(r, 0.03, 0.1);
-  m.agents[0].start_m = Vec2(1000, 1000);
+  Mission m = bench::demo_mission();
+  m.birth.rule = r;
   return m;
 }
 
@@ -129,9 +112,9 @@ TEST_CASE(
     double expected = 0.0;
     for (const auto& b : f.pending_births()) expected += std::exp(b.log_r);
     INFO((r == BirthRule::Spread ? "spread" : "per measurement"));
-    // Spread: lambda_b = 0.1. Per measurement: 30 r_b = 0.9 births a scan, where the demo's
+    // Spread: lambda_b = 0.2. Per measurement: 30 r_b = 0.9 births a scan, where the demo's
     // truth has 12 births in 100 scans.
-    CHECK_THAT(expected, WithinRel(r == BirthRule::Spread ? 0.1 : 0.9, 1e-9));
+    CHECK_THAT(expected, WithinRel(r == BirthRule::Spread ? 0.2 : 0.9, 1e-9));
   }
 }
 
@@ -172,9 +155,10 @@ TEST_CASE(
       CHECK(reported);
       CHECK(est1.size() == 1);
     } else {
-      // r_B = 0.1 / 31: the same pair stays at 0.0032 L / (1 + 0.0032 L) = 0.16, and so does
-      // the object's.
-      CHECK(r_clutter < 0.25);
+      // r_B = 0.2 / 31: the same pair stays at 0.0065 L / (1 + 0.0065 L) = 0.30, and the
+      // object's at 0.29.
+      CHECK(r_clutter < 0.35);
+      CHECK(existence(lmb, object_birth) < 0.35);
       CHECK(est1.empty());
     }
     // An object is one more detection away under the spread rule, and a track under both.
@@ -203,5 +187,5 @@ TEST_CASE("a team's births are spread over the measurements of all its scans", "
   REQUIRE(f.pending_births().size() == 30);
   double expected = 0.0;
   for (const auto& b : f.pending_births()) expected += std::exp(b.log_r);
-  CHECK_THAT(expected, WithinRel(0.1, 1e-9));
+  CHECK_THAT(expected, WithinRel(0.2, 1e-9));
 }
