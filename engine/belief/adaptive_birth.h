@@ -27,7 +27,7 @@
 // false detections a scan) makes it a track of existence 0.5 and more: a false track in the
 // estimate. Under Spread the candidates get r_B = lambda_b / 30 and such a pair stays below
 // 0.5 (0.31 at the centre of the gate there, L = 68); a real object needs one more detection
-// (tests/test_adaptive_birth.cpp shows both).
+// (tests/engine/belief/test_adaptive_birth.cpp shows both).
 //
 // Reference: S. Reuter, B.-T. Vo, B.-N. Vo, K. Dietmayer, "The labeled multi-Bernoulli
 // filter", IEEE Trans. Signal Processing 62(12):3246-3260, 2014, section IV.

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "api/mission_json.h"
+#include "api/wire/mission_json.h"
 #include "demo_scene.h"
 #include "engine/belief/estimator.h"
 #include "engine/belief/glmb_filter.h"
