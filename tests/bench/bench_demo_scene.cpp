@@ -2,8 +2,10 @@
 // scans of a 2 km square seen whole, 12 objects appearing and disappearing, P_D 0.98, 30
 // clutter a scan, every object entering by adaptive birth (no birth places given). Per seed:
 // the mean |count error| and the mean OSPA (c = 100 m, p = 1, per scan, as the demo reports)
-// over the 100 scans, and the step time (update + LMB + estimate, what a tick computes before
-// planning; also in the thread's CPU time, which load on a shared machine changes least).
+// over the 100 scans, the count error's parts (too many and too few estimates; at the 11 scans
+// of a birth or a death, bench::demo_transition, and at the others), and the step time (update
+// + LMB + estimate, what a tick computes before planning; also in the thread's CPU time, which
+// load on a shared machine changes least).
 // Seeds 1..N draw the scans and seed the filter.
 //
 // usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement]
@@ -39,6 +41,9 @@ struct SeedFigures {
   double count_error = 0, ospa = 0, ospa_loc = 0, ospa_card = 0;
   double median_ms = 0, p90_ms = 0, max_ms = 0, mean_ms = 0;
   double excess = 0, missing = 0;  // the count error's parts: too many, too few estimates
+  /// The count error's parts by scan: at an object's first two scans or the scan after its
+  /// last (bench::demo_transition), and at the other scans; they add up to count_error.
+  double at_transitions = 0, elsewhere = 0;
   std::vector<int> est_count, true_count;
   std::vector<double> ospa_per_step;
   std::vector<double> ms;  ///< every step's time, sorted
@@ -81,6 +86,8 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
     fig.count_error += std::abs(n_est - n_true);
     fig.excess += std::max(0, n_est - n_true);
     fig.missing += std::max(0, n_true - n_est);
+    (bench::demo_transition(static_cast<int>(t) + 1) ? fig.at_transitions : fig.elsewhere) +=
+        std::abs(n_est - n_true);
     fig.est_count.push_back(n_est);
     fig.true_count.push_back(n_true);
     fig.ospa_per_step.push_back(o.distance);
@@ -89,6 +96,8 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   fig.count_error /= n;
   fig.excess /= n;
   fig.missing /= n;
+  fig.at_transitions /= n;
+  fig.elsewhere /= n;
   fig.ospa /= n;
   fig.ospa_loc /= n;
   fig.ospa_card /= n;
@@ -108,16 +117,17 @@ const char* rule_name(BirthRule r) { return r == BirthRule::Spread ? "spread" : 
 void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json& out) {
   std::printf("\nbirth rule %s, r_b %.3g", rule_name(birth.rule), birth.r_b);
   if (birth.rule == BirthRule::Spread) std::printf(", lambda_b %.3g", birth.lambda_b);
-  std::printf("\n%6s %10s %6s %6s %8s %8s %8s %10s %10s %10s %10s %10s\n", "seed", "count err",
-              "excess", "missing", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms",
+  std::printf("\n%6s %10s %6s %6s %7s %7s %8s %8s %8s %10s %10s %10s %10s %10s\n", "seed",
+              "count err", "excess", "missing", "transit", "other", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms",
               "max ms", "cpu ms");
   out = {{"rule", rule_name(birth.rule)}, {"r_b", birth.r_b}, {"lambda_b", birth.lambda_b}};
-  double ce = 0, ex = 0, mi = 0, os = 0, cpu = 0;
+  double ce = 0, ex = 0, mi = 0, tr = 0, el = 0, os = 0, cpu = 0;
   std::vector<double> all_ms;
   for (int s = 1; s <= seeds; ++s) {
     const SeedFigures f = run(static_cast<std::uint64_t>(s), birth);
-    std::printf("%6d %10.3f %6.3f %6.3f %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f %10.3f\n", s,
-                f.count_error, f.excess, f.missing, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
+    std::printf("%6d %10.3f %6.3f %6.3f %7.3f %7.3f %8.2f %8.2f %8.2f %10.3f %10.3f %10.3f %10.3f "
+                "%10.3f\n",
+                s, f.count_error, f.excess, f.missing, f.at_transitions, f.elsewhere, f.ospa, f.ospa_loc, f.ospa_card, f.median_ms,
                 f.mean_ms, f.p90_ms, f.max_ms, f.cpu_mean_ms);
     if (per_step)
       for (std::size_t t = 0; t < f.est_count.size(); ++t)
@@ -126,6 +136,8 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
     ce += f.count_error / seeds;
     ex += f.excess / seeds;
     mi += f.missing / seeds;
+    tr += f.at_transitions / seeds;
+    el += f.elsewhere / seeds;
     os += f.ospa / seeds;
     cpu += f.cpu_mean_ms / seeds;
     all_ms.insert(all_ms.end(), f.ms.begin(), f.ms.end());
@@ -133,6 +145,8 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
                             {"count_error", f.count_error},
                             {"excess", f.excess},
                             {"missing", f.missing},
+                            {"at_transitions", f.at_transitions},
+                            {"elsewhere", f.elsewhere},
                             {"ospa", f.ospa},
                             {"ospa_localisation", f.ospa_loc},
                             {"ospa_cardinality", f.ospa_card},
@@ -149,10 +163,10 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
   double mean_ms = 0;
   for (double v : all_ms) mean_ms += v / static_cast<double>(all_ms.size());
   const double median_ms = all_ms[all_ms.size() / 2], p90_ms = all_ms[all_ms.size() * 9 / 10];
-  std::printf("%6s %10.3f %6.3f %6.3f %8.2f %8s %8s %10.3f %10.3f %10.3f %10.3f %10.3f\n", "all",
-              ce, ex, mi, os, "", "", median_ms, mean_ms, p90_ms, all_ms.back(), cpu);
+  std::printf("%6s %10.3f %6.3f %6.3f %7.3f %7.3f %8.2f %8s %8s %10.3f %10.3f %10.3f %10.3f %10.3f\n",
+              "all", ce, ex, mi, tr, el, os, "", "", median_ms, mean_ms, p90_ms, all_ms.back(), cpu);
   out["mean"] = {
-      {"count_error", ce},      {"excess", ex},       {"missing", mi},    {"ospa", os},
+      {"count_error", ce},      {"excess", ex},       {"missing", mi},    {"at_transitions", tr}, {"elsewhere", el}, {"ospa", os},
       {"median_ms", median_ms}, {"mean_ms", mean_ms}, {"p90_ms", p90_ms}, {"max_ms", all_ms.back()},
       {"cpu_mean_ms", cpu}};
 }

@@ -111,6 +111,16 @@ inline std::vector<Vec2> demo_truth(int k) {
   return out;
 }
 
+/// Whether 1-based scan k is an object's first or second scan or the scan after an object's last:
+/// where a filter that is told no birth places must err (a birth made from a detection is
+/// updated by the object's next one at the earliest, and under clutter its third: see
+/// adaptive_birth.h), and where a death is seen one missed detection late: 11 of the 100 scans.
+inline bool demo_transition(int k) {
+  for (const DemoBirth& b : demo_births())
+    if (k == b.first || k == b.first + 1 || k == b.last + 1) return true;
+  return false;
+}
+
 inline DemoScene demo_scene(std::uint64_t seed) {
   DemoScene out;
   out.mission = demo_mission();

@@ -172,6 +172,43 @@ TEST_CASE(
   }
 }
 
+TEST_CASE(
+    "under the demo scene's clutter an object is a track at its third detection, not its second, "
+    "wherever its second falls",
+    "[birth]") {
+  // The count error the spread rule leaves on the demo scene (bench_demo_scene: 0.24 of its
+  // 0.32 at the 11 scans of a birth or a death) is this lag, and it is the model's answer, not
+  // a defect: with 31 unexplained detections a candidate has r_B = 0.2 / 31, and a second
+  // detection at the very centre of its gate has the largest likelihood ratio there is, L_max =
+  // P_D / (kappa 2 pi sigma_S^2), sigma_S^2 = the birth's 10 m and 10 m/s, the motion's 8.3 m^2
+  // and the sensor's 10 m (308 m^2), so 67.4. r_B L_max / (1 - r_B + r_B L_max) = 0.30: no
+  // object first seen among 30 false detections is a track at its second detection, 2 of
+  // every object's scans are missed, 12 births in 100 scans cost 0.24.
+  const Mission m = cluttered_square(BirthRule::Spread);
+  const Vec2 object(1000, 1000);  // seen at the same place twice: the centre of its gate
+  std::vector<Vec2> z0 = grid(Vec2(0, 0));
+  z0.push_back(object);
+  const Label object_birth = Label::birth(0, 30);
+  GlmbFilter f = empty_filter(m);
+  REQUIRE(f.step(test::scan_at(0, Vec2(1000, 1000), z0)) == std::nullopt);
+  const double r_b = 0.2 / 31.0;
+  const double kappa = m.sensor.clutter_rate / (std::acos(-1.0) * m.sensor.r_out * m.sensor.r_out);
+  const double s2 = 10.0 * 10.0 + 10.0 * 10.0 + 5.0 * 5.0 / 3.0 + 10.0 * 10.0;
+  const double l_max = m.sensor.p_d / (kappa * 2.0 * std::acos(-1.0) * s2);
+  CHECK_THAT(l_max, WithinRel(67.4, 0.01));
+  const double r_max = r_b * l_max / (1.0 - r_b + r_b * l_max);
+  REQUIRE(f.step(test::scan_at(1, Vec2(1000, 1000), {object})) == std::nullopt);
+  Lmb lmb = to_lmb(f.belief());
+  CHECK_THAT(existence(lmb, object_birth), WithinAbs(r_max, 0.001));
+  CHECK(existence(lmb, object_birth) < 0.5);
+  CHECK(estimate(f.belief(), lmb).empty());
+  // The third detection makes it a track.
+  REQUIRE(f.step(test::scan_at(2, Vec2(1000, 1000), {object})) == std::nullopt);
+  lmb = to_lmb(f.belief());
+  CHECK(existence(lmb, object_birth) > 0.9);
+  CHECK(estimate(f.belief(), lmb).size() == 1);
+}
+
 TEST_CASE("a team's births are spread over the measurements of all its scans", "[birth]") {
   Mission m = cluttered_square(BirthRule::Spread);
   m.agents.push_back(m.agents[0]);
