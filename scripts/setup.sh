@@ -44,11 +44,14 @@ if ! command -v npm >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends nodejs npm
 fi
 
-# npm packages exactly as locked, reinstalled when the lock file changed since the last install.
+# npm packages exactly as locked, reinstalled when the lock file changed since the last install:
+# the browser app's (web/) and the MAVLink bridge's (bridge/: node-mavlink).
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-stamp="$here/web/node_modules/.unisat-lock"
-if [ ! -f "$stamp" ] || ! cmp -s "$here/web/package-lock.json" "$stamp"; then
-  echo "setup: installing npm packages in web/ (npm ci)"
-  (cd "$here/web" && npm ci --no-audit --no-fund --loglevel=error)
-  cp "$here/web/package-lock.json" "$stamp"
-fi
+for pkg in web bridge; do
+  stamp="$here/$pkg/node_modules/.unisat-lock"
+  if [ ! -f "$stamp" ] || ! cmp -s "$here/$pkg/package-lock.json" "$stamp"; then
+    echo "setup: installing npm packages in $pkg/ (npm ci)"
+    (cd "$here/$pkg" && npm ci --no-audit --no-fund --loglevel=error)
+    cp "$here/$pkg/package-lock.json" "$stamp"
+  fi
+done

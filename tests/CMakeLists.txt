@@ -178,6 +178,18 @@ if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   endforeach()
 endif()
 
+# The MAVLink bridge (bridge/) against the simulated autopilot (bridge/sim), and with a real
+# `unisat serve`: one ctest entry per test file in bridge/test. Release tree only, as above.
+if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
+  file(GLOB _bridge_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/bridge/test/*.test.mjs")
+  foreach(_t ${_bridge_tests})
+    get_filename_component(_name "${_t}" NAME_WE)
+    add_test(NAME "bridge: ${_name}" COMMAND "${UNISAT_NODE}" --test --test-reporter=spec "${_t}")
+    set_tests_properties("bridge: ${_name}" PROPERTIES TIMEOUT 300
+      ENVIRONMENT "UNISAT_BINARY=$<TARGET_FILE:unisat>;UNISAT_WEB_ROOT=${UNISAT_WEB_ROOT};UNISAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
+
 # Packaging (docker/, scripts/build-release.sh) without Docker, which CI does not have: the
 # runtime layout installed from this tree (no rebuild) and served with the image's CMD, the
 # Dockerfile's steps, the compose file; and the Kubernetes bench Jobs run as local processes.
