@@ -45,6 +45,7 @@ add_library(unisat_engine
   simulation/ospa.cpp
   simulation/ospa2.cpp
   simulation/scenario.cpp
+  simulation/sensed_world.cpp
   simulation/sensor_simulator.cpp
   simulation/simulation.cpp
 )

@@ -1,5 +1,6 @@
 #include "engine/loop/mission_engine.h"
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
 
@@ -86,6 +87,7 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     a.scanned = true;
     a.last_scan_t = scan.t;
   }
+  for (const AgentPose& p : scan.poses) agents_[static_cast<std::size_t>(p.agent)].agent_m = p.agent_m;  // no filter update
   out = EngineStep{};
   out.t = scan.t;
   out.lmb = to_lmb(filter_->belief());
@@ -106,9 +108,11 @@ Validation MissionEngine::step(const TeamScan& scan, EngineStep& out, const std:
     std::vector<Vec2> positions;
     std::vector<bool> counted;
     const int interval = params_.replan_interval;  // the same window whatever the planner (validated >= 1)
-    for (auto& a : agents_) {
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      AgentStep& a = agents_[i];
       positions.push_back(a.agent_m);
-      a.silent = agents_.size() > 1 && (a.last_scan_t < 0 || a.last_scan_t <= scan.t - interval);
+      const bool lost = std::find(scan.link_lost.begin(), scan.link_lost.end(), static_cast<int>(i)) != scan.link_lost.end();
+      a.silent = agents_.size() > 1 && (lost || a.last_scan_t < 0 || a.last_scan_t <= scan.t - interval);
       counted.push_back(!a.silent);
     }
     const auto p0 = Clock::now();

@@ -30,7 +30,7 @@ std::uint64_t filter_seed(std::uint64_t mission_seed);
 
 /// One agent of the team at a step.
 struct AgentStep {
-  Vec2 agent_m = Vec2::Zero();  ///< its position: the scan's, or the last known when it did not scan
+  Vec2 agent_m = Vec2::Zero();  ///< its position: the scan's, or the last known (a scan's or a pose's) when it did not scan
   bool scanned = false;         ///< a scan of it was in this step
   /// The chosen candidate's action (its index among the plan's candidates): for a straight one
   /// (PlanCandidate::straight) the heading, 0 "stay"; else a path of another kind
@@ -40,7 +40,8 @@ struct AgentStep {
   Vec2 planned_from = Vec2::Zero();  ///< its position when the plan was made (paths start after it)
   int last_scan_t = -1;         ///< time step of its last scan, -1 before its first
   /// No scan of it in the R steps up to the plans in force, (t - R, t], R the planner
-  /// parameters' replan_interval (10 by default, whatever the planner's own interval):
+  /// parameters' replan_interval (10 by default, whatever the planner's own interval), or its
+  /// link lost when they were made (TeamScan::link_lost):
   /// the team's plan did not count its path (team_planner.h), nor does the outlook; its own
   /// plan is the one it would fly were it back. Never for a team of one.
   bool silent = false;
@@ -88,9 +89,10 @@ class MissionEngine {
                 std::uint64_t seed);
 
   /// Runs the filter on the team's scans (their t must be after the belief's; any subset of
-  /// the team, the others keep their last known position), then plans the whole team when t
-  /// is a multiple of the replan interval (team_planner.h), an aircraft that sent no scan
-  /// since the last interval began (AgentStep::silent) planned but not counted on. An invalid scan changes nothing and its
+  /// the team, the others keep their last known position or take their pose in `scans.poses`),
+  /// then plans the whole team when t is a multiple of the replan interval (team_planner.h), an
+  /// aircraft that sent no scan since the last interval began or whose link is lost
+  /// (AgentStep::silent) planned but not counted on. An invalid scan changes nothing and its
   /// error is returned (field pointer into the scan JSON). `cancel` set from another thread
   /// stops the step at the filter's or the planner's next check and throws Cancelled
   /// (engine/core/cancel.h); the engine is then part-way through the step and must be

@@ -52,6 +52,21 @@ Validation TeamScan::validate(int team_size) const {
       return e->prefixed(at);
     }
   }
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::string at = "/poses/" + std::to_string(i);
+    const AgentPose& p = poses[i];
+    if (p.agent < 0 || p.agent >= team_size) return ParamError{at + "/agent", "is not an agent of the mission"};
+    if (i > 0 && p.agent <= poses[i - 1].agent)
+      return ParamError{at + "/agent", p.agent == poses[i - 1].agent ? "has two poses in one tick" : "is out of the team's order"};
+    for (const Scan& s : scans)
+      if (s.agent == p.agent) return ParamError{at + "/agent", "also scans in this tick (its scan holds its pose)"};
+    if (!is_finite(p.agent_m.x()) || !is_finite(p.agent_m.y())) return ParamError{at + "/agent_pose", "must hold finite x and y"};
+  }
+  for (std::size_t i = 0; i < link_lost.size(); ++i) {
+    const std::string at = "/link_lost/" + std::to_string(i);
+    if (link_lost[i] < 0 || link_lost[i] >= team_size) return ParamError{at, "is not an agent of the mission"};
+    if (i > 0 && link_lost[i] <= link_lost[i - 1]) return ParamError{at, "is named twice or out of the team's order"};
+  }
   return std::nullopt;
 }
 

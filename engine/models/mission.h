@@ -66,11 +66,25 @@ struct Scan {
   Validation validate() const;
 };
 
+/// An aircraft's position reported without a scan (an autopilot's telemetry): not a scan, so
+/// it carries no negative information for the ground below it.
+struct AgentPose {
+  int agent = 0;
+  Vec2 agent_m = Vec2::Zero();
+};
+
 /// The scans of one time step: one per agent that scanned (a subset of the team, each agent
 /// at most once, in ascending agent order), all at the same t.
 struct TeamScan {
   int t = 0;
   std::vector<Scan> scans;
+  /// Positions of aircraft that did not scan this step (ascending agent order, none of
+  /// `scans`): each becomes its aircraft's last known position for the plan, and the filter
+  /// does not see it.
+  std::vector<AgentPose> poses{};  // {}: TeamScan{t, {...}} initialises it without a warning
+  /// Aircraft whose link is lost (no autopilot heartbeat): silent at this step's plan whatever
+  /// their scans (MissionEngine, AgentStep::silent). Ascending, each once; a team's only.
+  std::vector<int> link_lost{};
 
   /// A team scan of the one scan `s`.
   static TeamScan of(const Scan& s) { return TeamScan{s.t, {s}}; }

@@ -14,8 +14,6 @@ Validation SimulationSetup::validate() const {
   return std::nullopt;
 }
 
-namespace {
-
 Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
   Mission m = s.scenario.mission;
   const Rng root(s.seed);
@@ -34,6 +32,8 @@ Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth) {
   }
   return m;
 }
+
+namespace {
 
 /// Whether the plan just made keeps the agent where it is over the `interval` steps it flies
 /// (every point less than one step's flight, `step_m`, from where it planned from): the paper's

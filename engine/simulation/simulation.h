@@ -84,6 +84,11 @@ struct SimulationSummary {
   std::vector<double> ospa2_curve;
 };
 
+/// The mission a setup flies and its true clusters, drawn from the seed's streams: random
+/// clusters (stream 5) become both the prior and the truth, a random start (stream 4, split(i)
+/// for agent i > 0) each agent's start.
+Mission resolve_mission(const SimulationSetup& s, PopulationPrior& truth);
+
 class Simulation {
  public:
   /// The setup must be valid (validate() returns nothing).

@@ -299,6 +299,57 @@ TEST_CASE("the mission engine stops counting on an aircraft that sent no scan fo
   CHECK(out.agents[1].last_scan_t == 30);
 }
 
+TEST_CASE("a pose moves an aircraft without a filter update, and a lost link makes it silent at the next plan", "[team][silent][pose]") {
+  Mission m = two_cluster_team(2);
+  m.agents[0].start_m = m.agents[1].start_m = Vec2(600, 600);
+  const auto scan = [](int agent, int t) { return test::agent_scan(agent, t, Vec2(600, 600)); };
+  MissionEngine with_pose(m, "unisat", PlannerParams{}, 4);
+  MissionEngine without(m, "unisat", PlannerParams{}, 4);
+  EngineStep a, b;
+  for (int t = 0; t < 5; ++t) {
+    REQUIRE(with_pose.step(TeamScan{t, {scan(0, t), scan(1, t)}}, a) == std::nullopt);
+    REQUIRE(without.step(TeamScan{t, {scan(0, t), scan(1, t)}}, b) == std::nullopt);
+  }
+  // t = 5: uav2 does not scan; its autopilot says it is at (900, 300).
+  TeamScan posed{5, {scan(0, 5)}};
+  posed.poses.push_back(AgentPose{1, Vec2(900, 300)});
+  REQUIRE(with_pose.step(posed, a) == std::nullopt);
+  REQUIRE(without.step(TeamScan{5, {scan(0, 5)}}, b) == std::nullopt);
+  CHECK(a.agents[1].agent_m == Vec2(900, 300));
+  CHECK(b.agents[1].agent_m == Vec2(600, 600));  // its last scan's
+  CHECK_FALSE(a.agents[1].scanned);
+  CHECK(a.agents[1].last_scan_t == 4);
+  // No filter update from the pose: the belief is the one without it, bit for bit.
+  CHECK(a.cardinality == b.cardinality);
+  CHECK(a.entropy == b.entropy);
+  REQUIRE(a.lmb.components.size() == b.lmb.components.size());
+  for (std::size_t k = 0; k < a.lmb.components.size(); ++k) CHECK(a.lmb.components[k].r == b.lmb.components[k].r);
+  // Its link lost from t = 6 on, while it still scans: silent at the plan of t = 10 only.
+  for (int t = 6; t <= 10; ++t) {
+    TeamScan ts{t, {scan(0, t), scan(1, t)}};
+    ts.link_lost = {1};
+    REQUIRE(with_pose.step(ts, a) == std::nullopt);
+  }
+  REQUIRE(a.replanned);
+  CHECK_FALSE(a.agents[0].silent);
+  CHECK(a.agents[1].silent);
+  CHECK(a.agents[1].last_scan_t == 10);
+  for (int t = 11; t <= 20; ++t) REQUIRE(with_pose.step(TeamScan{t, {scan(0, t), scan(1, t)}}, a) == std::nullopt);
+  CHECK_FALSE(a.agents[1].silent);
+  // What is refused: a pose of an aircraft that scans, twice, or of none of the team; a lost
+  // link of none of it.
+  TeamScan bad{21, {scan(0, 21)}};
+  bad.poses = {AgentPose{0, Vec2(1, 1)}};
+  CHECK(with_pose.step(bad, a)->field == "/poses/0/agent");
+  bad.poses = {AgentPose{1, Vec2(1, 1)}, AgentPose{1, Vec2(2, 2)}};
+  CHECK(with_pose.step(bad, a)->field == "/poses/1/agent");
+  bad.poses = {AgentPose{2, Vec2(1, 1)}};
+  CHECK(with_pose.step(bad, a)->field == "/poses/0/agent");
+  bad.poses = {};
+  bad.link_lost = {5};
+  CHECK(with_pose.step(bad, a)->field == "/link_lost/0");
+}
+
 TEST_CASE("a lawnmower team splits the lanes again over the aircraft still scanning", "[team][silent]") {
   // 8 lanes 160 m apart: uav1 sweeps lanes 0-3 (y <= 560), uav2 lanes 4-7 (y >= 720). uav2
   // falls silent after t = 9: from the plan where it counts as silent, uav1 sweeps all eight
