@@ -86,6 +86,7 @@ file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
      CONTENT "@UNISAT_OPENAPI_SOURCE@" @ONLY)
 
 add_library(unisat_api
+  wire/autopilot_json.cpp
   wire/base64.cpp
   wire/belief_json.cpp
   wire/json_reader.cpp

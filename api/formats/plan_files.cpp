@@ -87,4 +87,13 @@ std::string wpl_plan(const GeoOrigin& origin, const json& plan, double alt_m) {
   return out;
 }
 
+json autopilot_waypoints(const GeoOrigin& origin, const json& plan) {
+  const EnuFrame frame(origin);
+  const std::vector<Item> all = items(frame, plan);
+  json out = json::array();
+  for (std::size_t i = all.size() > 1 ? 1 : 0; i < all.size(); ++i)
+    out.push_back({{"lat", all[i].at.lat}, {"lon", all[i].at.lon}});
+  return out;
+}
+
 }  // namespace unisat::api

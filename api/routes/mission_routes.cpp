@@ -6,6 +6,7 @@
 
 #include "api/routes/geo_export.h"
 #include "api/routes/replay_command.h"
+#include "api/wire/autopilot_json.h"
 #include "api/wire/json_reader.h"
 #include "api/wire/mission_bundle.h"
 #include "api/wire/mission_json.h"
@@ -336,6 +337,41 @@ void add_mission_routes(Router& router, MissionService& svc) {
                if (!body) return respond(std::move(err));
                // Read against the mission's team (its agents' names), by the mission.
                s->post_scan(p.at("id"), *body, done_to(std::move(respond)));
+             });
+  router.add("POST", base + "/missions/{id}/pose", Role::Operator,
+             "live missions: an aircraft's pose without a scan (its last known position for the next plan)",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               auto body = parse_body(req, err);
+               if (!body) return respond(std::move(err));
+               answer(respond, s->post_pose(p.at("id"), *body));
+             });
+  router.add("GET", base + "/missions/{id}/autopilot", Role::Viewer,
+             "the mission's autopilot links: each aircraft's link, follow switch, state, vehicle, last upload, plan in WGS84",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               if (!known_params(req, {}, err)) return respond(std::move(err));
+               answer(respond, s->autopilot(p.at("id")));
+             });
+  router.add("PUT", base + "/missions/{id}/autopilot/{agent}", Role::Operator,
+             "change an aircraft's link or turn \"autopilot follows the plan\" on or off",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               auto body = parse_body(req, err);
+               if (!body) return respond(std::move(err));
+               auto c = autopilot_change_from_json(*body);
+               if (auto* e = std::get_if<ParamError>(&c)) return respond(invalid(*e));
+               answer(respond, s->change_autopilot(p.at("id"), p.at("agent"), std::get<AutopilotChange>(c)));
+             });
+  router.add("POST", base + "/missions/{id}/autopilot/{agent}/report", Role::Operator,
+             "the MAVLink bridge's report on an aircraft's link: link state, vehicle, last upload",
+             [s](const HttpRequest& req, const PathParams& p, Responder respond) {
+               HttpResponse err;
+               auto body = parse_body(req, err);
+               if (!body) return respond(std::move(err));
+               auto r = autopilot_report_from_json(*body);
+               if (auto* e = std::get_if<ParamError>(&r)) return respond(invalid(*e));
+               answer(respond, s->report_autopilot(p.at("id"), p.at("agent"), std::get<nlohmann::json>(std::move(r))));
              });
   router.add_ws(base + "/missions/{id}/replay", Role::Viewer,
                 "WebSocket: the stored ticks again, paced by mission time, with pause/seek/speed commands",

@@ -463,9 +463,32 @@ std::variant<TeamScan, ParamError> team_scan_from_json(const json& j, const Miss
       if (auto* e = std::get_if<ParamError>(&one)) return *e;
       return TeamScan::of(std::get<Scan>(one));
     }
-    const Object o(j, "", {"t", "scans"});
+    const Object o(j, "", {"t", "scans", "poses", "link_lost"});
     TeamScan ts;
     ts.t = o.req("t", integer);
+    const auto agent_named = [&](const json& v, const std::string& p) {
+      const std::string name = json_reader::name(v, p);
+      const int i = m.agent_index(name);
+      if (i < 0) fail(p, "is no agent of the mission (its agents: " + team_names(m) + ")");
+      return i;
+    };
+    o.opt("poses", ts.poses, [&](const json& v, const std::string& p) {
+      return list(v, p, static_cast<std::size_t>(Mission::kMaxAgents), [&](const json& pj, const std::string& pp) {
+        const Object po(pj, pp, {"agent", "agent_pose"});
+        AgentPose a;
+        a.agent = po.req("agent", agent_named);
+        a.agent_m = po.req("agent_pose", [](const json& q, const std::string& qp) {
+          Object qo(q, qp, {"x", "y"});
+          return Vec2{qo.req("x", num), qo.req("y", num)};  // braces: x is read first
+        });
+        return a;
+      });
+    });
+    o.opt("link_lost", ts.link_lost, [&](const json& v, const std::string& p) {
+      return list(v, p, static_cast<std::size_t>(Mission::kMaxAgents), agent_named);
+    });
+    std::sort(ts.poses.begin(), ts.poses.end(), [](const AgentPose& a, const AgentPose& b) { return a.agent < b.agent; });
+    std::sort(ts.link_lost.begin(), ts.link_lost.end());
     ts.scans = o.req("scans", [&](const json& v, const std::string& p) {
       return list(v, p, static_cast<std::size_t>(Mission::kMaxAgents), [&](const json& sj, const std::string& sp) {
         const Object so(sj, sp, {"agent", "agent_pose", "detections"});
@@ -522,7 +545,20 @@ json team_scan_to_json(const TeamScan& ts, const Mission& m) {
                      {"agent_pose", {{"x", s.agent_m.x()}, {"y", s.agent_m.y()}}},
                      {"detections", std::move(det)}});
   }
-  return {{"t", ts.t}, {"scans", std::move(scans)}};
+  json out{{"t", ts.t}, {"scans", std::move(scans)}};
+  if (!ts.poses.empty()) {
+    json poses = json::array();
+    for (const auto& p : ts.poses)
+      poses.push_back({{"agent", m.agents[static_cast<std::size_t>(p.agent)].name},
+                       {"agent_pose", {{"x", p.agent_m.x()}, {"y", p.agent_m.y()}}}});
+    out["poses"] = std::move(poses);
+  }
+  if (!ts.link_lost.empty()) {
+    json lost = json::array();
+    for (int i : ts.link_lost) lost.push_back(m.agents[static_cast<std::size_t>(i)].name);
+    out["link_lost"] = std::move(lost);
+  }
+  return out;
 }
 
 }  // namespace unisat::api

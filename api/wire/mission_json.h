@@ -72,9 +72,12 @@ nlohmann::json scan_to_json(const Scan& s);
 /// {"x", "y"}, "detections"?: [[x, y], ...]}]} (any subset of the team, each agent at most
 /// once, in any order: they are applied in the team's order), or, for a team of one, the one
 /// scan line above. An agent the mission does not have is an error at "/scans/<i>/agent".
+/// A team's form may add "poses": [{"agent", "agent_pose": {"x", "y"}}] (aircraft that did not
+/// scan, where they are: no filter update) and "link_lost": [NAME, ...] (aircraft whose link
+/// is lost: silent at this tick's plan); the server adds both from its autopilot links.
 std::variant<TeamScan, ParamError> team_scan_from_json(const nlohmann::json& j, const Mission& m);
 /// The stored form: a team of one's scan as scan_to_json (what was stored before teams),
-/// a team's as {"t", "scans": [...]} in the team's order.
+/// a team's as {"t", "scans": [...], "poses"?, "link_lost"?} in the team's order.
 nlohmann::json team_scan_to_json(const TeamScan& s, const Mission& m);
 
 }  // namespace unisat::api

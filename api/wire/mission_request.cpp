@@ -17,7 +17,7 @@ using json_reader::fail;
 using json_reader::Object;
 
 const std::vector<std::string> kServerKeys{"source", "planner", "planner_params", "seed", "speed", "scenario_name",
-                                          "rerun_of", "origin"};
+                                          "rerun_of", "origin", "autopilots"};
 constexpr double kEdgeToleranceM = 1e-3;  // how far south or west of the origin a search area's vertex may be
 constexpr std::uint64_t kMaxSeed = 1ull << 53;  // exact in a JSON double
 
@@ -203,6 +203,15 @@ MissionRequest read_definition(const json& j) {
   if (auto it = j.find("scenario_name"); it != j.end()) r.scenario_name = json_reader::str(*it, "/scenario_name");
   if (auto it = j.find("rerun_of"); it != j.end()) r.rerun_of = json_reader::str(*it, "/rerun_of");
   read_server_fields(def, r);  // def: with the origin a search area put at its corner
+  if (auto it = j.find("autopilots"); it != j.end()) {
+    if (r.source != MissionSource::Live)
+      fail("/autopilots", "is only for live missions (a simulated mission flies no aircraft)");
+    if (!r.origin)
+      fail("/autopilots", "needs the mission's origin: an autopilot flies latitude and longitude");
+    auto a = autopilots_from_json(*it, r.scenario.mission, "/autopilots");
+    if (auto* e = std::get_if<ParamError>(&a)) throw Bad{*e};
+    r.autopilots = std::get<std::vector<AutopilotConfig>>(std::move(a));
+  }
   return r;
 }
 
@@ -256,6 +265,7 @@ json mission_request_to_json(const MissionRequest& r) {
   if (!r.scenario_name.empty()) j["scenario_name"] = r.scenario_name;
   if (!r.rerun_of.empty()) j["rerun_of"] = r.rerun_of;
   if (r.origin) j["origin"] = geo_origin_to_json(*r.origin);
+  if (!r.autopilots.empty()) j["autopilots"] = autopilots_to_json(r.autopilots, r.scenario.mission);
   return j;
 }
 

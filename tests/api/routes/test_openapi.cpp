@@ -226,6 +226,8 @@ std::filesystem::path fresh_db(const std::string& name) {
 std::string replace_id(std::string pattern, const std::string& id) {
   const auto at = pattern.find("{id}");
   if (at != std::string::npos) pattern.replace(at, 4, id);
+  // The aircraft of a base mission (a team of one).
+  if (const auto a = pattern.find("{agent}"); a != std::string::npos) pattern.replace(a, 7, "uav1");
   return pattern;
 }
 
@@ -389,6 +391,10 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
       {"POST", m + "/pause"},
       {"POST", m + "/stop"},
       {"POST", m + "/scans"},
+      {"POST", m + "/pose"},
+      {"GET", m + "/autopilot"},
+      {"PUT", m + "/autopilot/{agent}"},
+      {"POST", m + "/autopilot/{agent}/report"},
       {"GET", m + "/stream"},
   };
   const auto documented = documented_operations(doc);
@@ -407,9 +413,12 @@ TEST_CASE("openapi: every documented route of a real server answers a documented
     const bool stream = pattern == m + "/stream" || pattern == m + "/replay";
     std::string body;
     std::map<std::string, std::string> headers;
-    if (method == "POST") {
+    if (method == "POST" || method == "PUT") {
       body = pattern == "/api/v1/missions" ? create_body
              : pattern == m + "/scans"     ? R"({"t": 0, "agent": {"x": 1, "y": 1}})"
+             : pattern == m + "/pose"      ? R"({"agent": "uav1", "pose": {"x": 1, "y": 1}})"
+             : pattern == m + "/autopilot/{agent}" ? R"({"follow": true})"
+             : pattern == m + "/autopilot/{agent}/report" ? R"({"link": "up"})"
              : pattern == "/api/v1/missions/import" && !exported.empty() ? exported
                                            : "{}";
       headers = json_type;
