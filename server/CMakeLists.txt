@@ -13,6 +13,7 @@ add_library(unisat_cli
   cli/cli_filter.cpp
   cli/cli_ospa2.cpp
   cli/cli_serve.cpp
+  cli/cli_sense.cpp
   cli/cli_simulate.cpp
   cli/serve_config.cpp
   cli/svg_plot.cpp
@@ -24,6 +25,7 @@ add_library(unisat_cli
   runtime/cot_push.cpp
   runtime/tick_watchdog.cpp
   runtime/mission_manager.cpp
+  runtime/autopilot_board.cpp
   runtime/mission_session.cpp
   runtime/mission_session_commands.cpp
   runtime/mission_session_engine.cpp

@@ -10,6 +10,7 @@
 #include "server/cli/cli_bench.h"
 #include "server/cli/cli_ospa2.h"
 #include "server/cli/cli_serve.h"
+#include "server/cli/cli_sense.h"
 #include "server/cli/cli_simulate.h"
 #include "server/telemetry/log_format.h"
 
@@ -20,6 +21,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  filter   run the belief filter over recorded scans (unisat filter --help)\n"
     "  simulate one simulated mission of a scenario (unisat simulate --help)\n"
+    "  sense    the simulated detector of a live mission flown by an autopilot (unisat sense --help)\n"
     "  bench    the Monte Carlo study of planners on scenarios (unisat bench --help)\n"
     "  ospa2    OSPA(2) tracking error between true and estimated tracks (unisat ospa2 --help)\n"
     "  serve    the mission server: REST API, WebSocket stream, SQLite store (unisat serve --help)\n"
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
   if (cmd == "filter") return unisat::cli::run_filter(rest);
   if (cmd == "ospa2") return unisat::cli::run_ospa2(rest);
   if (cmd == "simulate") return unisat::cli::run_simulate(rest);
+  if (cmd == "sense") return unisat::cli::run_sense(rest);
   if (cmd == "bench") return unisat::cli::run_bench(rest);
   if (cmd == "serve") return unisat::cli::run_serve(rest);
   if (cmd == "version" || cmd == "--version") {

@@ -310,6 +310,38 @@ void MissionManager::post_scan(const std::string& id, const nlohmann::json& body
   s->post_scan(body, std::move(done));
 }
 
+api::JsonResult MissionManager::post_pose(const std::string& id, const nlohmann::json& body) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  return s->post_pose(body);
+}
+
+api::JsonResult MissionManager::autopilot(const std::string& id) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  return s->autopilot().view(now_ms());
+}
+
+api::JsonResult MissionManager::change_autopilot(const std::string& id, const std::string& agent,
+                                                 const api::AutopilotChange& c) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  if (s->request().source != api::MissionSource::Live)
+    return ApiError{409, "mission '" + id + "' is simulated: its aircraft fly in the server, not on an autopilot link", ""};
+  return s->autopilot().change(agent, c, now_ms());
+}
+
+api::JsonResult MissionManager::report_autopilot(const std::string& id, const std::string& agent,
+                                                 const nlohmann::json& report) {
+  ApiError err;
+  auto s = find(id, err);
+  if (!s) return err;
+  return s->autopilot().report(agent, report, now_ms());
+}
+
 api::WsUpgrade MissionManager::stream(const std::string& id, std::size_t particles) {
   ApiError err;
   auto s = find(id, err);

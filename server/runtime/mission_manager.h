@@ -66,6 +66,10 @@ class MissionManager : public api::MissionService {
   api::JsonResult ticks(const std::string& id, int from, int to, int limit) override;
   api::JsonResult particles(const std::string& id, std::optional<int> tick, std::size_t max) override;
   void post_scan(const std::string& id, const nlohmann::json& body, api::JsonDone done) override;
+  api::JsonResult post_pose(const std::string& id, const nlohmann::json& body) override;
+  api::JsonResult autopilot(const std::string& id) override;
+  api::JsonResult change_autopilot(const std::string& id, const std::string& agent, const api::AutopilotChange& c) override;
+  api::JsonResult report_autopilot(const std::string& id, const std::string& agent, const nlohmann::json& report) override;
   api::WsUpgrade stream(const std::string& id, std::size_t particles) override;
   api::WsUpgrade replay(const std::string& id, const api::ReplayQuery& q) override;
   api::JsonResult rerun(const std::string& id, const nlohmann::json& overrides) override;

@@ -71,6 +71,7 @@ MissionSession::MissionSession(db::MissionRow row, api::MissionRequest req, Exec
       store_(store),
       metrics_(metrics),
       limits_(limits),
+      board_(req_),
       row_(std::move(row)) {
   // A mission with stored ticks (loaded after a restart) shows its last one.
   if (row_.ticks > 0) {
@@ -83,6 +84,7 @@ MissionSession::MissionSession(db::MissionRow row, api::MissionRequest req, Exec
         latest_.tracks = api::tracks_view(tj).dump();
         latest_.plan = api::plan_view(tj).dump();
         latest_.particles = stored_samples(tj, store_.particles(id_, t->t));
+        board_.set_plans(tj);
       }
     }
   }

@@ -35,6 +35,7 @@
 #include "db/store.h"
 #include "engine/loop/mission_engine.h"
 #include "engine/simulation/simulation.h"
+#include "server/runtime/autopilot_board.h"
 #include "server/telemetry/metrics.h"
 
 namespace unisat::server {
@@ -78,6 +79,11 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
 
   void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
   void post_scan(const nlohmann::json& body, api::JsonDone done);
+  /// A pose without a scan (api/autopilot_json.h): the aircraft's last known position at the
+  /// next tick; live missions, running or paused.
+  api::JsonResult post_pose(const nlohmann::json& body);
+  /// The mission's autopilot links (live missions; a simulated one's has no links).
+  AutopilotBoard& autopilot() { return board_; }
   api::WsUpgrade stream(std::size_t particles);
   /// The latest tick's view; 404-free: a mission without ticks gives {"t": null, ...}.
   std::string view(api::MissionView v) const;
@@ -151,6 +157,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   db::Store& store_;
   Metrics& metrics_;
   const SessionLimits limits_;
+  AutopilotBoard board_;
 
   // Engine, only touched on the strand.
   std::unique_ptr<Simulation> sim_;

@@ -1,6 +1,7 @@
 // A MissionSession's commands (server/runtime/mission_session.h), each run on the mission's
 // strand: act (start, pause, resume, step, stop: the state machine's transitions and their
-// 409s) and post_scan (a live mission's scan, checked and then ticked).
+// 409s), post_scan (a live mission's scan, checked and then ticked) and post_pose (an
+// aircraft's pose without a scan, for its autopilot board).
 #include "server/runtime/mission_session.h"
 
 #include <spdlog/spdlog.h>
@@ -143,7 +144,7 @@ void MissionSession::post_scan(const json& body, api::JsonDone done) {
     if (auto* e = std::get_if<ParamError>(&parsed)) return done(ApiError{422, e->field + " " + e->reason, e->field});
     if (self->req_.source != MissionSource::Live)
       return done(conflict("scans are posted to live missions; this mission is simulated"));
-    const TeamScan& scan = std::get<TeamScan>(parsed);
+    TeamScan scan = std::get<TeamScan>(std::move(parsed));
     const std::string st = self->state();
     if (st != "running") return done(conflict("the mission is " + st + ": scans are accepted while it is running"));
     std::string err;
@@ -157,6 +158,9 @@ void MissionSession::post_scan(const json& body, api::JsonDone done) {
     if (scan.t >= duration)
       return done(ApiError{422, "/t must be below the mission's duration (" + std::to_string(duration) + " steps)",
                            "/t"});
+    // A team's aircraft that did not scan take their autopilot's pose, and lost links make
+    // their aircraft silent (autopilot_board.h); stored with the scans, so resume sees them.
+    self->board_.complete(scan, now_ms());
     const auto t0 = std::chrono::steady_clock::now();
     EngineStep out;
     Validation invalid;
@@ -173,11 +177,29 @@ void MissionSession::post_scan(const json& body, api::JsonDone done) {
     json tick;
     if (!self->publish(out, scan, nullptr, std::nullopt, &tick))
       return done(ApiError{500, "the tick could not be stored: " + self->resource().value("error", ""), ""});
+    self->board_.used(scan);
     self->metrics_.tick_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     json answer{{"tick", tick}, {"plan", api::plan_view(tick)}};
     self->finish_if_done();
     done(std::move(answer));
   }));
+}
+
+api::JsonResult MissionSession::post_pose(const json& body) {
+  auto parsed = api::pose_from_json(body, req_.scenario.mission, req_.origin);
+  if (auto* e = std::get_if<ParamError>(&parsed)) {
+    if (e->field == "/position" && !req_.origin) return ApiError{409, e->field + " " + e->reason, e->field};
+    return ApiError{422, e->field + " " + e->reason, e->field.empty() ? "/" : e->field};
+  }
+  if (req_.source != MissionSource::Live) return conflict("poses are posted to live missions; this mission is simulated");
+  const std::string st = state();
+  if (st != "running" && st != "paused")
+    return conflict("the mission is " + st + ": poses are accepted while it is running or paused");
+  const api::PoseReport& p = std::get<api::PoseReport>(parsed);
+  board_.pose(p, now_ms());
+  json answer{{"agent", req_.scenario.mission.agents[static_cast<std::size_t>(p.agent)].name},
+              {"pose", {{"x", p.pose_m.x()}, {"y", p.pose_m.y()}}}};
+  return answer;
 }
 
 }  // namespace unisat::server

@@ -183,6 +183,7 @@ bool MissionSession::publish(const EngineStep& step, const TeamScan& scan, const
     return false;
   }
   metrics_.ticks.fetch_add(1);
+  board_.set_plans(tj);
 
   std::lock_guard lock(m_);
   row_.ticks = step.t + 1;
