@@ -93,6 +93,7 @@ foreach(t
     server/cli/test_serve_config
     server/http/test_http_server
     server/http/test_static_files
+    server/runtime/test_autopilot
     server/runtime/test_cot_push
     server/runtime/test_tick_watchdog
     server/test_faults
