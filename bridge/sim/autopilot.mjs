@@ -135,6 +135,9 @@ export class SimAutopilot extends EventEmitter {
     if (this.clients) for (const c of this.clients) c.write(frame);
   }
 
+  /// A udpout link sends to another port from now on (a ground station that moved).
+  retarget(host, port) { this.peers.set('out', { address: host, port }); }
+
   setLinkDown(down) {
     this.linkDown = down;
     if (down) this.endTransfer();

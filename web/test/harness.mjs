@@ -15,10 +15,12 @@ const env = (name) => {
   return v;
 };
 
-// Starts a server; resolves when it printed its URL. opts.tokens: [{name, token, role}].
+// Starts a server; resolves when it printed its URL. opts.tokens: [{name, token, role}];
+// opts.db: a database file of the caller's, kept when the server stops (so that another server
+// can be started on it), instead of a fresh one in a folder of its own.
 export async function startServer(opts = {}) {
   const dir = mkdtempSync(join(tmpdir(), 'unisat-web-'));
-  const args = ['serve', '--port', '0', '--db', join(dir, 'unisat.db'), '--web-root', env('UNISAT_WEB_ROOT'),
+  const args = ['serve', '--port', '0', '--db', opts.db ?? join(dir, 'unisat.db'), '--web-root', env('UNISAT_WEB_ROOT'),
     '--log-level', 'warn', ...(opts.args ?? [])];
   if (opts.tokens) {
     writeFileSync(join(dir, 'tokens.json'), JSON.stringify({ tokens: opts.tokens }));
