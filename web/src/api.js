@@ -83,3 +83,4 @@ export async function request(method, path, body, opts = {}) {
 export const get = (path, query) => request('GET', path, undefined, { query });
 export const post = (path, body) => request('POST', path, body ?? {});
 export const del = (path) => request('DELETE', path);
+export const put = (path, body) => request('PUT', path, body ?? {});

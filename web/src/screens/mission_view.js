@@ -18,6 +18,7 @@ import { createAreaTable } from '../view/area_table.js';
 import { createLiveControls } from '../view/live_controls.js';
 import { createReplayControls } from '../view/replay_controls.js';
 import { createPlanDownload } from '../view/plan_download.js';
+import { createAutopilotPanel } from '../view/autopilot_panel.js';
 import { pickBasemap } from '../view/basemap.js';
 import { agentColor, cssColor, labelColor } from '../view/colors.js';
 import '../view/view.css';
@@ -55,6 +56,8 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     title, el('div', { class: 'mv-counter' }, tickBox, hypBox), controlsBox, links);
   const mapBox = el('div', { class: 'mv-map', 'data-testid': 'map' });
   const tooltip = el('div', { class: 'map-tooltip', 'data-testid': 'track-tooltip', hidden: true });
+  // "link lost" over the map while an autopilot's link is down (live missions)
+  const linkNotice = el('div', { class: 'map-link-notice', role: 'status', 'data-testid': 'map-link-lost', hidden: true });
   const timelineBox = el('div', { class: 'mv-timeline' });
   const mapCol = el('div', { class: 'mv-mapcol' }, mapBox, replay ? timelineBox : null);
   const cardCanvas = el('canvas', { class: 'chart chart-bars', 'aria-label': 'Cardinality distribution' });
@@ -76,7 +79,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     ospaPanel, tracksPanel);
   const view = el('div', { class: `mission-view ${replay ? 'is-replay' : 'is-live'}` }, header, banner, el('div', { class: 'mv-body' }, mapCol, side));
   root.append(view);
-  mapBox.append(tooltip);
+  mapBox.append(tooltip, linkNotice);
   // a click on the map leaves a text field, so that the keys drive the view again
   mapBox.addEventListener('pointerdown', () => {
     const a = document.activeElement;
@@ -130,6 +133,8 @@ export function mountMissionView(root, { id, mode, query = {} }) {
   let liveControls = null;
   let replayControls = null;
   let planDownload = null;
+  let autopilot = null;
+  let linkLost = new Set(); // aircraft whose autopilot link is lost
   if (replay) {
     // the timeline is made once the definition (its step length dt) is known
     cleanups.push(() => replayControls?.destroy());
@@ -144,6 +149,21 @@ export function mountMissionView(root, { id, mode, query = {} }) {
       },
     });
     planDownload = createPlanDownload(links, { id, onError: showError });
+    autopilot = createAutopilotPanel(side, {
+      id,
+      onError: showError,
+      onBoard: (board) => {
+        const lost = board.aircraft.filter((a) => a.state === 'lost').map((a) => a.agent);
+        linkNotice.hidden = lost.length === 0;
+        linkNotice.textContent = lost.length ? `${lost.join(', ')}: autopilot link lost, no plan uploaded` : '';
+        const key = lost.join('\u0000');
+        if (key !== [...linkLost].join('\u0000')) {
+          linkLost = new Set(lost);
+          schedule();
+        }
+      },
+    });
+    cleanups.push(() => autopilot.destroy());
     links.append(
       el('a', { href: `#/missions/${enc}/replay`, 'data-testid': 'replay-link', class: 'button-link' }, 'Replay'),
     );
@@ -155,6 +175,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
     badge.dataset.state = mission.state;
     title.querySelector('.mv-name').textContent = mission.name ?? id;
     liveControls?.update(mission);
+    autopilot?.update(mission);
     view.classList.toggle('has-ended', ENDED.has(mission.state));
     ospaPanel.hidden = mission.source === 'live';
     legend.setTruthAvailable(mission.source !== 'live');
@@ -373,6 +394,7 @@ export function mountMissionView(root, { id, mode, query = {} }) {
         sensor: d?.sensor ?? def.sensor,
         plan: a?.plan ?? null,
         silent: a?.silent === true,
+        linkLost: linkLost.has(a?.name ?? d?.name),
       });
     }
     return out;

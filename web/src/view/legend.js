@@ -69,9 +69,10 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
       onToggle(key, on);
     },
     // team: [{name, color, silent?}] (a team of more than one) or null: one row per aircraft,
-    // "silent" beside an aircraft the team's plan no longer counts on.
+    // "silent" beside an aircraft the team's plan no longer counts on, "link lost" beside one
+    // whose autopilot link is down (linkLost).
     setTeam(team) {
-      const key = team ? team.map((a) => `${a.name}\u0000${a.color.join(',')}\u0000${a.silent ? 1 : 0}`).join('\u0001') : '';
+      const key = team ? team.map((a) => `${a.name}\u0000${a.color.join(',')}\u0000${a.silent ? 1 : 0}${a.linkLost ? 1 : 0}`).join('\u0001') : '';
       if (key === teamKey) return;
       teamKey = key;
       teamBox.hidden = !team;
@@ -83,7 +84,8 @@ export function createLegend(container, { visible, onToggle, onResize, hasTruth 
       },
       el('span', { class: 'swatch swatch-agent', 'aria-hidden': 'true', style: { background: cssColor(a.color) } }),
       el('span', { class: 'legend-agent-name' }, a.name),
-      ...(a.silent ? [el('span', { class: 'legend-agent-silent muted' }, ' silent')] : []))));
+      ...(a.silent ? [el('span', { class: 'legend-agent-silent muted' }, ' silent')] : []),
+      ...(a.linkLost ? [el('span', { class: 'legend-agent-link-lost', title: 'no HEARTBEAT from its autopilot: no plan is uploaded to it' }, ' link lost')] : []))));
     },
     setTruthAvailable(on) {
       const row = node.querySelector('[data-group=truth]');
