@@ -9,7 +9,8 @@ namespace unisat {
 
 SensedWorld::SensedWorld(const SimulationSetup& setup)
     : mission_(resolve_mission(setup, truth_prior_)),
-      motion_(mission_.motion),
+      motion_(setup.scenario.world_motion()),
+      world_survival_(setup.scenario.world_survival()),
       sensors_(sensor_models(mission_)),
       truth_rng_(Rng(setup.seed).split(0)) {
   assert(!setup.validate());
@@ -20,8 +21,12 @@ SensedWorld::SensedWorld(const SimulationSetup& setup)
 
 std::optional<TeamScan> SensedWorld::sense(int t, const std::vector<std::optional<Vec2>>& poses_m) {
   if (t <= t_ || t >= mission_.duration_steps) return std::nullopt;
-  // The truth is drawn at step 0 and moves once per step after it, as in Simulation::step.
-  for (int k = std::max(t_, 0); k < t; ++k) move_truth(objects_, motion_, mission_.workspace, truth_rng_);
+  // The truth is drawn at step 0; after it, each step, objects last with the world's survival
+  // and move by its motion, as in Simulation::step.
+  for (int k = std::max(t_, 0); k < t; ++k) {
+    apply_survival(objects_, world_survival_, truth_rng_);
+    move_truth(objects_, motion_, mission_.workspace, truth_rng_);
+  }
   t_ = t;
   TeamScan out;
   out.t = t;

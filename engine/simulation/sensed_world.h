@@ -27,14 +27,15 @@ class SensedWorld {
   int t() const { return t_; }
 
   /// The scans at step t (> t(), < the duration) of the aircraft at `poses_m` (by agent
-  /// index; nullopt: that aircraft does not scan). The truth moves t - t() steps first (none
-  /// before step 0). Nullopt when t is not after t() or not below the duration.
+  /// index; nullopt: that aircraft does not scan). The truth lives (the world's survival) and
+  /// moves t - t() steps first (none before step 0). Nullopt when t is not after t() or not below the duration.
   std::optional<TeamScan> sense(int t, const std::vector<std::optional<Vec2>>& poses_m);
 
  private:
   PopulationPrior truth_prior_;
   Mission mission_;
-  MotionModel motion_;
+  MotionModel motion_;     // the world's (Scenario::world_motion), as Simulation's
+  double world_survival_;  // the world's P_S per step (Scenario::world_survival)
   std::vector<SensorModel> sensors_;
   Rng truth_rng_;
   std::vector<Rng> sensor_rngs_;

@@ -226,6 +226,7 @@ TEST_CASE("unisat sense: the same world as unisat simulate of the seed, sensed f
   json scen = json::parse(test::slurp(src + "/data/scenarios/base.json"));
   scen["random_start"] = false;
   scen["duration"] = 12;
+  scen["survival"] = 0.9;  // objects die on the way: the survival draws must be the simulation's too
   const auto file = test::write_scratch("sense-base.json", scen.dump());
   const auto sim = test::run_cli("simulate --scenario " + file.string() + " --planner unisat --seed 5");
   REQUIRE(sim.exit_code == 0);
