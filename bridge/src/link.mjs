@@ -2,7 +2,7 @@
 //   udpin://HOST:PORT     listen for datagrams on HOST:PORT; answer every peer heard from
 //                         (what a vehicle or mavlink-router sends to: QGC's default 14550)
 //   udpout://HOST:PORT    send to HOST:PORT from an ephemeral port and read its answers
-//                         (PX4 SITL's onboard port 14540, a router's UDP server endpoint)
+//                         (a router's UDP server endpoint, a vehicle that listens)
 //   tcpout://HOST:PORT    connect to a TCP server (mavlink-router's 5760, ArduPilot SITL's
 //                         5760), reconnected every second while it is down; tcp:// is the same
 //   tcpin://HOST:PORT     accept TCP clients on HOST:PORT; send to every client
