@@ -99,19 +99,22 @@ export async function board(server, id, agent) {
   return agent === undefined ? b : b.aircraft.find((a) => a.agent === agent);
 }
 
-/// Distance (m) from p to the polyline pts, and how far along it the nearest point lies.
-export function onPolyline(p, pts) {
+/// Distance (m) from p to the polyline pts within its first `maxAlong` metres (a path that
+/// loops back, an orbit, passes near a point twice), and how far along it the nearest point lies.
+export function onPolyline(p, pts, maxAlong = Infinity) {
   let best = { d: Infinity, along: 0 };
   let walked = 0;
-  for (let i = 1; i < pts.length; ++i) {
+  for (let i = 1; i < pts.length && walked <= maxAlong; ++i) {
     const [ax, ay] = pts[i - 1], [bx, by] = pts[i];
     const L = Math.hypot(bx - ax, by - ay);
-    const u = L > 0 ? Math.max(0, Math.min(1, ((p[0] - ax) * (bx - ax) + (p[1] - ay) * (by - ay)) / (L * L))) : 0;
+    const uMax = L > 0 ? Math.min(1, (maxAlong - walked) / L) : 0;
+    const u = L > 0 ? Math.max(0, Math.min(uMax, ((p[0] - ax) * (bx - ax) + (p[1] - ay) * (by - ay)) / (L * L))) : 0;
     const d = Math.hypot(p[0] - (ax + u * (bx - ax)), p[1] - (ay + u * (by - ay)));
     if (d < best.d) best = { d, along: walked + u * L };
     walked += L;
   }
   if (pts.length === 1) best = { d: Math.hypot(p[0] - pts[0][0], p[1] - pts[0][1]), along: 0 };
-  return { ...best, length: walked };
+  let length = 0;
+  for (let i = 1; i < pts.length; ++i) length += Math.hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
+  return { ...best, length };
 }
-

@@ -138,8 +138,8 @@ test('a live mission searches Base Config to its end with a simulated PX4 on a M
     // came back), along the uploaded waypoints.
     const start = ticks[p.flownFrom].agent;
     const path = [[start.x, start.y], ...(p.waypoints.length ? p.waypoints : [p.from])];
-    const at = onPolyline([later.agent.x, later.agent.y], path);
     const steps = p.t + 10 - p.flownFrom;
+    const at = onPolyline([later.agent.x, later.agent.y], path, steps * speed * dt + 5);
     assert.ok(at.d < 1, `t=${p.t + 10}: ${at.d.toFixed(2)} m off the plan of t=${p.t}`);
     assert.ok(Math.abs(at.along - Math.min(steps * speed * dt, at.length)) < 1,
       `t=${p.t + 10}: ${at.along.toFixed(1)} m along the plan of t=${p.t} (${steps} steps)`);
