@@ -88,7 +88,7 @@ class MissionService {
   /// team_scan_from_json; a bad one is a 422 naming its field); answers {"tick": <tick
   /// message>, "plan": <plan view>} (api/wire/tick_json.h).
   virtual void post_scan(const std::string& id, const nlohmann::json& body, JsonDone done) = 0;
-  /// A pose without a scan (api/autopilot_json.h pose_from_json): the aircraft's last known
+  /// A pose without a scan (api/wire/autopilot_json.h pose_from_json): the aircraft's last known
   /// position for the next plan, no filter update. Answers {"agent", "pose": {"x", "y"}}.
   virtual JsonResult post_pose(const std::string& id, const nlohmann::json& body) = 0;
   /// The mission's autopilot links: {"bridge_timeout_s", "aircraft": [...]}
@@ -96,7 +96,7 @@ class MissionService {
   virtual JsonResult autopilot(const std::string& id) = 0;
   /// An operator's change of one aircraft's link or of "follow the plan"; the aircraft after it.
   virtual JsonResult change_autopilot(const std::string& id, const std::string& agent, const AutopilotChange& c) = 0;
-  /// The bridge's report on one aircraft's link (api/autopilot_json.h); the aircraft after it.
+  /// The bridge's report on one aircraft's link (api/wire/autopilot_json.h); the aircraft after it.
   virtual JsonResult report_autopilot(const std::string& id, const std::string& agent, const nlohmann::json& report) = 0;
   /// The tick stream of a mission, `particles` points per label per frame (0 = none).
   virtual WsUpgrade stream(const std::string& id, std::size_t particles) = 0;

@@ -24,7 +24,7 @@
 // area's extent and agent.start (every agents[i].start missing) to the area's point nearest its centre; not stored: the
 // definition keeps the boundary and the origin), "autopilots" (optional, live missions with an
 // origin: [{"agent"?, "link", "alt"?}], each aircraft's MAVLink link for the bridge;
-// api/autopilot_json.h).
+// api/wire/autopilot_json.h).
 // Errors name the field with a JSON pointer into the body ("/clusters/0/cardinality/2").
 #pragma once
 
@@ -55,7 +55,7 @@ struct MissionRequest {
   double speed = 10.0;
   std::string rerun_of;       ///< id of the mission this one re-runs, or ""
   std::optional<GeoOrigin> origin;  ///< geodetic origin of the local frame, when given
-  std::vector<AutopilotConfig> autopilots;  ///< live missions' MAVLink links (api/autopilot_json.h)
+  std::vector<AutopilotConfig> autopilots;  ///< live missions' MAVLink links (api/wire/autopilot_json.h)
 };
 
 inline constexpr double kMaxSpeed = 1000.0;

@@ -128,7 +128,7 @@ export class AircraftLink {
     }
   }
 
-  /// The report of what the bridge knows now (api/autopilot_json.h).
+  /// The report of what the bridge knows now (api/wire/autopilot_json.h).
   body() {
     const b = { link: this.state };
     if (this.link?.bound) b.listening = this.link.bound;

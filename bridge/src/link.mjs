@@ -20,7 +20,7 @@ import { decoder, encoder } from './mavlink_io.mjs';
 const SERIAL_BAUDS = [9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1500000];
 
 /// {scheme, host, port} or {scheme: 'serial', path, baud}; throws an Error naming what is
-/// wrong. The same grammar as the server's (api/autopilot_json.cpp).
+/// wrong. The same grammar as the server's (api/wire/autopilot_json.cpp).
 export function parseLinkUrl(url) {
   if (typeof url !== 'string') throw new Error('a link is a URL string');
   const serial = /^serial:\/\/(\/dev\/[A-Za-z0-9._\/-]+):(\d+)$/.exec(url);

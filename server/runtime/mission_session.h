@@ -79,7 +79,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
 
   void act(api::MissionAction a, std::optional<double> speed, api::JsonDone done);
   void post_scan(const nlohmann::json& body, api::JsonDone done);
-  /// A pose without a scan (api/autopilot_json.h): the aircraft's last known position at the
+  /// A pose without a scan (api/wire/autopilot_json.h): the aircraft's last known position at the
   /// next tick; live missions, running or paused.
   api::JsonResult post_pose(const nlohmann::json& body);
   /// The mission's autopilot links (live missions; a simulated one's has no links).

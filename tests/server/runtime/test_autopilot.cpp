@@ -130,7 +130,7 @@ TEST_CASE("an operator's change, the bridge's report and a pose: what is taken a
   const auto pose = [&](const char* text, std::optional<GeoOrigin> origin) {
     return pose_from_json(json::parse(text), m.scenario.mission, origin);
   };
-  // lat/lon through the origin: the tangent plane's metres (api/geodetic.h), as exports use.
+  // lat/lon through the origin: the tangent plane's metres (api/formats/geodetic.h), as exports use.
   const GeoPoint at = EnuFrame(*m.origin).from_plane(Vec2(250, -40));
   json body{{"agent", "bravo"}, {"position", {{"lat", at.lat}, {"lon", at.lon}, {"alt", 470}}}, {"heading", 90}};
   auto p = pose_from_json(body, m.scenario.mission, m.origin);
