@@ -32,7 +32,13 @@ COPY CMakeLists.txt ./
 COPY engine engine/
 COPY api api/
 COPY db db/
-COPY server server/
+# server/ without mavlink/: the MAVLink bridge is a Node.js process the operator runs beside
+# the server (docs/autopilot.md); the image does not ship it.
+COPY server/CMakeLists.txt server/
+COPY server/cli server/cli/
+COPY server/http server/http/
+COPY server/runtime server/runtime/
+COPY server/telemetry server/telemetry/
 COPY data/scenarios data/scenarios/
 COPY scripts/build-release.sh scripts/
 COPY web/CMakeLists.txt web/build.mjs web/

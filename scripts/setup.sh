@@ -45,9 +45,9 @@ if ! command -v npm >/dev/null 2>&1; then
 fi
 
 # npm packages exactly as locked, reinstalled when the lock file changed since the last install:
-# the browser app's (web/) and the MAVLink bridge's (bridge/: node-mavlink).
+# the browser app's (web/) and the MAVLink bridge's (server/mavlink/: node-mavlink).
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-for pkg in web bridge; do
+for pkg in web server/mavlink; do
   stamp="$here/$pkg/node_modules/.unisat-lock"
   if [ ! -f "$stamp" ] || ! cmp -s "$here/$pkg/package-lock.json" "$stamp"; then
     echo "setup: installing npm packages in $pkg/ (npm ci)"

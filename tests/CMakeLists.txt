@@ -179,10 +179,10 @@ if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
   endforeach()
 endif()
 
-# The MAVLink bridge (bridge/) against the simulated autopilot (bridge/sim), and with a real
-# `unisat serve`: one ctest entry per test file in bridge/test. Release tree only, as above.
+# The MAVLink bridge (server/mavlink/) against the simulated autopilot (server/mavlink/sim), and with a real
+# `unisat serve`: one ctest entry per test file in server/mavlink/test. Release tree only, as above.
 if(UNISAT_WEB AND NOT UNISAT_SANITIZE)
-  file(GLOB _bridge_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/bridge/test/*.test.mjs")
+  file(GLOB _bridge_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/server/mavlink/test/*.test.mjs")
   foreach(_t ${_bridge_tests})
     get_filename_component(_name "${_t}" NAME_WE)
     add_test(NAME "bridge: ${_name}" COMMAND "${UNISAT_NODE}" --test --test-reporter=spec "${_t}")

@@ -46,7 +46,7 @@ inline constexpr int kMavFrameGlobalRelativeAlt = 3;
 nlohmann::json qgc_plan(const GeoOrigin& origin, const nlohmann::json& plan, double alt_m, double cruise_mps);
 std::string wpl_plan(const GeoOrigin& origin, const nlohmann::json& plan, double alt_m);
 
-/// What the MAVLink bridge uploads (bridge/): the same waypoints as the files, without home
+/// What the MAVLink bridge uploads (server/mavlink/): the same waypoints as the files, without home
 /// and takeoff (the server never takes off), as [{"lat", "lon"}] (9 decimals); a plan with
 /// no waypoint (stay) gives its `from`, where the aircraft holds.
 nlohmann::json autopilot_waypoints(const GeoOrigin& origin, const nlohmann::json& plan);

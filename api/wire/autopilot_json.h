@@ -1,4 +1,4 @@
-// A live mission's autopilot links (MAVLink, carried by the bridge in bridge/): the wire
+// A live mission's autopilot links (MAVLink, carried by the bridge in server/mavlink/): the wire
 // formats of the definition's "autopilots", of an operator's change at run time, of the
 // bridge's reports and of a pose without a scan, each validated with the JSON pointer of
 // what is wrong. The server keeps the state (server/runtime/autopilot_board.h); the bridge
@@ -15,7 +15,7 @@
 //   pose        {"agent"?: NAME, "position": {"lat", "lon", "alt"?}, "heading"?: DEG}
 //               or {"agent"?: NAME, "pose": {"x", "y"}, "heading"?: DEG}
 // A link URL: udpin://HOST:PORT, udpout://HOST:PORT, tcpout://HOST:PORT (tcp:// is the same),
-// tcpin://HOST:PORT or serial:///dev/NAME:BAUD (bridge/src/link.mjs reads the same grammar).
+// tcpin://HOST:PORT or serial:///dev/NAME:BAUD (server/mavlink/src/link.mjs reads the same grammar).
 #pragma once
 
 #include <nlohmann/json.hpp>

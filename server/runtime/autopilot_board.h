@@ -1,6 +1,6 @@
 // A live mission's autopilot links as the server knows them, per aircraft: its link (from the
 // definition's "autopilots", changed at run time), whether the autopilot follows the plan
-// (the operator's switch, off at start), what the bridge (bridge/) last reported (the link's
+// (the operator's switch, off at start), what the bridge (server/mavlink/) last reported (the link's
 // state, the vehicle, the last upload), its last pose, and the plan in force in WGS84 for the
 // bridge to upload. The server speaks no MAVLink: the bridge reads this board and reports to
 // it through the API (docs/autopilot.md).

@@ -1,5 +1,5 @@
 // The live view's Autopilots panel and the map's "link lost" notice, in a real browser, with
-// the real bridge (bridge/unisat-mavlink.mjs) and a simulated PX4 (bridge/sim/autopilot.mjs)
+// the real bridge (server/mavlink/unisat-mavlink.mjs) and a simulated PX4 (server/mavlink/sim/autopilot.mjs)
 // on a MAVLink link: a live team of two, one aircraft with a link. The panel shows the link
 // up, the vehicle (autopilot, mode, armed) and no upload until the operator ticks "Autopilot
 // follows the plan" (a PUT from the page); then the plan in force is uploaded and shown
@@ -13,7 +13,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { openPage, shot, until, withServerAndBrowser } from './harness.mjs';
 import { enuFrame } from '../src/geo/enu.js';
-import { SimAutopilot } from '../../bridge/sim/autopilot.mjs';
+import { SimAutopilot } from '../../server/mavlink/sim/autopilot.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const ORIGIN = { lat: 47.3769, lon: 8.5417, alt: 408 };
@@ -33,7 +33,7 @@ const env = withServerAndBrowser({}, async (server) => {
     autopilots: [{ agent: 'alpha', link: 'udpin://127.0.0.1:0', alt: 60 }] });
   ({ id } = await server.api('POST', '/missions', def));
   await server.api('POST', `/missions/${id}/start`);
-  bridge = spawn(process.execPath, [join(here, '..', '..', 'bridge', 'unisat-mavlink.mjs'), '--server', server.url, '--mission', id,
+  bridge = spawn(process.execPath, [join(here, '..', '..', 'server', 'mavlink', 'unisat-mavlink.mjs'), '--server', server.url, '--mission', id,
     '--link-timeout', '1', '--poll-ms', '100', '--upload-timeout-ms', '300'], { stdio: 'ignore' });
   const listening = await until(async () => (await server.api('GET', `/missions/${id}/autopilot`)).aircraft[0].bridge?.listening, 'the bridge listening');
   const home = enuFrame(ORIGIN).fromPlane(TEAM[0].start);

@@ -1,14 +1,14 @@
 // What the bridge's end-to-end tests share: a real `unisat serve` (the browser tests'
-// harness), the real bridge process (bridge/unisat-mavlink.mjs), simulated autopilots
-// (bridge/sim/autopilot.mjs), and the mission's detector: `unisat sense`, the engine's ground
+// harness), the real bridge process (server/mavlink/unisat-mavlink.mjs), simulated autopilots
+// (server/mavlink/sim/autopilot.mjs), and the mission's detector: `unisat sense`, the engine's ground
 // truth and simulated sensor for the same scenario and seed, sensing from where the simulated
 // autopilot really is. Environment (tests/CMakeLists.txt): UNISAT_BINARY, UNISAT_WEB_ROOT.
 import { spawn } from 'node:child_process';
 import { createInterface } from 'node:readline';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { enuFrame } from '../../web/src/geo/enu.js';
-import { startServer } from '../../web/test/harness.mjs';
+import { enuFrame } from '../../../web/src/geo/enu.js';
+import { startServer } from '../../../web/test/harness.mjs';
 import { SimAutopilot } from '../sim/autopilot.mjs';
 
 export { startServer, SimAutopilot, enuFrame };

@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // unisat-mavlink: the MAVLink bridge beside `unisat serve` (docs/autopilot.md).
 //
-//   node bridge/unisat-mavlink.mjs --server http://127.0.0.1:8080 [--token TOKEN]
+//   node server/mavlink/unisat-mavlink.mjs --server http://127.0.0.1:8080 [--token TOKEN]
 //        [--mission ID] [--link-timeout S] [--sysid N] [--poll-ms MS]
 //        [--upload-timeout-ms MS] [--upload-retries N]
 //

@@ -19,7 +19,7 @@
 //   item within the step, and holds at the last one.
 // - setLinkDown(true): nothing is sent or read until setLinkDown(false), as a link lost.
 //
-// As a program: node bridge/sim/autopilot.mjs --link udpout://127.0.0.1:14550 --lat 47.3
+// As a program: node server/mavlink/sim/autopilot.mjs --link udpout://127.0.0.1:14550 --lat 47.3
 //   --lon 8.5 [--alt-rel 60] [--speed 10] [--autopilot px4|ardupilot] [--rate 1]
 import dgram from 'node:dgram';
 import { EventEmitter } from 'node:events';

@@ -1,4 +1,4 @@
-// The bridge's MAVLink side against the simulated autopilot (bridge/sim/autopilot.mjs, an
+// The bridge's MAVLink side against the simulated autopilot (server/mavlink/sim/autopilot.mjs, an
 // implementation of the vehicle's side written apart from the bridge): links of each kind on
 // loopback, the vehicle's state from HEARTBEAT and GLOBAL_POSITION_INT, and the mission
 // upload as PX4 answers it, with a lost MISSION_REQUEST_INT (recovered by the vehicle's retry
