@@ -129,26 +129,36 @@ std::optional<json> MissionSession::latest_particles(std::size_t max) const {
 // ---- state machine (on the strand) ----
 
 void MissionSession::set_state(const std::string& to, const std::string& reason, const std::string& error) {
-  std::string from;
-  int last_t = -1;
-  const std::int64_t at = now_ms();
+  db::MissionRow next;
   {
     std::lock_guard lock(m_);
-    from = row_.state;
-    row_.state = to;
-    row_.updated_ms = at;
-    if (!error.empty()) row_.error = error;
-    last_t = row_.ticks - 1;
+    next = row_;
   }
+  const std::string from = next.state;
+  next.state = to;
+  next.updated_ms = now_ms();
+  if (!error.empty()) next.error = error;
+  const int last_t = next.ticks - 1;
   json ev{{"type", "state"}, {"from", from}, {"state", to}, {"reason", reason}, {"t", last_t}};
   if (!error.empty()) ev["error"] = error;
   spdlog::info("mission {}: {} -> {} ({})", id_, from, to, reason);
-  broadcast_event(ev.dump());
   // A newer state supersedes one still waiting; its event is kept if it can be.
-  if (!unstored_event_.empty()) (void)store_.add_event(id_, db::EventRow{0, last_t, at, "state", unstored_event_});
+  if (!unstored_event_.empty())
+    (void)store_.add_event(id_, db::EventRow{0, last_t, next.updated_ms, "state", unstored_event_});
   unstored_event_ = ev.dump();
   state_retry_.cancel();
-  store_state();
+  // Stored first, then shown: a client that sees the new state (the resource, the stream)
+  // finds its row and its event in the store (a history read or an export right after a
+  // mission finished has them). A failed write shows the state all the same and tries again.
+  const std::string e = write_state(next);
+  {
+    std::lock_guard lock(m_);
+    row_.state = next.state;
+    row_.updated_ms = next.updated_ms;
+    row_.error = next.error;
+  }
+  broadcast_event(ev.dump());
+  state_written(e, next.state);
 }
 
 void MissionSession::store_state() {
@@ -157,23 +167,31 @@ void MissionSession::store_state() {
     std::lock_guard lock(m_);
     row = row_;
   }
+  state_written(write_state(row), row.state);
+}
+
+std::string MissionSession::write_state(const db::MissionRow& row) {
   std::string e = store_.update_mission_state(id_, row.state, row.updated_ms, row.error);
   if (e.empty() && !unstored_event_.empty()) {
     e = store_.add_event(id_, db::EventRow{0, row.ticks - 1, row.updated_ms, "state", unstored_event_});
     if (e.empty()) unstored_event_.clear();
   }
+  return e;
+}
+
+void MissionSession::state_written(const std::string& e, const std::string& state) {
   if (e == db::kNoSuchMission) {  // deleted meanwhile: nothing left to store
     state_unstored_ = false;
     unstored_event_.clear();
     return;
   }
   if (e.empty()) {
-    if (state_unstored_) spdlog::info("mission {}: state {} stored after all", id_, row.state);
+    if (state_unstored_) spdlog::info("mission {}: state {} stored after all", id_, state);
     state_unstored_ = false;
     return;
   }
   if (!state_unstored_)
-    spdlog::error("mission {}: storing state {} failed: {} (trying again every {} s)", id_, row.state, e,
+    spdlog::error("mission {}: storing state {} failed: {} (trying again every {} s)", id_, state, e,
                   kStateRetry.count());
   state_unstored_ = true;
   if (shutting_down_) return;

@@ -119,6 +119,10 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   /// both are stored or the server shuts down, so that a mission failed by a full disk is
   /// still "failed" after a restart once there is room again.
   void store_state();
+  /// Writes `row`'s state and unstored_event_ to the store; the store's error or "".
+  std::string write_state(const db::MissionRow& row);
+  /// After a write of `state`: done, or logged and tried again (store_state) in kStateRetry.
+  void state_written(const std::string& e, const std::string& state);
   static constexpr std::chrono::seconds kStateRetry{2};
   bool ensure_engine(std::string& error);
   /// A new engine brought to the state after the last stored tick by replaying the mission's
