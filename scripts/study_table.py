@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The study's tables (docs/study.md, the README) from a `unisat bench` results file.
 
-    python3 scripts/study_table.py docs/study/results-all.json [--family builtin|walking|all] [--steps T]
+    python3 scripts/study_table.py docs/study/results-all.json [--family builtin|walking|all] [--steps T] [--compact]
 
 Per scenario of the family (the built-ins: base ... random; walking: base-walking ...):
 
@@ -13,6 +13,10 @@ Per scenario of the family (the built-ins: base ... random; walking: base-walkin
    true ones, the share of plans that hover ("stay"), P(all found) at T, and the time until
    P(all found) first reaches 0.9, censored at T (a run that never reaches it counts T; the
    mean of min(t, T) with its margin, and how many runs reached it).
+
+--compact prints one table instead (the README's): UniSaT, the paper's planner and the
+baseline, the ratio beside the paper's, the paired difference, and UniSaT's found, stay,
+P(all found) at T and time to 0.9.
 
 A planner missing from the file is left out of the tables.
 """
@@ -90,6 +94,9 @@ def main(argv):
         base = s.removesuffix("-walking")
         return NAMES.get(base, base) + (" walking" if s.endswith("-walking") else "")
 
+    if "--compact" in argv:
+        compact(data, runs, scenarios, name, values, paired, default_steps)
+        return
     has = lambda p: p in planners
     print(f"Final OSPA(2), all tracks (m), {data['config']['runs']} runs, seed {data['config']['seed']}\n")
     head = ["scenario"] + [SHORT[p] for p in planners] + ["UniSaT / baseline", "paper's ratio",
@@ -136,6 +143,34 @@ def main(argv):
                      fmt(*mean_ci([r["p_all_found_final"] for r in rs]), digits=3),
                      f"{m:.0f} +- {ci:.0f} [{sum(t >= 0 for t in ts)}]"]
             print("| " + " | ".join(cells) + " |")
+
+def compact(data, runs, scenarios, name, values, paired, default_steps):
+    head = ["scenario", "UniSaT", "paper's planner", "baseline", "ratio (paper's)",
+            "paired UniSaT - baseline", "found / true", "stay", "P(all found) at T",
+            "t to 0.9 [runs]"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for s in scenarios:
+        st = {p: mean_ci(values(s, p, "ospa2_all_final")) for p in ("unisat", "unisat-paper", "multiobjective")}
+        mb, cb = st["multiobjective"]
+        cell = lambda p: (f"**{fmt(*st[p])}**" if st[p][0] + st[p][1] < mb - cb else fmt(*st[p]))
+        base = s.removesuffix("-walking")
+        ratio = f"{st['unisat'][0] / mb:.3f}"
+        if base in PAPER and s == base:
+            ratio += f" ({PAPER[base][0] / PAPER[base][1]:.3f})"
+        rs = [r for _, r in sorted(runs[(s, "unisat")].items())]
+        horizon = data["config"].get("steps", 0) or max(len(r.get("ospa2_curve", [])) for r in rs) or default_steps
+        ts = [r["t_all_found_90"] for r in rs]
+        cens = mean_ci([t if t >= 0 else horizon for t in ts])[0]
+        found = mean_ci([r["found"] for r in rs])[0]
+        truth = mean_ci([r["truth"] for r in rs])[0]
+        print("| " + " | ".join([
+            name(s), cell("unisat"), cell("unisat-paper"), fmt(mb, cb), ratio,
+            fmt(*paired(s, "unisat", "multiobjective", "ospa2_all_final")), f"{found:.2f} / {truth:.2f}",
+            f"{mean_ci([r['stay_fraction'] for r in rs])[0]:.2f}",
+            f"{mean_ci([r['p_all_found_final'] for r in rs])[0]:.3f}",
+            f"{cens:.0f} [{sum(t >= 0 for t in ts)}]"]) + " |")
+
 
 if __name__ == "__main__":
     main(sys.argv)
