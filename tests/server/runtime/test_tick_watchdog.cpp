@@ -79,6 +79,9 @@ TEST_CASE("a tick past --tick-timeout fails its mission with 503, and another mi
   json other = base_definition();
   other["duration"] = 200;
   other["speed"] = 50;
+  // The paper's planner: a plan of the goal-directed one (the default) can pass 0.2 s in the
+  // sanitizer build on a loaded machine, and this mission must stay well inside the deadline.
+  other["planner"] = "unisat-paper";
   const std::string steady = create(c, other);
   REQUIRE(c.post("/api/v1/missions/" + steady + "/start", "").status == 200);
 
