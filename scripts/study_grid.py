@@ -19,31 +19,19 @@ heat map (blue: below the baseline, red: above; a cell whose interval crosses 0 
 """
 import argparse
 import json
-import math
 import os
 import subprocess
 import sys
 import tempfile
 from collections import defaultdict
 
+from study_stats import mean_ci
+
 SIGMAS = (0.1, 0.3, 1.0)
 SURVIVALS = (0.99, 0.999, 1.0)
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 10: 2.228, 20: 2.086, 30: 2.042, 60: 2.000, 120: 1.980}
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def t975(dof):
-    for k in sorted(T975):
-        if dof <= k:
-            return T975[k]
-    return 1.960
-
-
-def mean_ci(d):
-    n = len(d)
-    m = sum(d) / n
-    sd = math.sqrt(sum((x - m) ** 2 for x in d) / (n - 1)) if n > 1 else 0.0
-    return m, t975(n - 1) * sd / math.sqrt(n)
 
 
 def cell_name(sigma, ps):

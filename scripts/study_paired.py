@@ -12,19 +12,12 @@ A margin that does not reach 0 separates the two planners on the same worlds. Wi
 option, e.g. --smc-entropy histogram).
 """
 import json
-import math
 import sys
 from collections import defaultdict
 
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 10: 2.228, 20: 2.086, 30: 2.042, 60: 2.000, 120: 1.980}
+from study_stats import mean_ci
 
 
-def t975(dof):
-    keys = sorted(T975)
-    for k in keys:
-        if dof <= k:
-            return T975[k]
-    return 1.960
 
 
 def main(argv):
@@ -59,12 +52,9 @@ def main(argv):
             if len(common) < 2:
                 continue
             for key, name in (("ospa2_all_final", "all"), ("ospa2_found_final", "found")):
-                d = [a[k][key] - b[k][key] for k in common]
-                n = len(d)
-                m = sum(d) / n
-                sd = math.sqrt(sum((x - m) ** 2 for x in d) / (n - 1))
+                m, ci = mean_ci([a[k][key] - b[k][key] for k in common])
                 ratio = sum(a[k][key] for k in common) / sum(b[k][key] for k in common)
-                print(f"{sc:16s} {other:24s} {name:7s} {m:+8.2f} +- {t975(n - 1) * sd / math.sqrt(n):5.2f}  {ratio:6.3f}")
+                print(f"{sc:16s} {other:24s} {name:7s} {m:+8.2f} +- {ci:5.2f}  {ratio:6.3f}")
 
 
 if __name__ == "__main__":

@@ -21,9 +21,10 @@ P(all found) at T and time to 0.9.
 A planner missing from the file is left out of the tables.
 """
 import json
-import math
 import sys
 from collections import defaultdict
+
+from study_stats import mean_ci
 
 BUILTIN = ["base", "bimodal", "high-variance", "overestimate", "underestimate", "random"]
 NAMES = {"base": "Base Config", "bimodal": "Bimodal", "high-variance": "High Variance",
@@ -34,26 +35,8 @@ PAPER = {"base": (25.01, 32.78), "bimodal": (20.56, 29.04), "high-variance": (28
 PLANNERS = ["unisat", "unisat-paper", "multiobjective", "multiobjective-informed", "lawnmower"]
 SHORT = {"unisat": "UniSaT", "unisat-paper": "UniSaT (paper's)", "multiobjective": "baseline",
          "multiobjective-informed": "informed", "lawnmower": "lawnmower"}
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 10: 2.228, 20: 2.086, 30: 2.042,
-        60: 2.000, 120: 1.980}
 
 
-def t975(dof):
-    for k in sorted(T975):
-        if dof <= k:
-            return T975[k]
-    return 1.960
-
-
-def mean_ci(xs):
-    n = len(xs)
-    if n == 0:
-        return float("nan"), float("nan")
-    m = sum(xs) / n
-    if n < 2:
-        return m, float("nan")
-    var = sum((x - m) ** 2 for x in xs) / (n - 1)
-    return m, t975(n - 1) * math.sqrt(var / n)
 
 
 def fmt(m, ci, digits=2):

@@ -21,26 +21,14 @@ its 95% margin (Student's t). Then the same pooled over every scenario. A margin
 reach 0 separates the two team sizes on the same worlds.
 """
 import json
-import math
 import re
 import sys
 from collections import defaultdict
 
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 10: 2.228, 20: 2.086, 30: 2.042, 60: 2.000, 120: 1.980}
+from study_stats import mean_ci
 
 
-def t975(dof):
-    for k in sorted(T975):
-        if dof <= k:
-            return T975[k]
-    return 1.960
 
-
-def mean_ci(d):
-    n = len(d)
-    m = sum(d) / n
-    sd = math.sqrt(sum((x - m) ** 2 for x in d) / (n - 1)) if n > 1 else 0.0
-    return m, t975(n - 1) * sd / math.sqrt(n)
 
 
 KEY = "t_all_found_95"
