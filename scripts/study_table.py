@@ -116,16 +116,23 @@ def main(argv):
     for s in scenarios:
         for p in planners:
             rs = [r for _, r in sorted(runs[(s, p)].items())]
-            horizon = T or max(len(r.get("ospa2_curve", [])) for r in rs) or default_steps
-            ts = [r["t_all_found_90"] for r in rs]
-            m, ci = mean_ci([t if t >= 0 else horizon for t in ts])
+            (m, ci), reached = t90_censored(rs, T, default_steps)
             cells = [name(s), SHORT[p], fmt(*mean_ci([r["ospa2_found_final"] for r in rs])),
                      f"{mean_ci([r['found'] for r in rs])[0]:.2f} / "
                      f"{mean_ci([r['truth'] for r in rs])[0]:.2f}",
                      f"{mean_ci([r['stay_fraction'] for r in rs])[0]:.2f}",
                      fmt(*mean_ci([r["p_all_found_final"] for r in rs]), digits=3),
-                     f"{m:.0f} +- {ci:.0f} [{sum(t >= 0 for t in ts)}]"]
+                     f"{m:.0f} +- {ci:.0f} [{reached}]"]
             print("| " + " | ".join(cells) + " |")
+
+def t90_censored(rs, steps, default_steps):
+    """The mean and margin of the first t at which P(all found) reached 0.9, a run that never
+    did counted at the mission's end (the study's steps, else its curves' length, else
+    default_steps), and how many runs reached it."""
+    horizon = steps or max(len(r.get("ospa2_curve", [])) for r in rs) or default_steps
+    ts = [r["t_all_found_90"] for r in rs]
+    return mean_ci([t if t >= 0 else horizon for t in ts]), sum(t >= 0 for t in ts)
+
 
 def compact(data, runs, scenarios, name, values, paired, default_steps):
     head = ["scenario", "UniSaT", "paper's planner", "baseline", "ratio (paper's)",
@@ -142,9 +149,7 @@ def compact(data, runs, scenarios, name, values, paired, default_steps):
         if base in PAPER and s == base:
             ratio += f" ({PAPER[base][0] / PAPER[base][1]:.3f})"
         rs = [r for _, r in sorted(runs[(s, "unisat")].items())]
-        horizon = data["config"].get("steps", 0) or max(len(r.get("ospa2_curve", [])) for r in rs) or default_steps
-        ts = [r["t_all_found_90"] for r in rs]
-        cens = mean_ci([t if t >= 0 else horizon for t in ts])[0]
+        (cens, _), reached = t90_censored(rs, data["config"].get("steps", 0), default_steps)
         found = mean_ci([r["found"] for r in rs])[0]
         truth = mean_ci([r["truth"] for r in rs])[0]
         print("| " + " | ".join([
@@ -152,7 +157,7 @@ def compact(data, runs, scenarios, name, values, paired, default_steps):
             fmt(*paired(s, "unisat", "multiobjective", "ospa2_all_final")), f"{found:.2f} / {truth:.2f}",
             f"{mean_ci([r['stay_fraction'] for r in rs])[0]:.2f}",
             f"{mean_ci([r['p_all_found_final'] for r in rs])[0]:.3f}",
-            f"{cens:.0f} [{sum(t >= 0 for t in ts)}]"]) + " |")
+            f"{cens:.0f} [{reached}]"]) + " |")
 
 
 if __name__ == "__main__":
