@@ -304,9 +304,13 @@ TEST_CASE(
       json{{"db", db.string()}, {"log-level", "debug"}, {"port", 8080}, {"max-missions", 3}}
           .dump());
   const auto d = scratch_dir();
-  // Started in the background, stopped with SIGTERM once it has printed its URL.
+  // Started in the background, stopped with SIGTERM once it has printed its URL. The output
+  // files are emptied first: the scratch folder is named after the pid, so a folder left by an
+  // earlier run with the same pid holds a cfg-out that already has the URL, and the wait would
+  // end (and SIGTERM land) before this server had set up its signal handling.
   const std::string script =
-      "env UNISAT_LOG_FORMAT=json UNISAT_PORT=0 UNISAT_NOT_AN_OPTION=1 " +
+      ": >" + (d / "cfg-out").string() + "; : >" + (d / "cfg-err").string() +
+      "; env UNISAT_LOG_FORMAT=json UNISAT_PORT=0 UNISAT_NOT_AN_OPTION=1 " +
       std::string(UNISAT_BINARY) + " serve --config " + cfg.string() + " >" +
       (d / "cfg-out").string() + " 2>" + (d / "cfg-err").string() +
       " </dev/null & pid=$!; i=0; while [ $i -lt 300 ] && ! grep -q 'UniSaT Mission Server' " +
