@@ -16,16 +16,43 @@ static_assert(std::endian::native == std::endian::little, "particle blobs are li
 
 json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
 
+/// Whether `p` lies on the segment a-b, within a micrometre (far below what a map shows).
+bool on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  constexpr double kEps = 1e-6;
+  const Vec2 ab = b - a, ap = p - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 == 0.0) return ap.norm() <= kEps;
+  const double u = ap.dot(ab) / len2;
+  if (u < 0.0 || u > 1.0) return false;
+  return (ap - u * ab).norm() <= kEps;
+}
+
+/// The polyline through `pts` with the points it does not need: a point equal to the one
+/// before, or on the straight segment between its neighbours. Drawn, it is the same line.
+std::vector<Vec2> corners(const std::vector<Vec2>& pts) {
+  std::vector<Vec2> out;
+  for (const Vec2& p : pts) {
+    if (!out.empty() && out.back() == p) continue;
+    if (out.size() >= 2 && on_segment(out[out.size() - 2], p, out.back())) out.back() = p;
+    else out.push_back(p);
+  }
+  return out;
+}
+
 json plan_json(const TickContext& ctx, const AgentModel& agent, const PlanResult& plan, int planned_at,
                const Vec2& from, const std::optional<PlanOutlook>& outlook) {
   json cands = json::array();
   json waypoints = json::array();
   for (const auto& c : plan.candidates) {
-    // From the planning point through every sample point (steps k * interval) to the end.
-    json path = json::array({point(from)});
+    // From the planning point through every sample point (steps k * interval) to the end,
+    // without the points the drawn line does not need (a hover's repeats, a straight leg's
+    // middle).
+    std::vector<Vec2> samples{from};
     const auto step = static_cast<std::size_t>(std::max(1, ctx.sample_interval));
-    for (std::size_t i = step - 1; i < c.path.size(); i += step) path.push_back(point(c.path[i]));
-    if (!c.path.empty() && c.path.size() % step != 0) path.push_back(point(c.path.back()));
+    for (std::size_t i = step - 1; i < c.path.size(); i += step) samples.push_back(c.path[i]);
+    if (!c.path.empty() && c.path.size() % step != 0) samples.push_back(c.path.back());
+    json path = json::array();
+    for (const Vec2& p : corners(samples)) path.push_back(point(p));
     json cj{{"action", c.action}, {"action_name", action_name(plan, c.action, agent)}, {"value", c.value}};
     if (!c.objectives.empty()) cj["objectives"] = c.objectives;
     cj["path"] = std::move(path);

@@ -18,7 +18,8 @@
 // Plan: {"planned_at", "from": [x, y], "best", "action_name", "waypoints": [[x, y], ...]
 //        (the chosen trajectory, one point per step after "from"), "candidates": [{"action",
 //        "action_name", "value", "objectives"?, "path": [[x, y], ...] ("from", then the
-//        trajectory at its sample points and its end)}]}
+//        trajectory at its sample points and its end, less the points its line does not need:
+//        one equal to the point before, or on the straight segment between its neighbours)}]}
 // Particle frame: {"type": "particles", "t", "labels": [{"label", "r",
 //   "points": [[x, y, w], ...]}]} with at most `max` points per label.
 #pragma once
