@@ -100,6 +100,7 @@ add_library(unisat_api
   wire/tick_team.cpp
   routes/basemap_routes.cpp
   routes/geo_export.cpp
+  routes/gzip_body.cpp
   routes/http_message.cpp
   routes/mission_routes.cpp
   routes/replay_command.cpp
@@ -115,7 +116,8 @@ add_library(unisat_api
   "${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp"
 )
 target_include_directories(unisat_api PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(unisat_api PUBLIC unisat_engine nlohmann_json::nlohmann_json PRIVATE unisat_warnings)
+find_package(ZLIB REQUIRED)
+target_link_libraries(unisat_api PUBLIC unisat_engine nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB unisat_warnings)
 if(UNISAT_PCH)
   target_precompile_headers(unisat_api PRIVATE <nlohmann/json.hpp> <Eigen/Dense> <string> <vector> <variant>)
 endif()

@@ -31,6 +31,9 @@ using namespace detail;
 namespace {
 
 constexpr int kBusyTimeoutMs = 5000;
+/// After "schema version N is newer than this binary's M": what a downgrade means.
+constexpr const char* kNewerAdvice =
+    " (a newer unisat wrote it, and this one cannot read what it stores: run that version on it; the file is left as it is)";
 
 std::string opened_error(const std::string& path, const Failure& f) {
   if (is(f, SQLITE_NOTADB)) return path + ": not a SQLite database";
@@ -69,8 +72,8 @@ std::variant<std::unique_ptr<Store>, std::string> Store::open(const std::string&
       return path + ": not a UniSaT mission database (application_id " + std::to_string(app) +
              ", " + std::to_string(objects) + " schema objects)";
     if (version > current)
-      return path + ": schema version " + std::to_string(version) +
-             " is newer than this binary's " + std::to_string(current);
+      return path + ": schema version " + std::to_string(version) + " is newer than this binary's " +
+             std::to_string(current) + kNewerAdvice;
     {
       Stmt check = db.stmt("PRAGMA quick_check");
       std::string first;
@@ -89,6 +92,10 @@ std::variant<std::unique_ptr<Store>, std::string> Store::open(const std::string&
         return what + ")";
       }
     }
+    // A new file's pages are 16 KiB (SQLite's default is 4 KiB): a packed tick message is a few
+    // kB, and in 4 KiB pages a fifth of the file was the pages' unused room (dbstat, measured).
+    // Only before the file's first table: a page size is fixed once the file is in WAL mode.
+    if (objects == 0 && version == 0) db.exec("PRAGMA page_size = 16384");
     {
       Stmt wal = db.stmt("PRAGMA journal_mode = WAL");
       const std::string mode = wal.step() ? wal.text(0) : "";

@@ -52,7 +52,9 @@ struct ScanRow {
 struct ParticleRow {
   std::string label;  ///< "c0:1"
   int count = 0;      ///< points in `blob`
-  std::string blob;   ///< float32 little-endian x, y, w triples (3 * 4 * count bytes)
+  /// The cloud quantised to its box (db/cloud_blob.h: stored_cloud_bytes(count) bytes).
+  std::string blob;
+  int t = -1;         ///< the tick it was stored with (as read back; ignored on a write)
 };
 
 struct EventRow {
@@ -79,7 +81,11 @@ struct TickWrite {
   std::string mission_id;
   TickRow tick;
   std::optional<ScanRow> scan;          ///< the scan the tick consumed
-  std::vector<ParticleRow> particles;   ///< downsampled clouds, one row per label
+  /// The clouds stored with this tick (db/cloud_blob.h: CloudThinner picks them), one row per
+  /// label; a label of `clouds` without one here is drawn from its last stored cloud.
+  std::vector<ParticleRow> particles;
+  /// Every label that has a cloud at this tick (the labels of `particles` are added).
+  std::vector<std::string> clouds;
   std::vector<EventRow> events;
 };
 
@@ -87,6 +93,7 @@ struct TickWrite {
 struct ImportTick {
   TickRow tick;
   std::vector<ParticleRow> particles;
+  std::vector<std::string> clouds;  ///< as TickWrite::clouds
 };
 
 /// A whole mission to write at once (import_mission).
@@ -181,7 +188,13 @@ class Store {
   /// The smallest and largest stored t, nullopt when the mission has no ticks.
   std::optional<std::pair<int, int>> tick_range(const std::string& mission_id) const;
   std::vector<ScanRow> scans(const std::string& mission_id) const;
+  /// The clouds a replay draws at tick t: for each label that has a cloud at t, the last one
+  /// stored at or before t (its ParticleRow::t), in label order. Empty for a tick not stored.
   std::vector<ParticleRow> particles(const std::string& mission_id, int t) const;
+  /// The clouds stored with tick t itself, in label order (an export writes these).
+  std::vector<ParticleRow> stored_particles(const std::string& mission_id, int t) const;
+  /// The labels that have a cloud at tick t (TickWrite::clouds), in label order.
+  std::vector<std::string> cloud_labels(const std::string& mission_id, int t) const;
   std::vector<EventRow> events(const std::string& mission_id) const;
 
   /// Every stored mission's id and state (for the metrics' count of missions by state).

@@ -49,6 +49,8 @@ class Stmt {
   void bind_blob(int i, const std::string& v) {
     check(sqlite3_bind_blob64(s_, i, v.data(), v.size(), SQLITE_STATIC));
   }
+  void bind_text(int i, const std::string& v) { bind_one(i, v); }
+  void bind_int(int i, const std::optional<int>& v) { bind_one(i, v); }
 
   /// The raw result code of the next step (SQLITE_ROW, SQLITE_DONE or an error).
   int step_rc() { return sqlite3_step(s_); }
@@ -65,6 +67,7 @@ class Stmt {
   }
 
   bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  bool is_blob(int c) const { return sqlite3_column_type(s_, c) == SQLITE_BLOB; }
   std::int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
   int i32(int c) const { return sqlite3_column_int(s_, c); }
   double dbl(int c) const { return sqlite3_column_double(s_, c); }

@@ -7,9 +7,12 @@
 
 #include <mutex>
 #include <string>
+#include <unordered_map>
+#include <utility>
 
 #include "db/store.h"
 #include "db/store_connection.h"
+#include "db/store_rows.h"
 
 namespace unisat::db {
 
@@ -24,6 +27,20 @@ struct Store::Impl {
   bool read_only = false;
   mutable std::mutex mutex;
   mutable detail::Db db;
+  /// Per mission, the end of the chain its next write_tick packs against (store_rows.h).
+  std::unordered_map<std::string, detail::ChainEnd> chain_ends;
+  /// Per mission, the last tick message unpacked (t, text): the next one in t order is packed
+  /// against it, so a replay or an export unpacks each message once.
+  mutable std::unordered_map<std::string, std::pair<int, std::string>> last_read;
+
+  /// Forgets a mission's chain ends (it was deleted, or a write of it failed).
+  void forget(const std::string& id) {
+    chain_ends.erase(id);
+    last_read.erase(id);
+  }
+
+  /// The tick of a row read with UNISAT_TICK_READ_COLUMNS, its message unpacked (store_history.cpp).
+  TickRow unpacked(const std::string& mission_id, detail::StoredTick&& row) const;
 
   /// True when the file was renamed or deleted since it was opened (SQLite's
   /// SQLITE_FCNTL_HAS_MOVED: the inode at `path` is not the open one; never in memory).

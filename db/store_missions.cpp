@@ -66,7 +66,10 @@ std::string Store::update_mission_speed(const std::string& id, double speed,
 
 std::string Store::delete_mission(const std::string& id) {
   bool found = false;
-  const std::string error = impl_->write([&] { found = delete_rows(impl_->db, id); });
+  const std::string error = impl_->write([&] {
+    found = delete_rows(impl_->db, id);
+    impl_->forget(id);
+  });
   if (!error.empty()) {
     spdlog::error("{}: deleting mission {}: {}", impl_->path, id, error);
     return error;
@@ -84,8 +87,9 @@ std::string Store::import_mission(const MissionImport& m) {
     Db& db = impl_->db;
     insert_mission_row(db, m.row);  // first: the children reference it
     for (const auto& scan : m.scans) insert_scan(db, id, scan);
+    ChainEnd end;
     for (const auto& k : m.ticks) {
-      insert_tick(db, id, k.tick);
+      insert_tick(db, id, k.tick, pack_tick(k.tick, end), cloud_list(k.clouds, k.particles));
       insert_particles(db, id, k.tick.t, k.particles);
     }
     for (const auto& e : m.events) insert_event(db, id, e);
@@ -103,7 +107,10 @@ std::vector<std::string> Store::prune(const RetentionPolicy& p, std::string& err
   // Chosen inside the write transaction: no mission changes between choosing and deleting.
   error = impl_->write([&] {
     ids = prunable(impl_->db, p);
-    for (const auto& id : ids) delete_rows(impl_->db, id);
+    for (const auto& id : ids) {
+      delete_rows(impl_->db, id);
+      impl_->forget(id);
+    }
   });
   if (!error.empty()) return {};
   return ids;

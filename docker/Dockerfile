@@ -14,7 +14,7 @@ FROM debian:12 AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev libboost-dev \
-      libsqlite3-dev lld nodejs npm ca-certificates \
+      libsqlite3-dev libzstd-dev zlib1g-dev lld nodejs npm ca-certificates \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # The npm packages first, as locked: this layer is rebuilt only when the lock file changes.
@@ -47,10 +47,10 @@ RUN bash scripts/build-release.sh /opt/unisat
 
 # ---- runtime: the binary, its shared libraries, curl for the health check -------------------
 FROM debian:12-slim AS runtime
-# The Debian packages of `ldd unisat` (sqlite3, spdlog, fmt, the C++ runtime), and curl.
+# The Debian packages of `ldd unisat` (sqlite3, zstd, zlib, spdlog, fmt, the C++ runtime), and curl.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libsqlite3-0 libspdlog1.10 libfmt9 libstdc++6 libgcc-s1 libc6 curl \
+      libsqlite3-0 libzstd1 zlib1g libspdlog1.10 libfmt9 libstdc++6 libgcc-s1 libc6 curl \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/unisat /opt/unisat
 # A fixed uid, so that a bind-mounted database folder or tokens file can be given to it.

@@ -29,7 +29,7 @@ if [ "${1:-}" = image ]; then
 fi
 
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libspdlog-dev catch2 libboost-dev
-          libsqlite3-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin clang libclang-rt-14-dev lld
+          libsqlite3-dev libzstd-dev zlib1g-dev sqlite3 wrk curl chromium python3 python3-yaml gdal-bin clang libclang-rt-14-dev lld
           ccache)
 
 install_missing "${packages[@]}"

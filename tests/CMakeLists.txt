@@ -101,6 +101,7 @@ foreach(t
     server/test_hostile_input
     server/test_search_readout
     server/test_server
+    db/test_cloud_blob
     db/test_mbtiles
     db/test_store
   )
@@ -122,7 +123,10 @@ set_source_files_properties(api/routes/test_openapi.cpp PROPERTIES COMPILE_OPTIO
 # sanitizers in test_history's inlining; Beast's, not ours.
 set_source_files_properties(server/test_history.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(test_store PRIVATE unisat_db)
+target_link_libraries(test_cloud_blob PRIVATE unisat_db)
 target_link_libraries(test_http_server PRIVATE unisat_net)
+find_package(ZLIB REQUIRED)
+target_link_libraries(test_history PRIVATE ZLIB::ZLIB)  # it gunzips an export
 
 # Fuzz targets: "fuzz replay: NAME" runs each over its committed corpus (tests/fuzz/corpus);
 # `make fuzz` builds and runs the libFuzzer executables (clang, -DUNISAT_FUZZ=ON).
@@ -154,6 +158,13 @@ target_link_libraries(bench_history PRIVATE unisat_cli unisat_test_client unisat
 target_compile_definitions(bench_history PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
                                                  UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_history PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# What a stored tick holds (docs/operations.md): three missions on a real server, or a stored file.
+add_executable(bench_tick_size bench/bench_tick_size.cpp)
+target_link_libraries(bench_tick_size PRIVATE unisat_db unisat_cli unisat_test_client unisat_warnings)
+target_compile_definitions(bench_tick_size PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
+                                                   UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_tick_size PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(bench_stream bench/bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE unisat_cli unisat_test_client unisat_warnings)

@@ -288,7 +288,7 @@ std::set<std::string> read_message(const json& m, const std::string& at, BundleT
 }
 
 BundleParticles read_particles(const json& v, const std::string& at,
-                               const std::set<std::string>& belief) {
+                               const std::set<std::string>& belief, bool float_clouds) {
   const Object o = Object::exactly(v, at, {"label", "count", "data"});
   BundleParticles p;
   p.label = o.req("label", json_reader::str);
@@ -298,17 +298,23 @@ BundleParticles read_particles(const json& v, const std::string& at,
   });
   auto blob = base64_decode(o.req("data", json_reader::str));
   if (!blob) fail(o.ptr("data"), "is not valid base64 (RFC 4648, standard alphabet, padded)");
-  const std::size_t want = 12 * static_cast<std::size_t>(p.count);
+  const auto n = static_cast<std::size_t>(p.count);
+  // The sizes of db/cloud_blob.h (api/ does not include db/).
+  const std::size_t want = float_clouds ? 12 * n : 20 + 6 * n;
   if (blob->size() != want)
-    fail(o.ptr("data"), "decodes to " + std::to_string(blob->size()) + " bytes, not the " +
-                            std::to_string(want) + " of " + std::to_string(p.count) +
-                            " particles (12 bytes each: float32 x, y, w)");
+    fail(o.ptr("data"), "decodes to " + std::to_string(blob->size()) + " bytes, not the " + std::to_string(want) +
+                            " of " + std::to_string(p.count) +
+                            (float_clouds ? " particles (12 bytes each: float32 x, y, w)"
+                                          : " particles (a 20-byte box, then 6 bytes each: uint16 x, y, w)"));
   p.blob = std::move(*blob);
   return p;
 }
 
-BundleTick read_tick(const json& v, const std::string& at, int prev, int duration) {
-  const Object o(v, at, {"t", "at_ms", "particles", "tick"});
+/// `drawable`: the labels with a cloud stored so far (version 3), which `clouds` may list.
+BundleTick read_tick(const json& v, const std::string& at, int prev, int duration, bool float_clouds,
+                     std::set<std::string>& drawable) {
+  const Object o = float_clouds ? Object(v, at, {"t", "at_ms", "particles", "tick"})
+                                : Object(v, at, {"t", "at_ms", "clouds", "particles", "tick"});
   BundleTick bt;
   bt.t = o.req("t", tick_t);
   check_t(bt.t, prev, duration, o.ptr("t"), "tick");
@@ -321,23 +327,38 @@ BundleTick read_tick(const json& v, const std::string& at, int prev, int duratio
     std::set<std::string> seen;
     for (std::size_t k = 0; k < ps->size(); ++k) {
       const std::string ak = at_index(pat, k);
-      bt.particles.push_back(read_particles((*ps)[k], ak, belief));
+      bt.particles.push_back(read_particles((*ps)[k], ak, belief, float_clouds));
       if (!seen.insert(bt.particles.back().label).second)
         fail(at_key(ak, "label"),
              "'" + bt.particles.back().label + "' has particles twice in this tick");
+      drawable.insert(bt.particles.back().label);
+    }
+  }
+  if (const json* cs = o.find("clouds")) {
+    const std::string cat = o.ptr("clouds");
+    json_reader::array(*cs, cat);
+    std::set<std::string> seen;
+    for (std::size_t k = 0; k < cs->size(); ++k) {
+      const std::string ak = at_index(cat, k);
+      const std::string label = json_reader::str((*cs)[k], ak);
+      if (!belief.count(label)) fail(ak, "'" + label + "'" + kNotInBelief);
+      if (!seen.insert(label).second) fail(ak, "'" + label + "' is listed twice");
+      if (!drawable.count(label)) fail(ak, "'" + label + "' has no cloud in this tick's particles or an earlier tick's");
+      bt.clouds.push_back(label);
     }
   }
   bt.json = text_of(message);
   return bt;
 }
 
-std::vector<BundleTick> read_ticks(const json& v, int duration) {
+std::vector<BundleTick> read_ticks(const json& v, int duration, bool float_clouds) {
   const json& ticks = json_reader::array(v, "/ticks");
   std::vector<BundleTick> out;
   out.reserve(ticks.size());
+  std::set<std::string> drawable;
   for (std::size_t i = 0; i < ticks.size(); ++i)
-    out.push_back(
-        read_tick(ticks[i], at_index("/ticks", i), out.empty() ? -1 : out.back().t, duration));
+    out.push_back(read_tick(ticks[i], at_index("/ticks", i), out.empty() ? -1 : out.back().t, duration, float_clouds,
+                            drawable));
   return out;
 }
 
@@ -416,7 +437,8 @@ MissionBundle read_bundle(const json& j) {
   check_agreement(b.mission, b.request);
   const int duration = b.request.scenario.mission.duration_steps;
   b.scans = read_scans(o.field("scans"), b.request.scenario.mission);
-  b.ticks = read_ticks(o.field("ticks"), duration);
+  b.float_clouds = version < 3;
+  b.ticks = read_ticks(o.field("ticks"), duration, b.float_clouds);
   check_pairs(b.scans, b.ticks);
   b.events = read_events(o.field("events"), b.ticks.empty() ? -1 : b.ticks.back().t);
   return b;
@@ -471,7 +493,12 @@ void BundleWriter::add_tick(const BundleTick& tick) {
   out_ += std::to_string(tick.t);
   out_ += ",\"at_ms\":";
   out_ += std::to_string(tick.at_ms);
-  out_ += ",\"particles\":[";
+  out_ += ",\"clouds\":[";
+  for (std::size_t k = 0; k < tick.clouds.size(); ++k) {
+    if (k > 0) out_ += ',';
+    out_ += quoted(tick.clouds[k]);
+  }
+  out_ += "],\"particles\":[";
   for (std::size_t k = 0; k < tick.particles.size(); ++k) {
     const BundleParticles& p = tick.particles[k];
     out_ += k == 0 ? "{\"label\":" : ",{\"label\":";

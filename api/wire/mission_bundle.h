@@ -1,19 +1,26 @@
 // The export/import bundle of a whole mission (GET /missions/{id}/export, POST
 // /missions/import): everything the database holds about it, as one JSON document.
 //
-// Format (version 2; version 1, from before "unisat" named the goal-directed planner, is read
-// too: its planner "unisat" is read as "unisat-paper"):
-//   {"format": "unisat-mission-bundle", "version": 2,
+// Format (version 3; versions 1 and 2 are read too: see below):
+//   {"format": "unisat-mission-bundle", "version": 3,
 //    "mission": {"name", "state", "source", "planner", "seed", "scenario" (a string or null),
 //                "speed", "created_ms", "updated_ms", "error" (a string, "" when none)},
 //    "definition": <the stored definition: what mission_request_to_json produces>,
 //    "scans": [<scan message: api/wire/mission_json.h scan_to_json>, ...],
-//    "ticks": [{"t", "at_ms", "particles": [{"label", "count", "data": base64 of count
-//               float32 x, y, w triples, little-endian}], "tick": <tick message:
-//               api/wire/tick_json.h>}, ...],
+//    "ticks": [{"t", "at_ms", "clouds": [the labels with a particle cloud at this tick],
+//               "particles": [{"label", "count", "data": base64 of the cloud as the database
+//               stores it (db/cloud_blob.h: a 20-byte box header, then 6 bytes a point)}],
+//               "tick": <tick message: api/wire/tick_json.h>}, ...],
 //    "events": [{"t" (-1 when none), "at_ms", "kind", "event": {...}}, ...]}
 // Scans and ticks are in increasing t, one scan per tick and one tick per scan, all before
-// the definition's duration; an event belongs to a stored tick or to none.
+// the definition's duration; an event belongs to a stored tick or to none. A tick's
+// "particles" are the clouds stored with it (those that moved: db/cloud_blob.h); each label of
+// its "clouds" is drawn from the last cloud of that label at or before it, so one must exist.
+//
+// Version 2 (before issue 33) had no "clouds", and every tick's "particles" held every cloud as
+// count float32 x, y, w triples (12 bytes a point); an import stores them as version 3 does.
+// Version 1 is from before "unisat" named the goal-directed planner: its planner "unisat" is
+// read as "unisat-paper" (as the database's migration 2 renames it), and its clouds as version 2's.
 //
 // The structs mirror the database's rows without depending on db/ (api/ sits below it).
 #pragma once
@@ -31,11 +38,12 @@
 namespace unisat::api {
 
 inline constexpr const char* kBundleFormat = "unisat-mission-bundle";
-inline constexpr int kBundleVersion = 2;
+inline constexpr int kBundleVersion = 3;
 /// Most particles one label of one tick may have in a bundle.
 inline constexpr int kMaxBundleParticles = 1000000;
 
-/// One label's downsampled cloud: `count` float32 x, y, w triples, little-endian, in `blob`.
+/// One label's cloud: `count` points in `blob`, as the database stores them (version 3) or as
+/// float32 x, y, w triples (MissionBundle::float_clouds: versions 1 and 2).
 struct BundleParticles {
   std::string label;
   int count = 0;
@@ -52,6 +60,7 @@ struct BundleTick {
   int estimates = 0;  ///< number of estimates in the message
   std::string json;   ///< the tick message as JSON text
   std::vector<BundleParticles> particles;
+  std::vector<std::string> clouds;  ///< the labels with a cloud (version 3; empty before)
 };
 struct BundleScan {
   int t = 0;
@@ -76,6 +85,8 @@ struct MissionBundle {
   std::vector<BundleScan> scans;
   std::vector<BundleTick> ticks;
   std::vector<BundleEvent> events;
+  /// A bundle of version 1 or 2: every tick's every cloud, as float32 triples.
+  bool float_clouds = false;
 };
 
 /// Writes a bundle by appending text: an export can be tens of MB and its ticks, scans and
@@ -90,8 +101,9 @@ class BundleWriter {
   explicit BundleWriter(const BundleMission& mission, const std::string& definition_json);
 
   void add_scan(const BundleScan& scan);
-  /// Embeds tick.json as it is, with the particle blobs in base64; the other fields of `tick`
-  /// are not written (parse_bundle takes them from the message again).
+  /// Embeds tick.json as it is, with its clouds and the particle blobs (the stored ones) in
+  /// base64; the other fields of `tick` are not written (parse_bundle takes them from the
+  /// message again).
   void add_tick(const BundleTick& tick);
   void add_event(const BundleEvent& event);
   /// The bundle's JSON text; the writer is used up.

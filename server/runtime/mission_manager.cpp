@@ -393,6 +393,8 @@ std::string MissionManager::metrics() const {
   out += metrics_.filter_seconds.render("unisat_filter_seconds", "Filter update time per tick");
   out += metrics_.plan_seconds.render("unisat_plan_seconds", "Planning time per plan");
   out += metrics_.db_write_seconds.render("unisat_db_write_seconds", "Database write per tick");
+  out += metric_line("unisat_db_bytes", "gauge", "Database size as of the last commit (pages in use, the WAL's included)",
+                     static_cast<double>(store_.size_bytes()));
   out += "# HELP unisat_missions Missions by state (every stored one)\n# TYPE unisat_missions gauge\n";
   for (const auto& [k, v] : by_state) out += "unisat_missions{state=\"" + k + "\"} " + std::to_string(v) + "\n";
   out += "# HELP unisat_http_responses_total HTTP responses by status class\n# TYPE unisat_http_responses_total counter\n";
@@ -517,8 +519,9 @@ api::Result<std::string> MissionManager::export_bundle(const std::string& id) {
   for (const auto& sc : store_.scans(id))
     if (sc.t <= last) w.add_scan(api::BundleScan{sc.t, sc.json});
   store_.for_each_tick(id, 0, last, [&](const db::TickRow& r) {
-    api::BundleTick bt{r.t, r.at_ms, r.agent_x, r.agent_y, r.action, r.entropy, r.ospa2, r.estimates, r.json, {}};
-    for (auto& p : store_.particles(id, r.t)) bt.particles.push_back(api::BundleParticles{p.label, p.count, p.blob});
+    api::BundleTick bt{r.t, r.at_ms, r.agent_x, r.agent_y, r.action, r.entropy, r.ospa2, r.estimates, r.json, {}, {}};
+    for (auto& p : store_.stored_particles(id, r.t)) bt.particles.push_back(api::BundleParticles{p.label, p.count, p.blob});
+    bt.clouds = store_.cloud_labels(id, r.t);
     w.add_tick(bt);
     return true;
   });
@@ -550,10 +553,21 @@ api::JsonResult MissionManager::import_bundle(const api::MissionBundle& b) {
   row.ticks = b.ticks.empty() ? 0 : b.ticks.back().t + 1;
   row.error = b.mission.error;
   for (const auto& sc : b.scans) imp.scans.push_back(db::ScanRow{sc.t, sc.json});
+  db::CloudThinner thinner;  // a bundle of version 1 or 2 has every cloud of every tick, as floats
   for (const auto& t : b.ticks) {
     db::ImportTick it;
     it.tick = db::TickRow{t.t, t.at_ms, t.agent_x, t.agent_y, t.action, t.entropy, t.ospa2, t.estimates, t.json};
-    for (const auto& p : t.particles) it.particles.push_back(db::ParticleRow{p.label, p.count, p.blob});
+    if (b.float_clouds) {
+      std::vector<db::TickCloud> clouds;
+      for (const auto& p : t.particles) {
+        clouds.push_back(db::TickCloud{p.label, p.count, p.blob});
+        it.clouds.push_back(p.label);
+      }
+      for (auto& k : thinner.keep(t.t, clouds)) it.particles.push_back(db::ParticleRow{std::move(k.label), k.count, std::move(k.blob)});
+    } else {
+      for (const auto& p : t.particles) it.particles.push_back(db::ParticleRow{p.label, p.count, p.blob});
+      it.clouds = t.clouds;
+    }
     imp.ticks.push_back(std::move(it));
   }
   for (const auto& e : b.events) imp.events.push_back(db::EventRow{0, e.t, e.at_ms, e.kind, e.json});

@@ -53,12 +53,27 @@ json mission_resource(const db::MissionRow& row, int duration, const std::string
 std::vector<api::ParticleSample> stored_samples(const json& tick, const std::vector<db::ParticleRow>& rows) {
   std::vector<api::ParticleSample> out;
   for (const auto& r : rows) {
-    api::ParticleSample s{r.label, 0.0, r.count, r.blob};
+    api::ParticleSample s{r.label, 0.0, r.count, db::float_cloud(r.blob, r.count)};
+    if (s.blob.empty() && r.count > 0) continue;  // not a stored cloud (blob_problem refuses those)
     for (const auto& c : tick.at("lmb"))
       if (c.at("label") == r.label) s.r = c.at("r").get<double>();
     out.push_back(std::move(s));
   }
   return out;
+}
+
+std::vector<db::ParticleRow> thinned_rows(db::CloudThinner& thinner, int t, const std::vector<api::ParticleSample>& samples,
+                                          std::vector<std::string>& clouds) {
+  std::vector<db::TickCloud> now;
+  now.reserve(samples.size());
+  clouds.clear();
+  for (const auto& s : samples) {
+    now.push_back(db::TickCloud{s.label, s.count, s.blob});
+    clouds.push_back(s.label);
+  }
+  std::vector<db::ParticleRow> rows;
+  for (auto& k : thinner.keep(t, now)) rows.push_back(db::ParticleRow{std::move(k.label), k.count, std::move(k.blob)});
+  return rows;
 }
 
 MissionSession::MissionSession(db::MissionRow row, api::MissionRequest req, Executor ex, db::Store& store,

@@ -32,6 +32,7 @@
 
 #include "api/routes/mission_service.h"
 #include "api/wire/tick_json.h"
+#include "db/cloud_blob.h"
 #include "db/store.h"
 #include "engine/loop/mission_engine.h"
 #include "engine/simulation/simulation.h"
@@ -56,8 +57,13 @@ struct SessionLimits {
 std::int64_t now_ms();
 /// "2026-12-13T12:35:19.123Z".
 std::string iso_time(std::int64_t ms);
-/// Particle samples of a stored tick: the rows, with each label's r from the tick's LMB.
+/// Particle samples of a stored tick: the clouds a replay draws (Store::particles, decoded to
+/// the stream's float32 triples), with each label's r from the tick's LMB.
 std::vector<api::ParticleSample> stored_samples(const nlohmann::json& tick, const std::vector<db::ParticleRow>& rows);
+/// The rows a tick stores of its clouds (db/cloud_blob.h: the thinner keeps those that moved),
+/// and the labels of them all in `clouds`.
+std::vector<db::ParticleRow> thinned_rows(db::CloudThinner& thinner, int t, const std::vector<api::ParticleSample>& samples,
+                                          std::vector<std::string>& clouds);
 /// The mission resource of a stored row (api/routes/mission_service.h); `duration` in steps,
 /// `rerun_of` the mission it re-runs or "".
 nlohmann::json mission_resource(const db::MissionRow& row, int duration, const std::string& rerun_of = "");
@@ -167,6 +173,7 @@ class MissionSession : public std::enable_shared_from_this<MissionSession> {
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<MissionEngine> live_;
   std::vector<AgentModel> agents_;  ///< the team's models (action names), with the engine
+  db::CloudThinner thinner_;        ///< which clouds the ticks store (on the strand)
   std::chrono::steady_clock::time_point next_due_;
   std::uint64_t pacing_epoch_ = 0;  ///< bumps when pacing restarts, so a stale timer does nothing
   bool shutting_down_ = false;

@@ -168,12 +168,13 @@ bool MissionSession::publish(const EngineStep& step, const TeamScan& scan, const
   w.tick.json = tj.dump();
   w.scan = db::ScanRow{scan.t, api::team_scan_to_json(scan, req_.scenario.mission).dump()};
   auto samples = api::sample_particles(step.lmb, limits_.stored_particles);
-  for (const auto& s : samples) w.particles.push_back(db::ParticleRow{s.label, s.count, s.blob});
+  w.particles = thinned_rows(thinner_, step.t, samples, w.clouds);
 
   const auto d0 = std::chrono::steady_clock::now();
   const std::string err = store_.write_tick(w);
   metrics_.db_write_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count());
   if (!err.empty()) {
+    thinner_ = db::CloudThinner();  // what it kept of this tick is not stored
     metrics_.tick_failures.fetch_add(1);
     spdlog::error("mission {}: tick {} could not be stored: {}", id_, step.t, err);
     ++pacing_epoch_;

@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
                       {"running", running.status == 200 ? running.json().at("missions").size() : 0},
                       {"websocket_clients", metric(m.body, "unisat_websocket_clients")},
                       {"dropped_frames", metric(m.body, "unisat_dropped_frames_total")},
+                      {"db_bytes", metric(m.body, "unisat_db_bytes")},
                       {"viewer_ticks", vst.ticks.load()}};
     spdlog::info("soak {} s: {}", s, sample.dump());
     samples.push_back(sample);
@@ -185,6 +186,14 @@ int main(int argc, char** argv) {
   long rss_max = 0;
   for (const auto& s : samples)
     if (s.at("second").get<int>() >= warmup) rss_max = std::max(rss_max, s.at("rss_kib").get<long>());
+  // The store's growth: bytes per tick stored and per hour of the soak's missions, over the
+  // samples after the warm-up (the database's pages in use, as /metrics reports them).
+  const json& warm_sample = samples[static_cast<std::size_t>(warmup / 10 - 1)];
+  const double grown = samples.back().at("db_bytes").get<double>() - warm_sample.at("db_bytes").get<double>();
+  const double ticks_since = samples.back().at("ticks").get<double>() - warm_sample.at("ticks").get<double>();
+  const double hours_since = (samples.back().at("second").get<double>() - warm_sample.at("second").get<double>()) / 3600.0;
+  const double bytes_per_tick = ticks_since > 0 ? grown / ticks_since : 0.0;
+  const double mb_per_hour = hours_since > 0 ? grown / 1e6 / hours_since : 0.0;
   const json report{{"benchmark", "soak"},
                     {"missions", missions},
                     {"viewers", viewers},
@@ -210,17 +219,20 @@ int main(int argc, char** argv) {
                     {"wrk_non_2xx", non2xx.empty() ? "0" : non2xx},
                     {"wrk_socket_errors", socket_errors},
                     {"api_errors", api_errors},
-                    {"db_bytes", std::filesystem::file_size(db)},
+                    {"db_bytes", samples.back().at("db_bytes")},
+                    {"db_bytes_per_tick_after_warmup", bytes_per_tick},
+                    {"db_mb_per_hour_after_warmup", mb_per_hour},
+                    {"db_mb_per_hour_per_mission_at_1_tick_per_s", bytes_per_tick * 3600 / 1e6},
                     {"every_10s", samples}};
   std::printf("soak: %d missions at 10 ticks/s, %d viewers, wrk -c%d, %d s: %s ticks, %d still running, "
               "%ld tick failures; tick latency p50 %.2f ms p99 %.2f ms; RSS %ld KiB after warm-up, max %ld, end %ld "
               "(slope %ld KiB/min); viewers: %ld ticks, %ld gaps, %ld unexpected closes; wrk %s req/s, p99 %s, "
-              "non-2xx %s; API errors %ld\n",
+              "non-2xx %s; API errors %ld; database %.0f bytes a tick, %.1f MB an hour (%.1f MB an hour a mission at 1 tick/s)\n",
               missions, viewers, wrk_connections, seconds, samples.back().at("ticks").dump().c_str(), still_running,
               tick_failures, report.at("tick_latency_p50_ms").get<double>(), report.at("tick_latency_p99_ms").get<double>(),
               rss_warm, rss_max, rss_end, report.at("rss_slope_kib_per_min_after_warmup").get<long>(), vst.ticks.load(),
               vst.gaps.load(), vst.unexpected_closes.load(), wrk_field("Requests/sec:").c_str(), wrk_field("99%").c_str(),
-              non2xx.empty() ? "0" : non2xx.c_str(), api_errors);
+              non2xx.empty() ? "0" : non2xx.c_str(), api_errors, bytes_per_tick, mb_per_hour, bytes_per_tick * 3600 / 1e6);
   if (!out_path.empty()) std::ofstream(out_path) << report.dump(2) << "\n";
   server.stop();
   const bool ok = tick_failures == 0 && still_running == missions && non2xx.empty() && api_errors == 0 &&

@@ -10,6 +10,8 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -24,6 +27,7 @@
 #include <tuple>
 #include <vector>
 
+#include "db/cloud_blob.h"
 #include "db/migrations.h"
 #include "db/store.h"
 #include "tests/support/cli_runner.h"
@@ -110,12 +114,12 @@ db::MissionRow mission_row(const std::string& id, std::int64_t created_ms,
   return m;
 }
 
-/// `n` particles of deterministic float bytes (every byte value occurs, NULs included).
+/// `n` particles of deterministic bytes (every byte value occurs, NULs included).
 db::ParticleRow particle_row(const std::string& label, int n, int salt) {
   db::ParticleRow p;
   p.label = label;
   p.count = n;
-  p.blob.resize(12 * static_cast<std::size_t>(n));
+  p.blob.resize(db::stored_cloud_bytes(n));  // the store checks the size only
   for (std::size_t i = 0; i < p.blob.size(); ++i)
     p.blob[i] = static_cast<char>((i * 7 + salt) & 0xff);
   return p;
@@ -437,7 +441,7 @@ TEST_CASE("a failed write_tick changes nothing", "[db]") {
   SECTION("a blob whose size does not match its count") {
     auto w = tick_write("m-1", 2);
     w.particles[1].blob.pop_back();
-    CHECK(s->write_tick(w) == "particles c0:1: blob is 35 bytes, not 12 * count (3)");
+    CHECK(s->write_tick(w) == "particles c0:1: blob is 37 bytes, not 20 + 6 * count (3)");
   }
   SECTION("a mission that does not exist") {
     CHECK(s->write_tick(tick_write("m-none", 0)) == "no such mission");
@@ -493,11 +497,11 @@ TEST_CASE("particle blobs round-trip byte-exact", "[db]") {
   CHECK(got[0].blob == w.particles[1].blob);
   CHECK(got[1].label == "c0:1");
   CHECK(got[1].count == 1000);
-  CHECK(got[1].blob.size() == 12000);
+  CHECK(got[1].blob.size() == 6020);
   CHECK(got[1].blob == w.particles[0].blob);
   CHECK(got[2].label == "c1:0");
   CHECK(got[2].count == 0);
-  CHECK(got[2].blob.empty());
+  CHECK(got[2].blob.size() == 20);  // a cloud without points: its header
   CHECK(s->particles("m-1", 1).empty());
 }
 
@@ -606,8 +610,10 @@ TEST_CASE("a database migrated by a newer binary is refused and left unchanged",
   }
   const std::string bytes = read_bytes(f.path);
   const std::string e = open_error(f.path);
-  CHECK(e == f.path + ": schema version " + std::to_string(newer) +
-                 " is newer than this binary's " + std::to_string(db::current_schema_version()));
+  CHECK(e == f.path + ": schema version " + std::to_string(newer) + " is newer than this binary's " +
+                 std::to_string(db::current_schema_version()) +
+                 " (a newer unisat wrote it, and this one cannot read what it stores: run that version on it; the file"
+                 " is left as it is)");
   CHECK(read_bytes(f.path) == bytes);
   Raw raw(f.path);
   CHECK(raw.integer("PRAGMA user_version") == newer);
@@ -617,9 +623,15 @@ TEST_CASE("a corrupt database is refused with a clear error", "[db]") {
   TempDb f("corrupt.db");
   make_db(f.path, 200);
   std::string bytes = read_bytes(f.path);
-  const std::size_t page = 4096;
-  REQUIRE(bytes.size() >= 20 * page);
-  const std::size_t at = (bytes.size() / page / 2) * page;  // a page in the middle
+  REQUIRE(bytes.size() >= 100);
+  // The file's page size (the header's bytes 16-17, big-endian; 1 means 65536).
+  const std::size_t size_field = static_cast<unsigned char>(bytes[16]) << 8 | static_cast<unsigned char>(bytes[17]);
+  const std::size_t page = size_field == 1 ? 65536 : size_field;
+  REQUIRE(bytes.size() >= 6 * page);
+  // A table's leaf page (type 13) from the middle of the file on.
+  std::size_t at = (bytes.size() / page / 2) * page;
+  while (at + page < bytes.size() && bytes[at] != 0x0d) at += page;
+  REQUIRE(bytes[at] == 0x0d);
   const std::string prefix = f.path + ": database disk image is malformed";
   SECTION("garbage over two pages (SQLite itself reports the corruption)") {
     for (std::size_t i = at; i < at + 2 * page; ++i)
@@ -799,7 +811,7 @@ TEST_CASE("each migration runs in its own transaction", "[db]") {
   CHECK(db::apply_migrations(raw.db, fixed).empty());
   CHECK(raw.integer("PRAGMA user_version") == 2);
   CHECK(db::apply_migrations(raw.db, fixed).empty());  // nothing left to do
-  CHECK(db::apply_migrations(raw.db, {fixed[0]}) ==
+  CHECK(db::apply_migrations(raw.db, std::vector<const char*>{fixed[0]}) ==
         "schema version 2 is newer than this binary's 1");
 }
 
@@ -807,8 +819,8 @@ namespace {
 
 /// This binary's migrations and a slow one after them: 200 000 rows and an index on them, in
 /// the one transaction apply_migrations gives each migration.
-std::vector<const char*> with_slow_migration() {
-  std::vector<const char*> scripts = db::migration_scripts();
+std::vector<db::Migration> with_slow_migration() {
+  std::vector<db::Migration> scripts = db::migration_scripts();
   scripts.push_back(
       "CREATE TABLE big AS WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 200000) "
       "SELECT i, hex(randomblob(16)) AS h FROM n; CREATE INDEX big_by_h ON big (h);");
@@ -818,7 +830,7 @@ std::vector<const char*> with_slow_migration() {
 /// Runs apply_migrations(scripts) on `path` (in WAL mode, as the store opens files) in a child
 /// process, and SIGKILLs it `kill_after` after it begins (never, without). True when it ended
 /// by itself with the migrations done; `took` is from their beginning to the child's end.
-bool migrate_in_child(const std::string& path, const std::vector<const char*>& scripts,
+bool migrate_in_child(const std::string& path, const std::vector<db::Migration>& scripts,
                       std::optional<std::chrono::microseconds> kill_after, std::chrono::microseconds& took) {
   int ready[2];
   REQUIRE(pipe(ready) == 0);
@@ -914,7 +926,7 @@ db::MissionImport mission_import(const std::string& id, const std::vector<int>& 
   m.row = mission_row(id, 1700000000000, "finished");
   for (int t : ts) {
     const auto w = tick_write(id, t);
-    m.ticks.push_back(db::ImportTick{w.tick, w.particles});
+    m.ticks.push_back(db::ImportTick{w.tick, w.particles, {}});
     m.scans.push_back(*w.scan);
     m.events.insert(m.events.end(), w.events.begin(), w.events.end());
   }
@@ -1077,9 +1089,9 @@ TEST_CASE("import_mission round-trips the mission, ticks, particles, scans and e
   const auto big = s->particles("m-imp", 3);
   REQUIRE(big.size() == 4);
   CHECK(big[0].label == "a0:0");
-  CHECK(big[0].blob.empty());
+  CHECK(big[0].blob.size() == 20);
   CHECK(big[3].label == "z9:9");
-  CHECK(big[3].blob.size() == 12000);
+  CHECK(big[3].blob.size() == 6020);
   CHECK(s->particles("m-imp", 0)[0].blob.substr(0, 4) == std::string("\x01\x00\xc0\x7f", 4));
 
   const auto scans = s->scans("m-imp");
@@ -1150,7 +1162,7 @@ TEST_CASE("a failing import_mission writes nothing", "[db]") {
   }
   SECTION("a blob whose size does not match its count") {
     m.ticks[1].particles[0].blob += "x";
-    CHECK(s->import_mission(m) == "tick 1: particles c0:0: blob is 61 bytes, not 12 * count (5)");
+    CHECK(s->import_mission(m) == "tick 1: particles c0:0: blob is 51 bytes, not 20 + 6 * count (5)");
   }
   CHECK(s->row_counts() == before);
   if (id == "m-new") CHECK(!s->mission("m-new"));
@@ -1168,7 +1180,7 @@ TEST_CASE("import_mission of 500 ticks with 20 labels each takes well under a se
   for (int t = 0; t < 500; ++t) {
     auto w = tick_write("m-big", t);
     w.tick.json += std::string(300, 'x');
-    db::ImportTick k{w.tick, {}};
+    db::ImportTick k{w.tick, {}, {}};
     for (int i = 0; i < 20; ++i) {
       // Appended, not "c" + ...: GCC 12 warns falsely (-Wrestrict) on that at -O3.
       std::string label = "c";
@@ -1325,11 +1337,16 @@ TEST_CASE("size_bytes is the database's pages and grows after writing", "[db]") 
     REQUIRE(s->insert_mission(mission_row("m-1", 1)).empty());
     for (int t = 0; t < 60; ++t) {
       auto w = tick_write("m-1", t);
-      w.tick.json += std::string(2000, 'x');
+      // 2000 characters that do not pack much smaller (the store packs a tick's message).
+      std::uint32_t x = 2463534242u + static_cast<std::uint32_t>(t);
+      for (int i = 0; i < 2000; ++i) {
+        x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+        w.tick.json += static_cast<char>('!' + x % 90);
+      }
       REQUIRE(s->write_tick(w).empty());
     }
     written = s->size_bytes();
-    CHECK(written >= empty + 60 * 2000);
+    CHECK(written >= empty + 60 * 1500);
     Raw raw(f.path);  // the same pages as another connection sees them, WAL included
     CHECK(written == raw.integer("PRAGMA page_count") * raw.integer("PRAGMA page_size"));
     CHECK(fs::exists(f.path + "-wal"));
@@ -1529,4 +1546,119 @@ TEST_CASE("migration 2: the missions stored before flew the paper's planner, now
   REQUIRE(other);
   CHECK(other->planner == "multiobjective");
   CHECK(nlohmann::json::parse(other->definition_json).at("planner") == "multiobjective");
+}
+
+namespace {
+
+std::string float_blob(const std::vector<db::CloudPoint>& pts) {
+  std::string b;
+  for (const auto& p : pts)
+    for (float f : {p.x, p.y, p.w}) {
+      char c[4];
+      std::memcpy(c, &f, 4);
+      b.append(c, 4);
+    }
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("migration 3: a version-2 file's tick messages are packed and its clouds quantised and thinned, drawn the same",
+          "[db]") {
+  TempDb f("migrate-compact.db");
+  // A version-2 file as the binaries before issue 33 wrote it: every tick's message as text,
+  // every tick's every cloud as float32 triples.
+  std::map<int, std::string> messages;
+  std::map<int, std::map<std::string, std::vector<db::CloudPoint>>> clouds;  // t -> label -> points
+  {
+    Raw raw(f.path);
+    const auto& scripts = db::migration_scripts();
+    REQUIRE(db::apply_migrations(raw.db, {scripts[0], scripts[1]}).empty());
+    raw.exec("INSERT INTO missions (id, name, state, source, planner, seed, scenario, definition_json, speed, "
+             "created_ms, updated_ms, ticks) VALUES ('m-old', 'old', 'finished', 'simulated', 'unisat-paper', 1, "
+             "'base', '{}', 0, 1, 1, 60)");
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g(0.0, 50.0), walk(0.0, 0.1);
+    std::vector<db::CloudPoint> a(256), b(100);
+    for (auto& p : a) p = {static_cast<float>(300 + g(rng)), static_cast<float>(900 + g(rng)), 1.0f / 256};
+    for (auto& p : b) p = {static_cast<float>(800 + g(rng)), static_cast<float>(300 + g(rng)), 0.01f};
+    sqlite3_stmt* tick = nullptr;
+    sqlite3_stmt* part = nullptr;
+    REQUIRE(sqlite3_prepare_v2(raw.db,
+                               "INSERT INTO ticks (mission_id, t, at_ms, agent_x, agent_y, action, entropy, estimates, json)"
+                               " VALUES ('m-old', ?1, 0, 0, 0, 0, 0, 0, ?2)",
+                               -1, &tick, nullptr) == SQLITE_OK);
+    REQUIRE(sqlite3_prepare_v2(raw.db,
+                               "INSERT INTO particles (mission_id, t, label, count, blob) VALUES ('m-old', ?1, ?2, ?3, ?4)",
+                               -1, &part, nullptr) == SQLITE_OK);
+    raw.exec("BEGIN");
+    for (int t = 0; t < 60; ++t) {
+      for (auto& p : a) p.x = static_cast<float>(p.x + walk(rng)), p.y = static_cast<float>(p.y + walk(rng));
+      if (t == 20)
+        for (auto& p : a) p.x += 30.0f;  // a jump: stored again
+      clouds[t]["c0:1"] = a;
+      if (t < 30) clouds[t]["c0:2"] = b;  // gone after tick 29
+      messages[t] = R"({"type":"tick","t":)" + std::to_string(t) + R"(,"lmb":[{"label":"c0:1"}],"pad":")" +
+                    std::string(300, 'x') + "\"}";
+      raw.exec("INSERT INTO scans (mission_id, t, json) VALUES ('m-old', " + std::to_string(t) + ", '{}')");
+      sqlite3_bind_int(tick, 1, t);
+      sqlite3_bind_text(tick, 2, messages[t].c_str(), -1, SQLITE_TRANSIENT);
+      REQUIRE(sqlite3_step(tick) == SQLITE_DONE);
+      sqlite3_reset(tick);
+      for (const auto& [label, pts] : clouds[t]) {
+        const std::string blob = float_blob(pts);
+        sqlite3_bind_int(part, 1, t);
+        sqlite3_bind_text(part, 2, label.c_str(), -1, SQLITE_TRANSIENT);
+        sqlite3_bind_int(part, 3, static_cast<int>(pts.size()));
+        sqlite3_bind_blob(part, 4, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
+        REQUIRE(sqlite3_step(part) == SQLITE_DONE);
+        sqlite3_reset(part);
+      }
+    }
+    raw.exec("COMMIT");
+    sqlite3_finalize(tick);
+    sqlite3_finalize(part);
+    REQUIRE(raw.integer("SELECT count(*) FROM particles") == 90);
+  }
+  {
+    auto s = open_ok(f.path);
+    CHECK(s->schema_version() == 3);
+    const auto problems = s->check_mission("m-old");
+    for (const auto& p : problems) INFO(p);
+    CHECK(problems.empty());
+    if (!problems.empty()) FAIL(problems.front());
+    const auto ticks = s->ticks("m-old", 0, 100, 100);
+    REQUIRE(ticks.size() == 60);
+    for (const auto& k : ticks) CHECK(k.json == messages[k.t]);  // the text, unchanged
+    const db::CloudTolerance tol;
+    for (int t = 0; t < 60; ++t) {
+      INFO("tick " << t);
+      const auto drawn = s->particles("m-old", t);
+      REQUIRE(drawn.size() == clouds[t].size());
+      for (const auto& row : drawn) {
+        const auto& want = clouds[t].at(row.label);
+        const auto got = db::decode_cloud(row.blob, row.count);
+        REQUIRE(got.size() == want.size());
+        CHECK(row.t <= t);
+        double sum2 = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          const double d = std::hypot(got[i].x - want[i].x, got[i].y - want[i].y);
+          CHECK(d <= tol.max_m);
+          sum2 += d * d;
+          CHECK(std::fabs(got[i].w - want[i].w) <= tol.weight_share * want[i].w + 1e-6);
+        }
+        CHECK(std::sqrt(sum2 / static_cast<double>(got.size())) <= tol.rms_m);
+      }
+      CHECK(s->cloud_labels("m-old", t).size() == clouds[t].size());
+    }
+    // Stored again at the jump, once for the cloud that does not move, not 90 times.
+    CHECK(s->particles("m-old", 20)[0].t == 20);
+    CHECK(s->particles("m-old", 29)[1].t == 0);
+    CHECK(s->stored_particles("m-old", 20).size() == 1);
+  }
+  Raw raw(f.path);
+  CHECK(raw.integer("SELECT count(*) FROM ticks WHERE typeof(json) != 'blob'") == 0);
+  CHECK(raw.integer("SELECT sum(length(json)) FROM ticks") < 60 * 100);
+  CHECK(raw.integer("SELECT count(*) FROM particles") < 12);
+  CHECK(raw.integer("SELECT count(*) FROM particles WHERE length(blob) >= 20 + 6 * count") == 0);  // packed
 }

@@ -3,10 +3,16 @@
 // retention.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <sstream>
 
+#include <zlib.h>
+
+#include "api/wire/base64.h"
+#include "db/cloud_blob.h"
 #include "tests/support/mission_helpers.h"
 #include "tests/support/server_process.h"
 
@@ -50,6 +56,67 @@ void read_frames(WsClient& w, Frames& f, Stop stop, std::chrono::milliseconds ti
 
 bool ended(const json& j) { return j.at("type") == "replay" && j.at("state") == "ended"; }
 
+std::string gunzip(const std::string& gz) {
+  z_stream z{};
+  REQUIRE(inflateInit2(&z, 15 + 16) == Z_OK);
+  std::string out;
+  char buf[1 << 16];
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(gz.data()));
+  z.avail_in = static_cast<uInt>(gz.size());
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(buf);
+    z.avail_out = sizeof buf;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(buf, sizeof buf - z.avail_out);
+  }
+  inflateEnd(&z);
+  REQUIRE(rc == Z_STREAM_END);
+  return out;
+}
+
+/// What a replay draws of a tick's clouds against what the live stream drew (the engine's
+/// clouds, uncompacted): the same labels with the same r, the same number of points, each
+/// point within the store's tolerance (db/cloud_blob.h: a cloud is stored again when it moves
+/// further) plus half the quantisation step of the cloud's box, and the weights within their
+/// tolerance. Returns the largest point error seen.
+double check_drawn_like_live(const std::string& replayed, const std::string& live) {
+  const unisat::db::CloudTolerance tol;
+  const json a = json::parse(replayed), b = json::parse(live);
+  REQUIRE(a.at("t") == b.at("t"));
+  INFO("tick " << a.at("t"));
+  REQUIRE(a.at("labels").size() == b.at("labels").size());
+  double worst = 0;
+  for (std::size_t k = 0; k < a.at("labels").size(); ++k) {
+    const json& la = a.at("labels")[k];
+    const json& lb = b.at("labels")[k];
+    CHECK(la.at("label") == lb.at("label"));
+    CHECK(la.at("r") == lb.at("r"));
+    const json& pa = la.at("points");
+    const json& pb = lb.at("points");
+    REQUIRE(pa.size() == pb.size());
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, top_w = 0, sum2 = 0;
+    for (const auto& p : pb) {
+      x0 = std::min(x0, p[0].get<double>()), x1 = std::max(x1, p[0].get<double>());
+      y0 = std::min(y0, p[1].get<double>()), y1 = std::max(y1, p[1].get<double>());
+      top_w = std::max(top_w, p[2].get<double>());
+    }
+    // The step of the box of the stored cloud, which may be an earlier one: its box is within
+    // the tolerance of this one's.
+    const double step = (std::max(x1 - x0, y1 - y0) + 2 * tol.max_m) / 65535.0;
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      const double d = std::hypot(pa[i][0].get<double>() - pb[i][0].get<double>(),
+                                  pa[i][1].get<double>() - pb[i][1].get<double>());
+      CHECK(d <= tol.max_m + step);
+      worst = std::max(worst, d);
+      sum2 += d * d;
+      CHECK(std::fabs(pa[i][2].get<double>() - pb[i][2].get<double>()) <= tol.weight_share * top_w + top_w / 65535.0);
+    }
+    if (!pa.empty()) CHECK(std::sqrt(sum2 / static_cast<double>(pa.size())) <= tol.rms_m + step);
+  }
+  return worst;
+}
+
 /// Runs a mission to its end at full speed.
 void run_to_end(HttpClient& c, const std::string& id) {
   REQUIRE(c.post(kApi + id + "/start", R"({"speed": 0})").status == 200);
@@ -81,19 +148,23 @@ TEST_CASE("a replay sends every stored tick exactly as the live stream sent it, 
   HttpClient c(server.port());
   const std::string id = create(c, short_mission(20, 40));
   Frames live;
-  WsClient stream(server.port(), kApi + id + "/stream?particles=16");
+  // Every point of every cloud (the store's 256 a label), so that the frames compare point by point.
+  WsClient stream(server.port(), kApi + id + "/stream?particles=256");
   REQUIRE(c.post(kApi + id + "/start", "").status == 200);
   read_frames(stream, live, [](const json& j) { return j.at("type") == "state" && j.at("state") == "finished"; });
   REQUIRE(live.ticks.size() == 20);
   REQUIRE(live.particles.size() == 20);
 
-  // Forward at 16x (dt = 1 s): every tick, in order, byte for byte, with its particle frame.
+  // Forward at 16x (dt = 1 s): every tick, in order, byte for byte, with its particle frame:
+  // the clouds as the store keeps them, quantised and stored when they move, drawn within the
+  // tolerance of the live ones.
   Frames fwd;
-  WsClient replay(server.port(), kApi + id + "/replay?speed=16&particles=16");
+  WsClient replay(server.port(), kApi + id + "/replay?speed=16&particles=256");
   read_frames(replay, fwd, ended);
   CHECK(fwd.order == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19});
   CHECK(fwd.ticks == live.ticks);
-  CHECK(fwd.particles == live.particles);
+  REQUIRE(fwd.particles.size() == live.particles.size());
+  for (int t = 0; t < 20; ++t) check_drawn_like_live(fwd.particles[t], live.particles[t]);
   CHECK(fwd.status.front().at("state") == "playing");
   CHECK(fwd.status.front().at("first") == 0);
   CHECK(fwd.status.front().at("last") == 19);
@@ -102,7 +173,7 @@ TEST_CASE("a replay sends every stored tick exactly as the live stream sent it, 
   const auto rest = stored_ticks(c, id);
   for (int t = 0; t < 20; ++t) {
     CHECK(json::parse(rest[static_cast<std::size_t>(t)]) == json::parse(live.ticks[t]));
-    CHECK(c.get(kApi + id + "/particles?max=16&tick=" + std::to_string(t)).body == live.particles[t]);
+    CHECK(c.get(kApi + id + "/particles?max=256&tick=" + std::to_string(t)).body == fwd.particles[t]);
   }
 
   // Reverse from tick 12 by time (12.4 s = tick 12 at dt 1 s).
@@ -382,7 +453,7 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
   }
   const json bundle = json::parse(bundle_text);
   CHECK(bundle.at("format") == "unisat-mission-bundle");
-  CHECK(bundle.at("version") == 2);
+  CHECK(bundle.at("version") == 3);
   CHECK(bundle.at("ticks").size() == 15);
   CHECK(bundle.at("scans").size() == 15);
 
@@ -397,7 +468,7 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
   };
   const std::vector<Broken> broken{
       {"unknown format", [](json& j) { j["format"] = "zip"; }, "/format"},
-      {"unknown version", [](json& j) { j["version"] = 3; }, "/version"},
+      {"unknown version", [](json& j) { j["version"] = 4; }, "/version"},
       {"no definition", [](json& j) { j.erase("definition"); }, "/definition"},
       {"bad definition", [](json& j) { j["definition"]["sensor"]["p_d"] = 2; }, "/definition/sensor/p_d"},
       {"ticks out of order", [](json& j) { std::swap(j["ticks"][3], j["ticks"][4]); }, "/ticks/4/t"},
@@ -405,7 +476,7 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
                                       j["ticks"][2]["tick"]["estimates"].back()["label"] = "c9:99"; },
        nullptr},
       {"scan without tick", [](json& j) { j["ticks"].erase(j["ticks"].size() - 1); }, nullptr},
-      {"bad particle data", [](json& j) { j["ticks"][1]["particles"][0]["data"] = "@@@"; }, "/ticks/1/particles/0/data"},
+      {"bad particle data", [](json& j) { j["ticks"][0]["particles"][0]["data"] = "@@@"; }, "/ticks/0/particles/0/data"},
   };
   for (const auto& k : broken) {
     INFO(k.what);
@@ -454,6 +525,49 @@ TEST_CASE("export and import: the imported mission replays identically, and a ba
   CHECK(re.at("scans") == bundle.at("scans"));
   CHECK(re.at("definition") == bundle.at("definition"));
   CHECK(re.at("events").size() == bundle.at("events").size() + 1);
+
+  // Gzipped when the client takes it: the same bundle, in a fraction of the bytes.
+  const auto gz = c.get(kApi + copy + "/export", {{"Accept-Encoding", "deflate, gzip;q=0.8"}});
+  REQUIRE(gz.status == 200);
+  CHECK(gz.headers.at("content-encoding") == "gzip");
+  CHECK(gz.headers.at("vary") == "Accept-Encoding");
+  const std::string plain = c.get(kApi + copy + "/export").body;
+  CHECK(gunzip(gz.body) == plain);
+  CHECK(gz.body.size() < plain.size() / 2);
+  CHECK(c.get(kApi + copy + "/export", {{"Accept-Encoding", "gzip;q=0"}}).headers.count("content-encoding") == 0);
+
+  // A version-2 bundle (before the store kept clouds compactly: every tick's every cloud as
+  // float32 triples) imports and replays within the store's tolerance of the original.
+  json old = bundle;
+  old["version"] = 2;
+  std::map<std::string, std::pair<int, std::string>> last;  // label -> (count, float32 triples)
+  for (auto& t : old["ticks"]) {
+    for (const auto& p : t["particles"]) {
+      const auto blob = unisat::api::base64_decode(p["data"].get<std::string>());
+      REQUIRE(blob);
+      last[p["label"]] = {p["count"].get<int>(), unisat::db::float_cloud(*blob, p["count"].get<int>())};
+    }
+    json every = json::array();
+    for (const auto& label : t["clouds"])
+      every.push_back({{"label", label}, {"count", last.at(label).first},
+                       {"data", unisat::api::base64_encode(last.at(label).second)}});
+    t["particles"] = every;
+    t.erase("clouds");
+  }
+  const auto r2 = c.post("/api/v1/missions/import", old.dump());
+  INFO(r2.body.substr(0, 300));
+  REQUIRE(r2.status == 201);
+  const std::string from_v2 = r2.json().at("id");
+  CHECK(stored_ticks(c, from_v2) == ticks);
+  Frames v2;
+  WsClient w2(b.port(), kApi + from_v2 + "/replay?speed=16&particles=256");
+  read_frames(w2, v2, ended);
+  Frames v3;
+  WsClient w3(b.port(), kApi + copy + "/replay?speed=16&particles=256");
+  read_frames(w3, v3, ended);
+  CHECK(v2.ticks == original.ticks);
+  REQUIRE(v2.particles.size() == v3.particles.size());
+  for (const auto& [t, frame] : v2.particles) check_drawn_like_live(frame, v3.particles.at(t));
   CHECK(b.stop() == 0);
 }
 
@@ -584,7 +698,7 @@ TEST_CASE("retention deletes ended missions by age and by count, and leaves the 
   CHECK(bad.err.find("--retain-days") != std::string::npos);
 }
 
-TEST_CASE("a 500-tick mission with 20 labels stays under 50 MB on disk", "[history]") {
+TEST_CASE("a 500-tick mission with 20 labels stays under 10 MB on disk", "[history]") {
   const auto db = fresh_db("history-size.db");
   ServerProcess server(db);
   HttpClient c(server.port());
@@ -609,8 +723,8 @@ TEST_CASE("a 500-tick mission with 20 labels stays under 50 MB on disk", "[histo
   for (const char* suffix : {"", "-wal"})
     if (std::filesystem::exists(db.string() + suffix)) bytes += std::filesystem::file_size(db.string() + suffix);
   WARN("500 ticks, 20 labels, " << kSizePlanner << " planner: " << bytes / 1e6 << " MB on disk");
-  CHECK(bytes > 5'000'000);  // the particles are there
-  CHECK(bytes < 50'000'000);
+  CHECK(bytes > 1'000'000);  // the particles are there
+  CHECK(bytes < 10'000'000);  // 34 MB before issue 33's compact history
 
   // Its bundle is far above the general 4 MiB body limit; the import route takes it.
   CHECK(exported.body.size() > (4u << 20));

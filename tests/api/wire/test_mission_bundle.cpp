@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "api/wire/base64.h"
 #include "api/wire/mission_bundle.h"
 #include "api/wire/mission_json.h"
 
@@ -80,10 +81,22 @@ json plan(const json& path) {
                {{{"action", 0}, {"action_name", "stay"}, {"value", nullptr}, {"path", path}}})}};
 }
 
-std::string blob(const std::vector<float>& xyw) {
-  std::string b(xyw.size() * 4, '\0');
-  std::memcpy(b.data(), xyw.data(), b.size());
+/// A cloud of `count` points as the database stores it (db/cloud_blob.h): a 20-byte box, then
+/// 6 bytes a point. Its bytes are opaque to the bundle: every byte value occurs.
+std::string stored(int count, int salt) {
+  std::string b(20 + 6 * static_cast<std::size_t>(count), '\0');
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = static_cast<char>((i * 37 + static_cast<std::size_t>(salt)) & 0xff);
   return b;
+}
+
+/// A version-3 bundle as a version-2 one: no "clouds", every tick's clouds as float32 triples
+/// (zeros here; version 2 had every cloud on every tick, which the bundle does not check).
+void as_version_2(json& j) {
+  j["version"] = 2;
+  for (auto& t : j["ticks"]) {
+    t.erase("clouds");
+    for (auto& p : t["particles"]) p["data"] = base64_encode(std::string(12 * p["count"].get<std::size_t>(), '\0'));
+  }
 }
 
 std::vector<BundleScan> scan_rows() {
@@ -111,11 +124,15 @@ std::vector<BundleTick> tick_rows() {
     if (t != 1) bt.ospa2 = 12.5 + t;
     bt.estimates = 1;
     bt.json = tick_message(t, t != 1).dump();
-    bt.particles.push_back(
-        BundleParticles{"c0:1", 2, blob({610.f, 601.f, 0.5f, 611.5f, -0.0f, 0.5f})});
-    // Every byte value in the blob, and one with an odd length in base64 terms.
-    bt.particles.push_back(BundleParticles{"c0:2", 1, blob({1e-30f, 3.4e38f, 1.0f / 3.0f})});
-    if (t == 2) bt.particles.push_back(BundleParticles{"b1:0", 0, ""});
+    // Stored with tick 0, and c0:2 again with tick 2 (it moved); one blob of an odd length in
+    // base64 terms.
+    if (t == 0) bt.particles.push_back(BundleParticles{"c0:1", 2, stored(2, 1)});
+    if (t != 1) bt.particles.push_back(BundleParticles{"c0:2", 1, stored(1, t)});
+    bt.clouds = {"c0:1", "c0:2"};
+    if (t == 2) {
+      bt.particles.push_back(BundleParticles{"b1:0", 0, stored(0, 9)});
+      bt.clouds.push_back("b1:0");
+    }
     out.push_back(std::move(bt));
   }
   return out;
@@ -153,8 +170,10 @@ ParamError error_of(const json& j) {
 TEST_CASE("a version-1 bundle's unisat is the paper's planner, unisat-paper", "[mission_bundle]") {
   // Version 1 bundles come from before "unisat" named the goal-directed planner.
   json j = json::parse(write_bundle());
+  as_version_2(j);
   j["version"] = 1;
   const MissionBundle b = ok(j);
+  CHECK(b.float_clouds);
   CHECK(b.mission.planner == "unisat-paper");
   CHECK(b.request.planner == "unisat-paper");
   CHECK(json::parse(b.definition_json).at("planner") == "unisat-paper");
@@ -215,6 +234,7 @@ TEST_CASE("a written bundle reads back field for field", "[mission_bundle]") {
     CHECK(got.ospa2 == want.ospa2);
     CHECK(got.estimates == want.estimates);
     CHECK(got.json == want.json);
+    CHECK(got.clouds == want.clouds);
     REQUIRE(got.particles.size() == want.particles.size());
     for (std::size_t k = 0; k < want.particles.size(); ++k) {
       CHECK(got.particles[k].label == want.particles[k].label);
@@ -281,10 +301,10 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
       {"not an object", [](json& j) { j = json::array(); }, "", nullptr},
       {"wrong format", [](json& j) { j["format"] = "unisat-mission"; }, "/format", nullptr},
       {"no format", [](json& j) { j.erase("format"); }, "/format", nullptr},
-      {"version 3", [](json& j) { j["version"] = 3; }, "/version",
-       "version 3 is not supported: this server reads versions 1 to 2"},
+      {"version 4", [](json& j) { j["version"] = 4; }, "/version",
+       "version 4 is not supported: this server reads versions 1 to 3"},
       {"version 0", [](json& j) { j["version"] = 0; }, "/version",
-       "version 0 is not supported: this server reads versions 1 to 2"},
+       "version 0 is not supported: this server reads versions 1 to 3"},
       {"version as text", [](json& j) { j["version"] = "1"; }, "/version", nullptr},
       {"version 1.5", [](json& j) { j["version"] = 1.5; }, "/version", nullptr},
       {"an unknown top-level field", [](json& j) { j["comment"] = "hi"; }, "/comment", nullptr},
@@ -381,11 +401,11 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
       {"unknown estimate label",
        [](json& j) { j["ticks"][1]["tick"]["estimates"][0]["label"] = "c0:9"; },
        "/ticks/1/tick/estimates/0/label", "'c0:9' is not a label of this tick's belief"},
-      {"unknown particle label", [](json& j) { j["ticks"][1]["particles"][1]["label"] = "c7:1"; },
-       "/ticks/1/particles/1/label", "'c7:1' is not a label of this tick's belief"},
+      {"unknown particle label", [](json& j) { j["ticks"][0]["particles"][1]["label"] = "c7:1"; },
+       "/ticks/0/particles/1/label", "'c7:1' is not a label of this tick's belief"},
       {"particle label twice",
-       [](json& j) { j["ticks"][1]["particles"][1] = j["ticks"][1]["particles"][0]; },
-       "/ticks/1/particles/1/label", nullptr},
+       [](json& j) { j["ticks"][0]["particles"][1] = j["ticks"][0]["particles"][0]; },
+       "/ticks/0/particles/1/label", nullptr},
       {"particles with an unknown field", [](json& j) { j["ticks"][0]["particles"][0]["r"] = 0.5; },
        "/ticks/0/particles/0/r", nullptr},
       {"too many particles", [](json& j) { j["ticks"][0]["particles"][0]["count"] = 1000001; },
@@ -394,7 +414,18 @@ TEST_CASE("broken bundles are refused at the broken field", "[mission_bundle]") 
        "/ticks/0/particles/0/data", nullptr},
       {"wrong data length", [](json& j) { j["ticks"][0]["particles"][0]["count"] = 3; },
        "/ticks/0/particles/0/data",
+       "decodes to 32 bytes, not the 38 of 3 particles (a 20-byte box, then 6 bytes each: uint16 x, y, w)"},
+      {"wrong data length, version 2", [](json& j) { as_version_2(j); j["ticks"][0]["particles"][0]["count"] = 3; },
+       "/ticks/0/particles/0/data",
        "decodes to 24 bytes, not the 36 of 3 particles (12 bytes each: float32 x, y, w)"},
+      {"clouds in a version-2 bundle", [](json& j) { as_version_2(j); j["ticks"][1]["clouds"] = json::array(); },
+       "/ticks/1/clouds", nullptr},
+      {"a cloud never stored", [](json& j) { j["ticks"][0]["particles"].erase(0); },
+       "/ticks/0/clouds/0", "'c0:1' has no cloud in this tick's particles or an earlier tick's"},
+      {"a cloud of no label", [](json& j) { j["ticks"][1]["clouds"].push_back("c8:8"); },
+       "/ticks/1/clouds/2", "'c8:8' is not a label of this tick's belief"},
+      {"a cloud twice", [](json& j) { j["ticks"][1]["clouds"].push_back("c0:1"); },
+       "/ticks/1/clouds/2", "'c0:1' is listed twice"},
       {"scan without tick",
        [](json& j) {
          j["ticks"].erase(2);
