@@ -1,9 +1,11 @@
 // Fuzz target: the import bundle (the body of POST /api/v1/missions/import): the input bytes
 // parsed as JSON with exceptions off, then api::parse_bundle. A refused bundle names its field
 // with a JSON pointer. An accepted one must hold what the format promises (ticks and scans in
-// increasing t and paired, particle blobs of 12 bytes per particle, events within the ticks, a
-// stored definition that reads back), and writing it again with api::BundleWriter, as an export
-// of the imported mission does, must give a bundle that parses to the same rows.
+// increasing t and paired, particle blobs of 20 + 6 bytes per particle (versions 1 and 2: 12),
+// events within the ticks, a stored definition that reads back), and writing it again with
+// api::BundleWriter, as an export of the imported mission does, must give a bundle that parses
+// to the same rows. (A version-1 or 2 bundle's float32 clouds are re-encoded by the import,
+// which is the store's, db/cloud_blob.h: its rewrite here leaves them out and the rest must match.)
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -39,9 +41,11 @@ void check(const api::MissionBundle& b) {
     if (i > 0 && t.t <= b.ticks[i - 1].t) fail("ticks out of order");
     if (t.t < 0 || t.t >= b.request.scenario.mission.duration_steps)
       fail("a tick beyond the mission");
-    for (const auto& p : t.particles)
-      if (p.count < 0 || p.blob.size() != 12 * static_cast<std::size_t>(p.count))
+    for (const auto& p : t.particles) {
+      const auto n = static_cast<std::size_t>(p.count);
+      if (p.count < 0 || p.blob.size() != (b.float_clouds ? 12 * n : 20 + 6 * n))
         fail("a particle blob of the wrong size");
+    }
   }
   const int last = b.ticks.empty() ? -1 : b.ticks.back().t;
   for (const auto& e : b.events)
@@ -52,7 +56,16 @@ void check(const api::MissionBundle& b) {
 std::string rewrite(const api::MissionBundle& b) {
   api::BundleWriter w(b.mission, b.definition_json);
   for (const auto& s : b.scans) w.add_scan(s);
-  for (const auto& t : b.ticks) w.add_tick(t);
+  for (const auto& t : b.ticks) {
+    if (!b.float_clouds) {
+      w.add_tick(t);
+      continue;
+    }
+    api::BundleTick without = t;  // float32 clouds: the import's to re-encode
+    without.particles.clear();
+    without.clouds.clear();
+    w.add_tick(without);
+  }
   for (const auto& e : b.events) w.add_event(e);
   return std::move(w).finish();
 }
@@ -76,8 +89,14 @@ void same(const api::MissionBundle& a, const api::MissionBundle& b) {
     const auto& t = b.ticks[i];
     if (s.t != t.t || s.at_ms != t.at_ms || s.agent_x != t.agent_x || s.agent_y != t.agent_y ||
         s.action != t.action || s.entropy != t.entropy || s.ospa2 != t.ospa2 ||
-        s.estimates != t.estimates || s.json != t.json || s.particles.size() != t.particles.size())
+        s.estimates != t.estimates || s.json != t.json)
       fail("tick " + std::to_string(i) + " differs after a rewrite");
+    if (a.float_clouds) {
+      if (!t.particles.empty() || !t.clouds.empty()) fail("a rewritten version-2 tick kept its clouds");
+      continue;
+    }
+    if (s.particles.size() != t.particles.size() || s.clouds != t.clouds)
+      fail("tick " + std::to_string(i) + "'s clouds differ after a rewrite");
     for (std::size_t k = 0; k < s.particles.size(); ++k)
       if (s.particles[k].label != t.particles[k].label ||
           s.particles[k].count != t.particles[k].count ||
