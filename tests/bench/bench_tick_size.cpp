@@ -6,7 +6,9 @@
 //   bench_tick_size [--ticks N] [--binary UNISAT] [OUT.json]
 //       runs three missions on a real `unisat serve` (this build's, or UNISAT: another build's,
 //       to measure the store of another version): Base seed 1, a team of two on Base, and a live
-//       mission fed Base's scans, N ticks each (default 200), and measures them
+//       mission fed Base's scans, N ticks each (default 200), and measures them, with the two
+//       simulated missions' mean tick time and database-write time per tick (the server's
+//       /metrics before and after each)
 //   bench_tick_size --db FILE [MISSION_ID ...] [OUT.json]
 //       measures stored missions (all of them without ids) of a database of any schema version;
 //       the file is opened read-only and not migrated
@@ -16,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include <sqlite3.h>
@@ -54,28 +57,66 @@ std::string create(HttpClient& c, const json& def) {
   return r.json().at("id");
 }
 
+/// The server's cumulative tick and database-write time from /metrics (seconds and counts).
+struct Timing {
+  double tick_s = 0, tick_n = 0, db_s = 0, db_n = 0;
+};
+
+Timing timing(HttpClient& c) {
+  const auto r = c.get("/metrics");
+  if (r.status != 200) throw std::runtime_error("metrics: " + std::to_string(r.status));
+  Timing t;
+  std::istringstream in(r.body);
+  std::string name;
+  double value = 0;
+  while (in >> name) {
+    if (name[0] == '#' || !(in >> value)) {
+      in.clear();
+      in.ignore(1 << 20, '\n');
+      continue;
+    }
+    if (name == "unisat_tick_seconds_sum") t.tick_s = value;
+    if (name == "unisat_tick_seconds_count") t.tick_n = value;
+    if (name == "unisat_db_write_seconds_sum") t.db_s = value;
+    if (name == "unisat_db_write_seconds_count") t.db_n = value;
+  }
+  return t;
+}
+
+/// Mean tick and database-write time (ms) between two /metrics readings.
+json timing_between(const Timing& a, const Timing& b) {
+  const auto ms = [](double s, double n) { return n > 0 ? 1e3 * s / n : 0.0; };
+  return {{"tick_ms_mean", ms(b.tick_s - a.tick_s, b.tick_n - a.tick_n)},
+          {"db_write_ms_mean", ms(b.db_s - a.db_s, b.db_n - a.db_n)},
+          {"ticks_timed", b.tick_n - a.tick_n}};
+}
+
 void run_to_end(HttpClient& c, const std::string& id) {
   if (c.post(kApi + id + "/start", "").status != 200) throw std::runtime_error("start " + id);
   while (c.get(kApi + id).json().at("state") == "running") std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 
 /// Base, a team of two on Base, and a live Base mission fed the first one's scans; returns
-/// their ids and names.
+/// their ids and names, and the two simulated missions' mean tick times (by id) in `times`.
 std::vector<std::pair<std::string, std::string>> fly(const std::filesystem::path& db, int ticks,
-                                                      const std::string& binary) {
+                                                      const std::string& binary, std::map<std::string, json>& times) {
   ChildOptions child;
   child.binary = binary;
   ServerProcess server(db, {}, child);
   HttpClient c(server.port());
   std::vector<std::pair<std::string, std::string>> out;
   const std::string b = create(c, base(ticks));
+  const Timing t0 = timing(c);
   run_to_end(c, b);
+  const Timing t1 = timing(c);
+  times[b] = timing_between(t0, t1);
   out.emplace_back(b, "Base (seed 1)");
   json team = base(ticks);
   team.erase("agent");
   team["agents"] = json::array({{{"name", "a"}, {"start", {600, 600}}}, {{"name", "b"}, {"start", {300, 300}}}});
   const std::string t = create(c, team);
   run_to_end(c, t);
+  times[t] = timing_between(t1, timing(c));
   out.emplace_back(t, "team of two (Base)");
   json live = base(ticks);
   live["source"] = "live";
@@ -262,9 +303,10 @@ int main(int argc, char** argv) {
   }
   try {
     std::vector<std::pair<std::string, std::string>> missions;
+    std::map<std::string, json> times;
     if (db_path.empty()) {
       const auto db = fresh("bench_tick_size.db");
-      missions = fly(db, ticks, binary);
+      missions = fly(db, ticks, binary, times);
       db_path = db.string();
     }
     const RawDb db(db_path);
@@ -280,9 +322,18 @@ int main(int argc, char** argv) {
                 {"schema_version", static_cast<int>(db.number("PRAGMA user_version"))},
                 {"db_bytes", db_bytes},
                 {"missions", json::array()}};
-    for (const auto& [id, name] : missions) report["missions"].push_back(measure(db, id, name));
+    for (const auto& [id, name] : missions) {
+      json m = measure(db, id, name);
+      if (times.count(id)) m["timing"] = times.at(id);
+      report["missions"].push_back(m);
+    }
     std::printf("%s (schema version %d)\n\n", db_path.c_str(), report["schema_version"].get<int>());
     print_table(report["missions"], db_bytes);
+    for (const auto& m : report["missions"])
+      if (m.contains("timing"))
+        std::printf("%s: tick %.3f ms mean, of which database write %.3f ms (the server's /metrics, %.0f ticks)\n",
+                    m.at("name").get<std::string>().c_str(), m["timing"]["tick_ms_mean"].get<double>(),
+                    m["timing"]["db_write_ms_mean"].get<double>(), m["timing"]["ticks_timed"].get<double>());
     if (!out_path.empty()) std::ofstream(out_path) << report.dump(2) << "\n";
   } catch (const std::exception& e) {
     spdlog::error("bench_tick_size: {}", e.what());
