@@ -240,6 +240,45 @@ json belief_view(const json& tick) {
   return b;
 }
 
+namespace {
+
+void thin_candidate_paths(json& node) {
+  if (node.is_array()) {
+    for (auto& v : node) thin_candidate_paths(v);
+    return;
+  }
+  if (!node.is_object()) return;
+  for (auto& [key, v] : node.items()) {
+    if (key == "candidates" && v.is_array()) {
+      for (auto& c : v) {
+        if (!c.is_object() || !c.contains("path") || !c["path"].is_array()) continue;
+        std::vector<Vec2> pts;
+        bool points = true;
+        for (const auto& p : c["path"]) {
+          if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+            points = false;
+            break;
+          }
+          pts.emplace_back(p[0].get<double>(), p[1].get<double>());
+        }
+        if (!points) continue;
+        json path = json::array();
+        for (const Vec2& p : corners(pts)) path.push_back(point(p));
+        c["path"] = std::move(path);
+      }
+    } else {
+      thin_candidate_paths(v);
+    }
+  }
+}
+
+}  // namespace
+
+json tick_in_current_form(json tick) {
+  thin_candidate_paths(tick);
+  return tick;
+}
+
 json tracks_view(const json& tick) { return {{"t", tick.at("t")}, {"tracks", tick.at("estimates")}}; }
 
 json plan_view(const json& tick) {

@@ -68,4 +68,10 @@ nlohmann::json belief_view(const nlohmann::json& tick);
 nlohmann::json tracks_view(const nlohmann::json& tick);
 nlohmann::json plan_view(const nlohmann::json& tick);
 
+/// A tick message stored by a build before issue 33 in this build's form: every candidate's
+/// path (the plan's and each aircraft's) without the points its line does not need, as
+/// tick_json leaves them out. A message already in this form comes back unchanged. Resume
+/// compares the messages it regenerates with the stored ones in this form.
+nlohmann::json tick_in_current_form(nlohmann::json tick);
+
 }  // namespace unisat::api

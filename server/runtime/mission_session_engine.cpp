@@ -88,7 +88,11 @@ bool MissionSession::replay_stored(std::string& error) {
   const int n = ticks();
   const api::TickContext ctx{agents_, req_.planner_params.sample_interval};
   auto differs = [&](int t, const json& regenerated, const std::string& stored) {
-    if (regenerated.dump() == stored) return false;
+    const std::string text = regenerated.dump();
+    if (text == stored) return false;
+    // A message an earlier build stored (issue 33 left points out of candidates' paths).
+    const json old = json::parse(stored, nullptr, false);
+    if (!old.is_discarded() && api::tick_in_current_form(old).dump() == text) return false;
     error = "tick " + std::to_string(t) +
             " comes out differently from the stored one (was the mission stored by another build of the engine?)";
     return true;

@@ -3,12 +3,13 @@
 // their JSON text (the plan's parts apart), averaged over the mission's ticks, as a Markdown
 // table (docs/operations.md, "What a tick stores") and JSON.
 //
-//   bench_tick_size [--ticks N] [--binary UNISAT] [OUT.json]
+//   bench_tick_size [--ticks N] [--base-only] [--binary UNISAT] [OUT.json]
 //       runs three missions on a real `unisat serve` (this build's, or UNISAT: another build's,
 //       to measure the store of another version): Base seed 1, a team of two on Base, and a live
 //       mission fed Base's scans, N ticks each (default 200), and measures them, with the two
 //       simulated missions' mean tick time and database-write time per tick (the server's
-//       /metrics before and after each)
+//       /metrics before and after each); --base-only flies Base alone, so that the file's size
+//       is one mission's (docs/operations.md's 500-tick and eight-hour files)
 //   bench_tick_size --db FILE [MISSION_ID ...] [OUT.json]
 //       measures stored missions (all of them without ids) of a database of any schema version;
 //       the file is opened read-only and not migrated
@@ -99,7 +100,8 @@ void run_to_end(HttpClient& c, const std::string& id) {
 /// Base, a team of two on Base, and a live Base mission fed the first one's scans; returns
 /// their ids and names, and the two simulated missions' mean tick times (by id) in `times`.
 std::vector<std::pair<std::string, std::string>> fly(const std::filesystem::path& db, int ticks,
-                                                      const std::string& binary, std::map<std::string, json>& times) {
+                                                      const std::string& binary, bool base_only,
+                                                      std::map<std::string, json>& times) {
   ChildOptions child;
   child.binary = binary;
   ServerProcess server(db, {}, child);
@@ -111,6 +113,10 @@ std::vector<std::pair<std::string, std::string>> fly(const std::filesystem::path
   const Timing t1 = timing(c);
   times[b] = timing_between(t0, t1);
   out.emplace_back(b, "Base (seed 1)");
+  if (base_only) {
+    server.stop();
+    return out;
+  }
   json team = base(ticks);
   team.erase("agent");
   team["agents"] = json::array({{{"name", "a"}, {"start", {600, 600}}}, {{"name", "b"}, {"start", {300, 300}}}});
@@ -288,6 +294,7 @@ int main(int argc, char** argv) {
   std::string db_path, out_path, binary;
   std::vector<std::string> ids;
   int ticks = 200;
+  bool base_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--db" && i + 1 < argc) {
@@ -295,6 +302,8 @@ int main(int argc, char** argv) {
       while (i + 1 < argc && std::string(argv[i + 1]).rfind("m-", 0) == 0) ids.emplace_back(argv[++i]);
     } else if (a == "--ticks" && i + 1 < argc) {
       ticks = std::stoi(argv[++i]);
+    } else if (a == "--base-only") {
+      base_only = true;
     } else if (a == "--binary" && i + 1 < argc) {
       binary = argv[++i];
     } else {
@@ -306,7 +315,7 @@ int main(int argc, char** argv) {
     std::map<std::string, json> times;
     if (db_path.empty()) {
       const auto db = fresh("bench_tick_size.db");
-      missions = fly(db, ticks, binary, times);
+      missions = fly(db, ticks, binary, base_only, times);
       db_path = db.string();
     }
     const RawDb db(db_path);

@@ -9,10 +9,13 @@
 #include <random>
 #include <sstream>
 
+#include <sqlite3.h>
 #include <zlib.h>
 
 #include "api/wire/base64.h"
+#include "api/wire/tick_json.h"
 #include "db/cloud_blob.h"
+#include "db/packed_text.h"
 #include "tests/support/mission_helpers.h"
 #include "tests/support/server_process.h"
 
@@ -336,6 +339,110 @@ TEST_CASE("a mission killed with SIGKILL resumes and gives the same ticks as an 
   for (const auto& e : bundle.at("events"))
     if (e.at("kind") == "state" && e.at("event").at("from") == "interrupted") saw_resume = true;
   CHECK(saw_resume);
+  CHECK(server.stop() == 0);
+}
+
+namespace {
+
+/// A candidate's path as the builds before issue 33 sent it: every sample point, the hover's
+/// repeats and a straight leg's middles included (here: each point twice, a middle between
+/// two). Returns how many points it added.
+std::size_t inflate_paths(json& node) {
+  std::size_t added = 0;
+  if (node.is_array()) {
+    for (auto& v : node) added += inflate_paths(v);
+  } else if (node.is_object()) {
+    for (auto& [key, v] : node.items()) {
+      if (key != "candidates" || !v.is_array()) {
+        added += inflate_paths(v);
+        continue;
+      }
+      for (auto& cand : v) {
+        const json path = cand.at("path");
+        json full = json::array();
+        for (std::size_t i = 0; i < path.size(); ++i) {
+          full.push_back(path[i]);
+          if (i + 1 == path.size()) break;
+          full.push_back(path[i]);
+          const double mx = 0.5 * (path[i][0].get<double>() + path[i + 1][0].get<double>());
+          const double my = 0.5 * (path[i][1].get<double>() + path[i + 1][1].get<double>());
+          full.push_back(json::array({mx, my}));
+        }
+        added += full.size() - path.size();
+        cand["path"] = std::move(full);
+      }
+    }
+  }
+  return added;
+}
+
+}  // namespace
+
+TEST_CASE("a mission interrupted on a build before the compact history resumes on this one", "[history]") {
+  const auto db = fresh_db("history-resume-older.db");
+  std::string sim;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    sim = create(c, short_mission(40, 25, 31));
+    REQUIRE(c.post(kApi + sim + "/start", "").status == 200);
+    wait_for(c, sim, [](const json& j) { return j.at("ticks").get<int>() >= 12; });
+    server.kill_now();
+  }
+  // Its stored messages as the build before stored them: the candidates' whole paths.
+  std::vector<std::string> older;
+  {
+    auto opened = unisat::db::Store::open(db.string());
+    REQUIRE(std::holds_alternative<std::unique_ptr<unisat::db::Store>>(opened));
+    for (const auto& k : std::get<std::unique_ptr<unisat::db::Store>>(opened)->ticks(sim, 0, 1000, 1000))
+      older.push_back(k.json);
+  }
+  REQUIRE(older.size() >= 12);
+  std::size_t added = 0;
+  sqlite3* raw = nullptr;
+  REQUIRE(sqlite3_open(db.string().c_str(), &raw) == SQLITE_OK);
+  sqlite3_stmt* up = nullptr;
+  REQUIRE(sqlite3_prepare_v2(raw, "UPDATE ticks SET json = ?1, ref_t = NULL WHERE mission_id = ?2 AND t = ?3", -1,
+                             &up, nullptr) == SQLITE_OK);
+  for (std::size_t t = 0; t < older.size(); ++t) {
+    json m = json::parse(older[t]);
+    added += inflate_paths(m);
+    older[t] = m.dump();
+    const std::string packed = unisat::db::pack_text(older[t]);
+    sqlite3_bind_blob(up, 1, packed.data(), static_cast<int>(packed.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_text(up, 2, sim.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(up, 3, static_cast<int>(t));
+    REQUIRE(sqlite3_step(up) == SQLITE_DONE);
+    sqlite3_reset(up);
+  }
+  sqlite3_finalize(up);
+  sqlite3_close(raw);
+  CHECK(added > 100);  // the plans' paths, at every tick
+
+  ServerProcess server(db);
+  HttpClient c(server.port());
+  REQUIRE(mission(c, sim).at("state") == "interrupted");
+  const auto resumed = c.post(kApi + sim + "/resume", R"({"speed": 0})");
+  INFO(resumed.body);
+  REQUIRE(resumed.status == 200);
+  CHECK(wait_for(c, sim, [](const json& j) { return !in_state(j, "running"); }, 120s).at("state") == "finished");
+  const std::string ref = create(c, short_mission(40, 0, 31));
+  run_to_end(c, ref);
+  const auto a = stored_ticks(c, sim), b = stored_ticks(c, ref);
+  REQUIRE(a.size() == 40);
+  REQUIRE(b.size() == 40);
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    INFO("tick " << t);
+    if (t < older.size()) {
+      // Kept as the older build stored it, and drawn the same: in this build's form, equal.
+      CHECK(a[t] == older[t]);
+      CHECK(unisat::api::tick_in_current_form(json::parse(a[t])).dump() == b[t]);
+    } else {
+      CHECK(a[t] == b[t]);  // flown on by this build
+    }
+  }
+  // A message already in this build's form is its own current form.
+  CHECK(unisat::api::tick_in_current_form(json::parse(b.back())).dump() == b.back());
   CHECK(server.stop() == 0);
 }
 
