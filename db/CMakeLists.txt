@@ -1,17 +1,20 @@
-# The SQLite mission store (db/store.h: opened in store.cpp; missions, ticks and the history
-# read back in store_missions.cpp, store_ticks.cpp, store_history.cpp). Depends on SQLite and zstd (and spdlog for logging) only: not
+# The SQLite mission store (db/store.h: opened in store.cpp; missions, ticks, the history read
+# back and retention in store_missions.cpp, store_ticks.cpp, store_history.cpp,
+# store_retention.cpp) and its integrity check (db/integrity.h). Depends on SQLite and zstd (and spdlog for logging) only: not
 # on the engine, the api or the server.
 find_package(SQLite3 REQUIRED)
 find_package(zstd REQUIRED)
 
 add_library(unisat_db
   cloud_blob.cpp
+  integrity.cpp
   mbtiles.cpp
   migrations.cpp
   packed_text.cpp
   store.cpp
   store_history.cpp
   store_missions.cpp
+  store_retention.cpp
   store_rows.cpp
   store_ticks.cpp
 )

@@ -8,8 +8,10 @@
 //
 // Opening refuses a file before anything is written to it: it first reads application_id and
 // user_version (reads only; this is what fails on a file that is not SQLite), refuses another
-// application's database or a newer schema, runs PRAGMA quick_check, and only then switches
-// to WAL and migrates (db/migrations.h).
+// application's database or a newer schema, and only then switches to WAL and migrates
+// (db/migrations.h). Everything it reads is the header and the schema: the first pages, never
+// the history. The integrity check that reads the whole file is db/integrity.h's, run by
+// `unisat db check` and, after the server listens, in the background.
 //
 // The store in files: this one opens the file (and counts and measures it);
 // db/store_missions.cpp writes, lists and prunes missions; db/store_ticks.cpp writes a running
@@ -74,24 +76,6 @@ std::variant<std::unique_ptr<Store>, std::string> Store::open(const std::string&
     if (version > current)
       return path + ": schema version " + std::to_string(version) + " is newer than this binary's " +
              std::to_string(current) + kNewerAdvice;
-    {
-      Stmt check = db.stmt("PRAGMA quick_check");
-      std::string first;
-      int problems = 0;
-      while (check.step()) {
-        if (problems++ == 0) first = check.text(0);
-      }
-      if (problems != 1 || first != "ok") {
-        // On one line, without the "*** in database main ***" banner line.
-        const std::string banner = "*** in database main ***\n";
-        if (first.rfind(banner, 0) == 0) first.erase(0, banner.size());
-        for (std::size_t i = first.find('\n'); i != std::string::npos; i = first.find('\n', i))
-          first.replace(i, 1, "; ");
-        std::string what = path + ": database disk image is malformed (quick_check: " + first;
-        if (problems > 1) what += ", and " + std::to_string(problems - 1) + " more";
-        return what + ")";
-      }
-    }
     // A new file's pages are 16 KiB (SQLite's default is 4 KiB): a packed tick message is a few
     // kB, and in 4 KiB pages a fifth of the file was the pages' unused room (dbstat, measured).
     // Only before the file's first table: a page size is fixed once the file is in WAL mode.
@@ -138,6 +122,22 @@ std::vector<std::pair<std::string, std::int64_t>> Store::row_counts() const {
     snapshot.commit();
     return rows;
   });
+}
+
+std::int64_t Store::bytes_in_use() const {
+  return impl_->read<std::int64_t>("measuring the database", [&] {
+    Db& db = impl_->db;
+    return (db.scalar("PRAGMA main.page_count") - db.scalar("PRAGMA main.freelist_count")) *
+           db.scalar("PRAGMA main.page_size");
+  });
+}
+
+std::int64_t Store::pages_read() const {
+  std::lock_guard lock(impl_->mutex);
+  int current = 0, highest = 0;
+  if (sqlite3_db_status(impl_->db.handle, SQLITE_DBSTATUS_CACHE_MISS, &current, &highest, 0) != SQLITE_OK)
+    return -1;
+  return current;
 }
 
 std::int64_t Store::size_bytes() const {

@@ -5,8 +5,10 @@
 //
 // Durability: every write is one transaction; write_tick() writes a tick with its scan,
 // particles, events and the mission's tick count together, so a crash loses at most the
-// tick being written. Opening a file that is not a SQLite database, a corrupt one, or one
-// migrated by a newer binary fails with a clear message and changes nothing.
+// tick being written. Opening a file that is not a SQLite database, another application's, one
+// whose header or schema is corrupt, or one migrated by a newer binary fails with a clear
+// message and changes nothing. Opening reads the header and the schema only, so it takes the
+// same time on a file of 1 MB or 10 GB; corruption further in is found by db/integrity.h.
 // Thread-safety: every method may be called from any thread (one connection behind a
 // mutex; WAL lets other processes read meanwhile).
 #pragma once
@@ -115,6 +117,16 @@ struct RetentionPolicy {
   std::vector<std::string> states;
 };
 
+/// One small transaction of a retention that removes a mission's rows a few ticks at a time
+/// (Store::remove_particles_step, Store::delete_mission_step), so that the writes of running
+/// missions wait for one step at most, never for a whole mission.
+struct RetentionStep {
+  std::string error;      ///< "" or the SQLite error (nothing changed)
+  std::int64_t rows = 0;  ///< rows deleted by this step
+  bool done = false;      ///< nothing of that kind is left (the mission is gone, or has no particles)
+  bool refused = false;   ///< the mission is absent or not in one of the states allowed: nothing done
+};
+
 struct MissionFilter {
   std::optional<std::string> state;
   /// Pagination: rows strictly after this (created_ms, id) in (created_ms, id) order.
@@ -126,7 +138,8 @@ class Store {
  public:
   /// Opens (creating and migrating when needed) the database at `path`, or ":memory:".
   /// Error text names the file and the reason ("not a SQLite database", "schema version 7
-  /// is newer than this binary's 1", "database disk image is malformed").
+  /// is newer than this binary's 1", "database disk image is malformed" when the schema
+  /// cannot be read). No integrity check runs here (db/integrity.h).
   static std::variant<std::unique_ptr<Store>, std::string> open(const std::string& path);
   ~Store();
   Store(const Store&) = delete;
@@ -161,6 +174,22 @@ class Store {
   /// among the newest p.keep eligible by (updated_ms, id) descending). The ids are in
   /// (updated_ms, id) order; `error` is "" on success. A negative keep is an error.
   std::vector<std::string> prune(const RetentionPolicy& p, std::string& error);
+  /// The ids prune(p) would delete, in the same order, deleting nothing (empty with `error`
+  /// set on failure).
+  std::vector<std::string> prune_candidates(const RetentionPolicy& p, std::string& error) const;
+  /// The missions in one of `states`, oldest first by (updated_ms, id), each with whether it
+  /// still holds particle rows (one index seek each).
+  std::vector<std::pair<std::string, bool>> missions_oldest_first(const std::vector<std::string>& states) const;
+  /// In one transaction, when mission `id` is in one of `states`: deletes the particle rows of
+  /// its earliest `max_ticks` ticks that have any. Its ticks, scans and events stay (a replay
+  /// then draws no clouds for them). done when it has no particle row left.
+  RetentionStep remove_particles_step(const std::string& id, int max_ticks, const std::vector<std::string>& states);
+  /// In one transaction, when mission `id` is in one of `states`: deletes its last `max_ticks`
+  /// ticks with their scans, particle rows and events and sets missions.ticks to the last
+  /// tick left + 1, so that after every step the mission is consistent (check_mission finds
+  /// nothing; a crash between steps leaves a shorter mission, not a broken one); with no tick
+  /// left it deletes the mission row and its remaining events (done).
+  RetentionStep delete_mission_step(const std::string& id, int max_ticks, const std::vector<std::string>& states);
   std::optional<MissionRow> mission(const std::string& id) const;
   /// Missions in (created_ms, id) order, filtered; at most filter.limit rows.
   std::vector<MissionRow> missions(const MissionFilter& filter) const;
@@ -206,6 +235,13 @@ class Store {
   /// -wal and -shm files' own sizes are excluded (the -wal file keeps old page versions and
   /// only shrinks at a truncating checkpoint).
   std::int64_t size_bytes() const;
+  /// The bytes of the pages that hold rows: size_bytes() less the free pages that deleted rows
+  /// left (SQLite reuses them before it grows the file; 0 on error). What --retain-bytes bounds.
+  std::int64_t bytes_in_use() const;
+  /// Pages this connection has read from the file (and its WAL) since it was opened
+  /// (SQLITE_DBSTATUS_CACHE_MISS; -1 when unknown): the evidence that opening reads the
+  /// header and the schema, not the history.
+  std::int64_t pages_read() const;
   /// What is wrong with one mission's stored rows, empty when consistent: missions.ticks
   /// equals the largest stored t + 1 (0 without ticks); every tick has a scan with the same t
   /// and every scan a tick; particle rows only belong to stored ticks; events refer to no t

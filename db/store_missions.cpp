@@ -15,10 +15,7 @@ namespace unisat::db {
 
 using namespace detail;
 
-namespace {
-
-/// The missions `p` deletes, oldest first by (updated_ms, id).
-std::vector<std::string> prunable(Db& db, const RetentionPolicy& p) {
+std::vector<std::string> detail::prunable(Db& db, const RetentionPolicy& p) {
   std::vector<std::string> states = p.states;
   std::sort(states.begin(), states.end());
   states.erase(std::unique(states.begin(), states.end()), states.end());
@@ -39,8 +36,6 @@ std::vector<std::string> prunable(Db& db, const RetentionPolicy& p) {
   std::reverse(ids.begin(), ids.end());
   return ids;
 }
-
-}  // namespace
 
 std::string Store::insert_mission(const MissionRow& m) {
   return impl_->write([&] { insert_mission_row(impl_->db, m); });

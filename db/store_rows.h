@@ -68,6 +68,9 @@ void insert_particles(Db& db, const std::string& mission_id, int t,
 /// A particle blob as read back: unpacked (throws Failure when it does not unpack).
 std::string unpacked_blob(const std::string& stored, const std::string& label, int t);
 
+/// The missions `p` deletes, oldest first by (updated_ms, id).
+std::vector<std::string> prunable(Db& db, const RetentionPolicy& p);
+
 /// Deletes one mission's rows, children first (the cascade would find none left to look up).
 /// Returns whether the mission row existed.
 bool delete_rows(Db& db, const std::string& id);

@@ -28,8 +28,10 @@
 #include <vector>
 
 #include "db/cloud_blob.h"
+#include "db/integrity.h"
 #include "db/migrations.h"
 #include "db/store.h"
+#include "tests/support/big_history.h"
 #include "tests/support/cli_runner.h"
 
 namespace fs = std::filesystem;
@@ -619,7 +621,7 @@ TEST_CASE("a database migrated by a newer binary is refused and left unchanged",
   CHECK(raw.integer("PRAGMA user_version") == newer);
 }
 
-TEST_CASE("a corrupt database is refused with a clear error", "[db]") {
+TEST_CASE("a corrupt schema is refused at open; corruption further in opens, and check_database finds it", "[db]") {
   TempDb f("corrupt.db");
   make_db(f.path, 200);
   std::string bytes = read_bytes(f.path);
@@ -633,27 +635,125 @@ TEST_CASE("a corrupt database is refused with a clear error", "[db]") {
   while (at + page < bytes.size() && bytes[at] != 0x0d) at += page;
   REQUIRE(bytes[at] == 0x0d);
   const std::string prefix = f.path + ": database disk image is malformed";
-  SECTION("garbage over two pages (SQLite itself reports the corruption)") {
-    for (std::size_t i = at; i < at + 2 * page; ++i)
-      bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
-    write_bytes(f.path, bytes);
-    CHECK(open_error(f.path) == prefix);
-  }
-  SECTION("a broken cell pointer (quick_check reports it)") {
-    bytes[at + 8] = static_cast<char>(bytes[at + 8] ^ 0xff);
-    bytes[at + 9] = static_cast<char>(bytes[at + 9] ^ 0x0f);
+  SECTION("garbage over the schema's page (page 1 past its header): refused") {
+    for (std::size_t i = 100; i < page; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
     write_bytes(f.path, bytes);
     const std::string e = open_error(f.path);
     INFO(e);
-    CHECK(e.rfind(prefix + " (quick_check: ", 0) == 0);
+    CHECK(e.rfind(prefix, 0) == 0);
     CHECK(e.find('\n') == std::string::npos);
   }
-  CHECK(read_bytes(f.path) == bytes);
+  SECTION("garbage over two pages of the history: it opens, and the checks name it") {
+    for (std::size_t i = at; i < at + 2 * page; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
+    write_bytes(f.path, bytes);
+    { open_ok(f.path); }
+    for (auto mode : {db::CheckMode::Quick, db::CheckMode::Full}) {
+      const db::CheckReport r = db::check_database(f.path, mode);
+      INFO(db::to_string(mode) << ": " << r.error);
+      CHECK(r.ran());
+      CHECK(!r.ok());
+      REQUIRE(!r.problems.empty());
+      for (const auto& p : r.problems) CHECK(p.find('\n') == std::string::npos);
+    }
+  }
+  SECTION("a broken cell pointer: it opens, and quick_check reports it") {
+    bytes[at + 8] = static_cast<char>(bytes[at + 8] ^ 0xff);
+    bytes[at + 9] = static_cast<char>(bytes[at + 9] ^ 0x0f);
+    write_bytes(f.path, bytes);
+    { open_ok(f.path); }
+    const db::CheckReport r = db::check_database(f.path, db::CheckMode::Quick);
+    CHECK(r.ran());
+    REQUIRE(r.problems.size() >= 1);
+    INFO(r.problems[0]);
+    CHECK(r.problems[0].find("ok") != 0);
+  }
   {
     Raw raw(f.path);  // the header is still readable: the store did not mark the file
     CHECK(raw.integer("PRAGMA user_version") == db::current_schema_version());
   }
-  CHECK(read_bytes(f.path) == bytes);
+}
+
+TEST_CASE("check_database: a sound file passes both checks and the progress covers its pages", "[db]") {
+  TempDb f("check-sound.db");
+  make_db(f.path, 300);
+  std::int64_t last_read = -1, total = 0;
+  int calls = 0;
+  const db::CheckReport r = db::check_database(f.path, db::CheckMode::Quick, [&](std::int64_t read, std::int64_t n) {
+    CHECK(read >= last_read);  // pages read only grow
+    last_read = read;
+    total = n;
+    ++calls;
+    return true;
+  });
+  INFO(r.error);
+  CHECK(r.ok());
+  CHECK(r.schema_version == db::current_schema_version());
+  CHECK(r.page_size == 4096);
+  CHECK(r.page_count * r.page_size == static_cast<std::int64_t>(fs::file_size(f.path)));
+  CHECK(r.pages_read >= r.page_count * 9 / 10);  // it reads the whole file
+  CHECK(calls > 0);
+  CHECK(total == r.page_count);
+  CHECK(db::check_database(f.path, db::CheckMode::Full).ok());
+  SECTION("a progress callback that returns false cancels it") {
+    const auto c = db::check_database(f.path, db::CheckMode::Full, [](std::int64_t, std::int64_t) { return false; });
+    CHECK(c.error == f.path + ": cancelled");
+  }
+}
+
+TEST_CASE("check_database refuses a missing file, a folder, a file that is not SQLite and another application's database, "
+          "and creates nothing", "[db]") {
+  TempDb missing("check-missing.db");
+  CHECK(db::check_database(missing.path, db::CheckMode::Quick).error == missing.path + ": no such file");
+  CHECK(!fs::exists(missing.path));
+  const std::string folder = (unisat::test::scratch_dir()).string();
+  CHECK(db::check_database(folder, db::CheckMode::Quick).error == folder + ": not a regular file");
+  TempDb text("check-text.db");
+  write_bytes(text.path, "my notes, not a database, but long enough to be looked at as one..................."
+                         "................................................................................");
+  CHECK(db::check_database(text.path, db::CheckMode::Quick).error == text.path + ": not a SQLite database");
+  TempDb other("check-other.db");
+  {
+    Raw raw(other.path);
+    raw.exec("CREATE TABLE notes (x TEXT); INSERT INTO notes VALUES ('hello')");
+  }
+  const auto r = db::check_database(other.path, db::CheckMode::Quick);
+  CHECK(r.error.rfind(other.path + ": not a UniSaT mission database (application_id 0, 1 schema objects)", 0) == 0);
+}
+
+TEST_CASE("opening a large database reads its header and schema, not its history", "[db]") {
+  // A file of a few hundred MB (copies of one mission's rows, tests/support/big_history.h):
+  // opening it must read as few pages as opening a small one. Pages, not seconds: the evidence
+  // does not depend on the machine's load (the 10 GB timing is bench_startup's).
+  TempDb small("open-small.db");
+  TempDb big("open-big.db");
+  make_db(small.path, 50);
+  make_db(big.path, 500);
+  const auto copies = unisat::test::grow_by_copies(big.path, "m-1", 256ll << 20);
+  REQUIRE(copies.size() >= 10);
+  const std::int64_t pages = static_cast<std::int64_t>(fs::file_size(big.path)) / 4096;
+  REQUIRE(pages >= (256 << 20) / 4096);
+  std::int64_t small_read = 0, big_read = 0;
+  {
+    auto s = open_ok(small.path);
+    small_read = s->pages_read();
+  }
+  {
+    auto s = open_ok(big.path);
+    big_read = s->pages_read();
+    // The start path's other step: the missions that were running become interrupted.
+    CHECK(s->transition_all("running", "interrupted", 5).empty());
+    INFO("pages read: " << s->pages_read() << " of " << pages);
+    CHECK(s->pages_read() <= 16);
+    CHECK(s->mission(copies.back())->ticks == 500);
+  }
+  INFO("pages read to open: small " << small_read << ", big " << big_read << " of " << pages);
+  CHECK(big_read >= 1);
+  CHECK(big_read <= 8);
+  CHECK(big_read <= small_read + 2);  // the same work whatever the history holds
+  // What the integrity check reads instead: the whole file.
+  const db::CheckReport r = db::check_database(big.path, db::CheckMode::Quick);
+  CHECK(r.ok());
+  CHECK(r.pages_read >= pages * 9 / 10);
 }
 
 TEST_CASE("a missing folder gives a clear error", "[db]") {
@@ -1324,6 +1424,100 @@ TEST_CASE("prune deletes eligible missions by age, by count or both, with all th
     CHECK(error == "keep is negative (-1)");
     CHECK(s->row_counts() == counts_of_missions(7));
   }
+}
+
+TEST_CASE("prune_candidates names what prune deletes, deleting nothing", "[db]") {
+  TempDb f("prune-candidates.db");
+  auto s = open_ok(f.path);
+  make_retention_db(*s);
+  db::RetentionPolicy p;
+  p.states = {"finished", "stopped", "failed"};
+  p.older_than_ms = 300;
+  p.keep = 3;
+  std::string error = "stale";
+  const auto named = s->prune_candidates(p, error);
+  CHECK(error.empty());
+  CHECK(s->row_counts() == counts_of_missions(7));
+  CHECK(named == s->prune(p, error));
+  CHECK(named == std::vector<std::string>{"m-a", "m-b"});
+  p.keep = -1;
+  CHECK(s->prune_candidates(p, error).empty());
+  CHECK(error == "keep is negative (-1)");
+}
+
+TEST_CASE("delete_mission_step deletes a mission from its last tick back, consistent after every step", "[db]") {
+  TempDb f("retention-steps.db");
+  auto s = open_ok(f.path);
+  REQUIRE(s->insert_mission(mission_row("m-old", 1, "running")).empty());
+  REQUIRE(s->insert_mission(mission_row("m-keep", 2, "running")).empty());
+  for (int t = 0; t < 10; ++t) {
+    REQUIRE(s->write_tick(tick_write("m-old", t)).empty());
+    REQUIRE(s->write_tick(tick_write("m-keep", t)).empty());
+  }
+  REQUIRE(s->add_event("m-old", db::EventRow{0, -1, 5, "note", "{}"}).empty());
+  REQUIRE(s->update_mission_state("m-old", "finished", 50).empty());
+  const std::vector<std::string> ended = {"finished", "stopped", "failed"};
+  CHECK(s->missions_oldest_first(ended) == std::vector<std::pair<std::string, bool>>{{"m-old", true}});
+
+  SECTION("a running mission is refused, untouched") {
+    const auto r = s->delete_mission_step("m-keep", 3, ended);
+    CHECK(r.refused);
+    CHECK(r.error.empty());
+    CHECK(s->mission("m-keep")->ticks == 10);
+    CHECK(s->delete_mission_step("m-none", 3, ended).refused);
+  }
+  SECTION("4 ticks a step: 10, 6, 2, gone") {
+    std::vector<int> left;
+    std::int64_t rows = 0;
+    for (int step = 0; step < 10; ++step) {
+      const auto r = s->delete_mission_step("m-old", 4, ended);
+      REQUIRE(r.error.empty());
+      REQUIRE(!r.refused);
+      rows += r.rows;
+      if (r.done) break;
+      const auto m = s->mission("m-old");
+      REQUIRE(m);
+      left.push_back(m->ticks);
+      CHECK(s->check_mission("m-old").empty());  // a shorter mission, never a broken one
+      CHECK(s->tick_range("m-old") == std::make_pair(0, m->ticks - 1));
+    }
+    CHECK(left == std::vector<int>{6, 2});
+    CHECK(!s->mission("m-old"));
+    CHECK(rows == 10 * 5 + 1 + 1);  // per tick: tick, scan, 2 particle rows, event; the note; the mission
+    CHECK(s->events("m-old").empty());
+    CHECK(s->mission("m-keep")->ticks == 10);
+    CHECK(s->check_mission("m-keep").empty());
+  }
+  SECTION("remove_particles_step removes the particle rows, earliest ticks first, and keeps the rest") {
+    auto r = s->remove_particles_step("m-old", 4, ended);
+    REQUIRE(r.error.empty());
+    CHECK(r.rows == 8);
+    CHECK(!r.done);
+    CHECK(s->particles("m-old", 3).empty());
+    CHECK(s->particles("m-old", 4).size() == 2);
+    r = s->remove_particles_step("m-old", 100, ended);
+    CHECK(r.rows == 12);
+    CHECK(r.done);
+    CHECK(s->mission("m-old")->ticks == 10);
+    CHECK(s->ticks("m-old", 0, 100, 100).size() == 10);
+    CHECK(s->scans("m-old").size() == 10);
+    CHECK(s->check_mission("m-old").empty());
+    CHECK(s->missions_oldest_first(ended) == std::vector<std::pair<std::string, bool>>{{"m-old", false}});
+    CHECK(s->particles("m-keep", 3).size() == 2);
+    CHECK(s->remove_particles_step("m-keep", 4, ended).refused);
+    CHECK(s->particles("m-keep", 0).size() == 2);
+  }
+}
+
+TEST_CASE("bytes_in_use leaves out the free pages that deletes leave", "[db]") {
+  TempDb f("bytes-in-use.db");
+  make_db(f.path, 400);
+  auto s = open_ok(f.path);
+  const std::int64_t before = s->bytes_in_use();
+  CHECK(before == s->size_bytes());
+  CHECK(s->delete_mission("m-1").empty());
+  CHECK(s->size_bytes() == before);  // SQLite keeps the pages (no VACUUM)
+  CHECK(s->bytes_in_use() < before / 4);
 }
 
 TEST_CASE("size_bytes is the database's pages and grows after writing", "[db]") {
