@@ -621,7 +621,7 @@ TEST_CASE("a database migrated by a newer binary is refused and left unchanged",
   CHECK(raw.integer("PRAGMA user_version") == newer);
 }
 
-TEST_CASE("a corrupt schema is refused at open; corruption further in opens, and check_database finds it", "[db]") {
+TEST_CASE("a corrupt schema is refused at open, and corruption further in opens and check_database finds it", "[db]") {
   TempDb f("corrupt.db");
   make_db(f.path, 200);
   std::string bytes = read_bytes(f.path);
