@@ -10,6 +10,7 @@ add_library(unisat_cli
   cli/budget_flags.cpp
   cli/cli_args.cpp
   cli/cli_bench.cpp
+  cli/cli_db.cpp
   cli/cli_filter.cpp
   cli/cli_ospa2.cpp
   cli/cli_serve.cpp
@@ -23,9 +24,11 @@ add_library(unisat_cli
   http/static_files.cpp
   runtime/basemap_set.cpp
   runtime/cot_push.cpp
+  runtime/db_checker.cpp
   runtime/tick_watchdog.cpp
   runtime/mission_manager.cpp
   runtime/autopilot_board.cpp
+  runtime/mission_retention.cpp
   runtime/mission_session.cpp
   runtime/mission_session_commands.cpp
   runtime/mission_session_engine.cpp

@@ -88,6 +88,7 @@ foreach(t
     api/wire/test_mission_request
     api/wire/test_scenario_json
     server/cli/test_cli_bench
+    server/cli/test_cli_db
     server/cli/test_cli_filter
     server/cli/test_cli_ospa2
     server/cli/test_serve_config
@@ -102,6 +103,7 @@ foreach(t
     server/test_search_readout
     server/test_server
     db/test_cloud_blob
+    server/test_startup
     db/test_mbtiles
     db/test_store
   )
@@ -165,6 +167,12 @@ target_link_libraries(bench_tick_size PRIVATE unisat_db unisat_cli unisat_test_c
 target_compile_definitions(bench_tick_size PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
                                                    UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_tick_size PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(bench_startup bench/bench_startup.cpp)
+target_link_libraries(bench_startup PRIVATE unisat_cli unisat_test_client unisat_warnings)
+target_compile_definitions(bench_startup PRIVATE UNISAT_BINARY="$<TARGET_FILE:unisat>"
+                                                 UNISAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_startup PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(bench_stream bench/bench_stream.cpp)
 target_link_libraries(bench_stream PRIVATE unisat_cli unisat_test_client unisat_warnings)

@@ -194,10 +194,12 @@ void add_mission_routes(Router& router, MissionService& svc) {
              [](const HttpRequest&, const PathParams&, Responder respond) {
                respond(json_response(200, R"({"status":"ok"})"));
              });
-  router.add("GET", "/readyz", Role::None, "readiness: the database is open and migrated",
+  router.add("GET", "/readyz", Role::None,
+             "readiness: the database is open and migrated (and the state of its background check)",
              [s](const HttpRequest&, const PathParams&, Responder respond) {
                std::string why;
-               if (s->ready(why)) return respond(json_response(200, R"({"status":"ready"})"));
+               nlohmann::json body;
+               if (s->ready(why, body)) return respond(json_response(200, body.dump()));
                respond(problem(503, why));
              });
   router.add("GET", "/metrics", Role::None, "Prometheus metrics",

@@ -124,7 +124,9 @@ class MissionService {
   virtual Result<TickSnapshot> snapshot(const std::string& id, std::optional<int> t) = 0;
   virtual std::size_t max_stream_particles() const = 0;
 
-  virtual bool ready(std::string& why) const = 0;
+  /// Whether the server is ready (503 with `why` when not); when ready, `body` is the answer
+  /// of /readyz: {"status": "ready"|"checking"|"corrupt", "db_check": {...}}.
+  virtual bool ready(std::string& why, nlohmann::json& body) const = 0;
   /// Prometheus text exposition.
   virtual std::string metrics() const = 0;
 };

@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -25,6 +27,7 @@
 #include "server/http/static_files.h"
 #include "server/runtime/basemap_set.h"
 #include "server/runtime/cot_push.h"
+#include "server/runtime/db_checker.h"
 #include "server/runtime/mission_manager.h"
 #include "server/telemetry/log_format.h"
 #include "server/telemetry/metrics.h"
@@ -61,6 +64,31 @@ std::optional<server::StaticFiles> web_root(const std::optional<std::string>& fl
   return std::nullopt;
 }
 
+/// "5G" = 5 GiB: an integer of bytes, or with K, M, G or T (KiB to TiB); at least 1 MiB.
+std::optional<std::int64_t> parse_bytes(const std::string& v) {
+  std::size_t used = 0;
+  long long n = 0;
+  try {
+    n = std::stoll(v, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || n < 1) return std::nullopt;
+  int shift = 0;
+  if (used + 1 == v.size()) {
+    const std::string units = "KMGT";
+    const auto at = units.find(static_cast<char>(std::toupper(static_cast<unsigned char>(v.back()))));
+    if (at == std::string::npos) return std::nullopt;
+    shift = 10 * static_cast<int>(at + 1);
+  } else if (used != v.size()) {
+    return std::nullopt;
+  }
+  if (n > (std::int64_t{1} << 50) >> shift) return std::nullopt;  // at most 1 PiB
+  const std::int64_t bytes = static_cast<std::int64_t>(n) << shift;
+  if (bytes < (std::int64_t{1} << 20)) return std::nullopt;
+  return bytes;
+}
+
 bool parse_int(const std::optional<std::string>& v, long lo, long hi, long& out) {
   if (!v) return true;
   std::size_t used = 0;
@@ -77,6 +105,7 @@ bool parse_int(const std::optional<std::string>& v, long lo, long hi, long& out)
 }  // namespace
 
 int run_serve(const std::vector<std::string>& argv) {
+  const auto started = std::chrono::steady_clock::now();
   std::string err;
   auto config = resolve_serve_config(argv, unisat_environment(), err);
   if (!config) return fail(err);
@@ -136,6 +165,20 @@ int run_serve(const std::vector<std::string>& argv) {
       return fail("--retain-days must be a number of days in (0, 100000]" + from("--retain-days"));
     retain_days = d;
   }
+  std::optional<std::int64_t> retain_bytes;
+  if (auto v = args->get("--retain-bytes")) {
+    retain_bytes = parse_bytes(*v);
+    if (!retain_bytes)
+      return fail("--retain-bytes must be a number of bytes of at least 1 MiB, optionally with K, M, G or T "
+                  "(KiB to TiB), at most 1 PiB" + from("--retain-bytes"));
+  }
+  long retention_period = 3600;
+  if (!parse_int(args->get("--retention-period"), 1, 86400 * 30, retention_period))
+    return fail("--retention-period must be an integer number of seconds in 1..2592000" + from("--retention-period"));
+  if (retain_bytes && config->source["--retention-period"].kind == ConfigSource::Default) retention_period = 60;
+  const std::string check_mode = args->get("--db-check").value_or("quick");
+  if (check_mode != "quick" && check_mode != "full" && check_mode != "off")
+    return fail("--db-check must be quick, full or off" + from("--db-check"));
   std::string web_err;
   const auto web = web_root(args->get("--web-root"), web_err);
   if (!web_err.empty()) return fail(web_err + from("--web-root"));
@@ -211,7 +254,12 @@ int run_serve(const std::vector<std::string>& argv) {
     const auto ids = store->transition_all(st, "interrupted", server::now_ms());
     for (const auto& id : ids) spdlog::warn("mission {} was {} when the server last stopped: now interrupted", id, st);
   }
-  spdlog::info("database {} (schema version {})", db_path, store->schema_version());
+  const std::int64_t start_pages = store->pages_read();
+  spdlog::info("database {} (schema version {}; {} pages read to open it)", db_path, store->schema_version(),
+               start_pages);
+
+  // Declared before the manager, which reads it for /readyz and /metrics until it is gone.
+  server::DbChecker checker;
 
   server::Metrics metrics;
   server::ManagerOptions mopts;
@@ -223,6 +271,8 @@ int run_serve(const std::vector<std::string>& argv) {
   if (retain_days)
     mopts.retain_age = std::chrono::milliseconds(static_cast<std::int64_t>(*retain_days * 86400e3));
   if (retain_missions >= 0) mopts.retain_count = static_cast<int>(retain_missions);
+  mopts.retain_bytes = retain_bytes;
+  mopts.retention_period = std::chrono::seconds(retention_period);
   // The CoT pusher outlives the missions that feed it (declared before the manager).
   std::unique_ptr<server::CotPush> cot;
   if (auto url = args->get("--cot-push")) {
@@ -260,6 +310,14 @@ int run_serve(const std::vector<std::string>& argv) {
     net.cot_dropped = [push = cot.get()] { return push->dropped(); };
   }
   missions.set_net_stats(std::move(net));
+  // Off the start path, now that the server answers: the integrity check and the retention.
+  missions.set_db_checker(&checker);
+  if (check_mode != "off" && db_path != ":memory:")
+    checker.start(db_path, check_mode == "full" ? db::CheckMode::Full : db::CheckMode::Quick);
+  missions.start_maintenance();
+  const double start_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  missions.set_start_figures({start_seconds, start_pages});
+  spdlog::info("serve: listening {:.3f} s after start", start_seconds);
 
   if (args->has("--demo")) {
     auto req = api::mission_request_from_json({{"scenario", "base"}, {"seed", 1}, {"name", "demo: Base Config"}});
@@ -281,6 +339,7 @@ int run_serve(const std::vector<std::string>& argv) {
   int sig = 0;
   sigwait(&signals, &sig);
   spdlog::info("serve: {} received: cancelling the ticks in progress", sig == SIGINT ? "SIGINT" : "SIGTERM");
+  checker.stop();
   missions.shutdown();
   http.stop();
   spdlog::info("serve: stopped");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "server/cli/cli_db.h"
 #include "server/cli/cli_filter.h"
 #include "server/cli/cli_bench.h"
 #include "server/cli/cli_ospa2.h"
@@ -25,6 +26,7 @@ constexpr const char* kUsage =
     "  bench    the Monte Carlo study of planners on scenarios (unisat bench --help)\n"
     "  ospa2    OSPA(2) tracking error between true and estimated tracks (unisat ospa2 --help)\n"
     "  serve    the mission server: REST API, WebSocket stream, SQLite store (unisat serve --help)\n"
+    "  db       the mission database: `db check PATH [--full]`, its integrity (unisat db --help)\n"
     "  version  print the version\n";
 
 }  // namespace
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   if (cmd == "sense") return unisat::cli::run_sense(rest);
   if (cmd == "bench") return unisat::cli::run_bench(rest);
   if (cmd == "serve") return unisat::cli::run_serve(rest);
+  if (cmd == "db") return unisat::cli::run_db(rest);
   if (cmd == "version" || cmd == "--version") {
     std::puts("unisat 0.1.0");
     return 0;

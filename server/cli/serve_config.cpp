@@ -35,7 +35,13 @@ constexpr std::array kOptions = {
     ServeOption{"--port", "P", "8080", true, true, true,
                 "TCP port; `0` picks a free one (the printed URL says which)"},
     ServeOption{"--db", "PATH", "unisat.db", true, true, true,
-                "SQLite file, created and migrated on first start"},
+                "SQLite file, created and migrated on first start; opening reads its header and schema only, so "
+                "the server listens within a second whatever the history holds"},
+    ServeOption{"--db-check", "MODE", "quick", true, true, true,
+                "`quick`, `full` or `off`: the database's integrity check (SQLite's `quick_check` or "
+                "`integrity_check`), run in the background after the server listens; `/readyz` says `checking` "
+                "meanwhile, and `corrupt` (logged, and in `/metrics`) if it finds a problem, while the server goes "
+                "on serving what it can read"},
     ServeOption{"--threads", "N", "2", true, true, true, "I/O threads (HTTP and WebSocket)"},
     ServeOption{
         "--workers", "N", "cores", false, true, true,
@@ -67,9 +73,17 @@ constexpr std::array kOptions = {
     ServeOption{
         "--retain-days", "D", "keep", false, true, true,
         "delete ended missions (finished, stopped, failed, interrupted) not updated for D days "
-        "(a number), at start and every hour"},
+        "(a number), in the background after the server listens and then every `--retention-period`"},
     ServeOption{"--retain-missions", "N", "all", false, true, true,
                 "keep only the N most recently updated ended missions"},
+    ServeOption{"--retain-bytes", "N", "no limit", false, true, true,
+                "a budget for the database's pages in use (`N` bytes, or with `K`, `M`, `G`, `T`: KiB to TiB): "
+                "over it, the oldest finished, stopped or failed missions lose their particle snapshots first, then "
+                "the oldest of them are deleted whole; running, paused, interrupted and draft missions are never "
+                "touched; every removal is logged and counted in `/metrics`"},
+    ServeOption{"--retention-period", "S", "3600", true, true, true,
+                "seconds between retention passes (a pass also runs right after the server listens); with "
+                "`--retain-bytes` and this left at its default, 60"},
     ServeOption{"--max-import-mb", "N", "256", true, true, true,
                 "largest bundle `POST /missions/import` takes (every other body: 4 MiB)"},
     ServeOption{

@@ -67,14 +67,7 @@ MissionManager::MissionManager(db::Store& store, Metrics& metrics, ManagerOption
       metrics_(metrics),
       options_(options),
       pool_(static_cast<std::size_t>(options.workers > 0 ? options.workers
-                                                         : std::max(1u, std::thread::hardware_concurrency()))),
-      retention_strand_(boost::asio::make_strand(pool_.get_executor())),
-      retention_timer_(retention_strand_) {
-  if (options_.retain_age || options_.retain_count) {
-    apply_retention();
-    arm_retention();
-  }
-}
+                                                         : std::max(1u, std::thread::hardware_concurrency()))) {}
 
 MissionManager::~MissionManager() { shutdown(); }
 
@@ -99,6 +92,16 @@ void MissionManager::set_net_stats(NetStats s) {
   net_ = std::move(s);
 }
 
+void MissionManager::set_db_checker(const DbChecker* checker) {
+  std::lock_guard lock(m_);
+  checker_ = checker;
+}
+
+void MissionManager::set_start_figures(StartFigures f) {
+  std::lock_guard lock(m_);
+  start_ = f;
+}
+
 void MissionManager::shutdown() {
   std::vector<std::shared_ptr<MissionSession>> all;
   {
@@ -107,7 +110,9 @@ void MissionManager::shutdown() {
     shut_down_ = true;
     for (auto& [id, s] : sessions_) all.push_back(s);
   }
-  boost::asio::post(retention_strand_, [this] { retention_timer_.cancel(); });
+  maintenance_cv_.notify_all();
+  // A retention step in progress ends first (one small transaction); the pass stops there.
+  if (maintenance_.joinable()) maintenance_.join();
   std::vector<std::weak_ptr<ReplaySession>> replays;
   {
     std::lock_guard lock(m_);
@@ -142,6 +147,10 @@ std::shared_ptr<MissionSession> MissionManager::find(const std::string& id, ApiE
     return nullptr;
   }
   if (auto it = sessions_.find(id); it != sessions_.end()) return it->second;
+  if (retiring_.count(id)) {
+    err = ApiError{404, "mission '" + id + "' is being deleted by retention (--retain-days, --retain-missions, --retain-bytes)", ""};
+    return nullptr;
+  }
   auto row = store_.mission(id);
   if (!row) {
     err = not_found(id);
@@ -349,13 +358,15 @@ api::WsUpgrade MissionManager::stream(const std::string& id, std::size_t particl
   return s->stream(particles);
 }
 
-bool MissionManager::ready(std::string& why) const {
+bool MissionManager::ready(std::string& why, json& body) const {
+  const DbChecker* checker = nullptr;
   {
     std::lock_guard lock(m_);
     if (shut_down_) {
       why = "the server is shutting down";
       return false;
     }
+    checker = checker_;
   }
   // The store is asked outside m_ (as metrics() does): its lock may be held by a long write
   // (an import), and the sessions must not wait for that behind a readiness probe.
@@ -367,6 +378,13 @@ bool MissionManager::ready(std::string& why) const {
     why = "the database file " + store_.path() + " was moved or deleted while open: writes are refused";
     return false;
   }
+  // A check in progress or one that found corruption does not make the server unready: it
+  // serves what it can read meanwhile (docs/operations.md, Storage).
+  const DbChecker::State st = checker ? checker->state() : DbChecker::State::Off;
+  body = json{{"status", st == DbChecker::State::Checking  ? "checking"
+                         : st == DbChecker::State::Corrupt ? "corrupt"
+                                                           : "ready"}};
+  body["db_check"] = checker ? checker->status() : json{{"state", "off"}};
   return true;
 }
 
@@ -378,10 +396,14 @@ std::string MissionManager::metrics() const {
   std::map<std::string, std::string> state_of;
   for (auto& [id, state] : store_.mission_states()) state_of[id] = std::move(state);
   NetStats net;
+  const DbChecker* checker = nullptr;
+  StartFigures start;
   {
     std::lock_guard lock(m_);
     for (const auto& [id, s] : sessions_) state_of[id] = s->state();
     net = net_;
+    checker = checker_;
+    start = start_;
   }
   for (const auto& [id, state] : state_of) ++by_state[state];
   std::string out;
@@ -413,6 +435,17 @@ std::string MissionManager::metrics() const {
   if (net.cot_dropped)
     out += metric_line("unisat_cot_events_dropped_total", "counter", "CoT events --cot-push could not send",
                        static_cast<double>(net.cot_dropped()));
+  out += metric_line("unisat_start_seconds", "gauge", "Process start to listening",
+                     start.seconds);
+  out += metric_line("unisat_db_start_pages_read", "gauge",
+                     "Database pages read to start (open, migrate, mark interrupted): the schema's, not the history's",
+                     static_cast<double>(start.pages_read));
+  out += metric_line("unisat_db_file_bytes", "gauge", "The database file's pages (free ones included)",
+                     static_cast<double>(store_.size_bytes()));
+  out += metric_line("unisat_db_bytes_in_use", "gauge", "The database's pages that hold rows (what --retain-bytes bounds)",
+                     static_cast<double>(store_.bytes_in_use()));
+  out += retention_metrics();
+  if (checker) out += checker->metrics();
   return out;
 }
 
@@ -430,36 +463,6 @@ void MissionManager::drop_sessions(const std::vector<std::string>& ids) {
     }
   }
   for (auto& s : gone) s->close_streams();
-}
-
-std::vector<std::string> MissionManager::apply_retention() {
-  db::RetentionPolicy p;
-  p.states = {"finished", "stopped", "failed", "interrupted"};
-  if (options_.retain_age) p.older_than_ms = now_ms() - options_.retain_age->count();
-  p.keep = options_.retain_count;
-  std::string err;
-  auto ids = store_.prune(p, err);
-  if (!err.empty()) {
-    spdlog::error("retention: deleting old missions failed: {}", err);
-    return {};
-  }
-  drop_sessions(ids);
-  if (!ids.empty()) spdlog::info("retention: {} ended missions deleted", ids.size());
-  return ids;
-}
-
-void MissionManager::arm_retention() {
-  retention_timer_.expires_after(options_.retention_period);
-  retention_timer_.async_wait(
-      boost::asio::bind_executor(retention_strand_, [this](const boost::system::error_code& ec) {
-        if (ec) return;
-        {
-          std::lock_guard lock(m_);
-          if (shut_down_) return;
-        }
-        apply_retention();
-        arm_retention();
-      }));
 }
 
 api::WsUpgrade MissionManager::replay(const std::string& id, const api::ReplayQuery& q) {

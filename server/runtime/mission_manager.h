@@ -4,20 +4,23 @@
 // post to them.
 #pragma once
 
-#include <boost/asio/steady_timer.hpp>
-#include <boost/asio/strand.hpp>
 #include <boost/asio/thread_pool.hpp>
+#include <atomic>
 #include <chrono>
-#include <optional>
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "api/routes/mission_service.h"
 #include "db/store.h"
 #include "engine/loop/mission_cost.h"
+#include "server/runtime/db_checker.h"
 #include "server/runtime/mission_session.h"
 #include "server/runtime/replay_session.h"
 #include "server/runtime/tick_watchdog.h"
@@ -34,10 +37,25 @@ struct ManagerOptions {
   int workers = 0;              ///< mission worker threads; 0 = hardware concurrency
   /// Retention of ended missions (finished, stopped, failed, interrupted): deleted, with all
   /// their rows, when not updated for this long, and/or beyond the newest `retain_count`.
-  /// Applied at start and every `retention_period`.
   std::optional<std::chrono::milliseconds> retain_age;
   std::optional<int> retain_count;
+  /// A byte budget of the database's pages in use (db::Store::bytes_in_use): over it, the
+  /// oldest finished, stopped or failed missions lose their particle rows first, then whole
+  /// missions go, oldest first, until it holds; running, paused, interrupted and draft ones
+  /// are never touched.
+  std::optional<std::int64_t> retain_bytes;
+  /// Retention runs on a thread of its own, off the start path: once start_maintenance() is
+  /// called (after the server listens), then every retention_period; a mission is deleted a
+  /// few ticks at a time (retention_step_ticks a transaction), so that ticks being stored
+  /// wait for one small step at most.
   std::chrono::milliseconds retention_period{std::chrono::hours(1)};
+  int retention_step_ticks = 64;
+};
+
+/// What the server did to start, for /metrics (cli_serve.cpp measures it).
+struct StartFigures {
+  double seconds = 0.0;          ///< process start to listening
+  std::int64_t pages_read = -1;  ///< database pages read by then (open, migrate, interrupted)
 };
 
 /// Figures the manager cannot see itself (the HTTP server's), for /metrics.
@@ -56,6 +74,12 @@ class MissionManager : public api::MissionService {
   /// paused missions are marked interrupted. Then the workers stop. Idempotent.
   void shutdown();
   void set_net_stats(NetStats s);
+  /// The background integrity check, for /readyz and /metrics (nullptr: none).
+  void set_db_checker(const DbChecker* checker);
+  void set_start_figures(StartFigures f);
+  /// Starts the retention thread (when a retention option is set): a pass now, then every
+  /// retention_period. Called once the server listens.
+  void start_maintenance();
 
   api::JsonResult create(const api::MissionRequest& req) override;
   api::JsonResult list(const api::MissionListQuery& q) override;
@@ -80,14 +104,26 @@ class MissionManager : public api::MissionService {
   api::Result<std::string> definition(const std::string& id) override;
   api::Result<api::TickSnapshot> snapshot(const std::string& id, std::optional<int> t) override;
   std::size_t max_stream_particles() const override { return options_.limits.stored_particles; }
-  bool ready(std::string& why) const override;
+  bool ready(std::string& why, nlohmann::json& body) const override;
   std::string metrics() const override;
 
-  /// Applies the retention options now; returns the ids deleted.
+  /// One retention pass now, on the calling thread; returns the ids deleted.
   std::vector<std::string> apply_retention();
 
  private:
-  void arm_retention();
+  void maintenance_loop();
+  bool stopping() const;
+  /// Deletes mission `id` a step at a time (unless it became active or the server stops);
+  /// true when it is gone.
+  bool retire(const std::string& id, const std::vector<std::string>& states, const char* why);
+  /// Removes the particle rows of mission `id` a step at a time; true when none is left.
+  bool strip_particles(const std::string& id, const std::vector<std::string>& states);
+  /// Takes mission `id` out of reach for a retention (its session dropped, find() refusing
+  /// it); false when it is loaded and active.
+  bool begin_retire(const std::string& id);
+  void end_retire(const std::string& id);
+  /// The unisat_retention_* lines of /metrics.
+  std::string retention_metrics() const;
   /// Forgets deleted missions' sessions and closes their streams.
   void drop_sessions(const std::vector<std::string>& ids);
   /// The session of mission `id`, loading it from the database when needed; nullptr and
@@ -109,10 +145,18 @@ class MissionManager : public api::MissionService {
   mutable std::mutex m_;
   std::map<std::string, std::shared_ptr<MissionSession>> sessions_;
   std::vector<std::weak_ptr<ReplaySession>> replays_;
-  boost::asio::strand<boost::asio::thread_pool::executor_type> retention_strand_;
-  boost::asio::steady_timer retention_timer_;  ///< on retention_strand_
+  std::set<std::string> retiring_;  ///< missions a retention is deleting (find() refuses them)
+  std::condition_variable maintenance_cv_;  ///< with m_: wakes the retention thread at shutdown
+  std::thread maintenance_;
   NetStats net_;
+  const DbChecker* checker_ = nullptr;
+  StartFigures start_;
   bool shut_down_ = false;
+  struct RetentionCounts {
+    std::atomic<std::uint64_t> passes{0}, by_age{0}, by_count{0}, by_bytes{0}, particle_removals{0}, rows{0},
+        failures{0};
+  };
+  RetentionCounts retention_;
 };
 
 }  // namespace unisat::server

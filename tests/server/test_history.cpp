@@ -127,6 +127,30 @@ void run_to_end(HttpClient& c, const std::string& id) {
   REQUIRE(m.at("state") == "finished");
 }
 
+/// The value of the /metrics line that starts with `name` and a space (labels included in
+/// `name`), -1 when absent.
+double metric_value(HttpClient& c, const std::string& name) {
+  const std::string m = c.get("/metrics").body;
+  const auto at = m.find("\n" + name + " ");
+  return at == std::string::npos ? -1.0 : std::stod(m.substr(at + name.size() + 2));
+}
+
+/// Waits until retention has run `passes` passes (it runs in the background once the server listens).
+void wait_for_retention(HttpClient& c, double passes = 1) {
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (metric_value(c, "unisat_retention_passes_total") < passes && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(20ms);
+  REQUIRE(metric_value(c, "unisat_retention_passes_total") >= passes);
+}
+
+std::string sqlite_scalar(const std::filesystem::path& db, const std::string& sql) {
+  const auto r = run_command("sqlite3 " + db.string() + " \"" + sql + "\"");
+  REQUIRE(r.exit_code == 0);
+  std::string out = r.out;
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
 json live_definition(std::uint64_t seed) {
   std::ifstream mf(std::string(UNISAT_SOURCE_DIR) + "/data/demo/mission.json");
   json def = json::parse(mf);
@@ -784,6 +808,8 @@ TEST_CASE("retention deletes ended missions by age and by count, and leaves the 
   {
     ServerProcess server(db, {"--retain-days", "2"});
     HttpClient c(server.port());
+    wait_for_retention(c);
+    CHECK(metric_value(c, "unisat_retention_missions_deleted_total{reason=\"retain-days\"}") == 1);
     CHECK(c.get(kApi + ended[0]).status == 404);
     CHECK(c.get(kApi + ended[1]).status == 200);
     CHECK(c.get(kApi + ended[2]).status == 200);
@@ -793,6 +819,9 @@ TEST_CASE("retention deletes ended missions by age and by count, and leaves the 
   {
     ServerProcess server(db, {"--retain-missions", "1"});
     HttpClient c(server.port());
+    wait_for_retention(c);
+    CHECK(metric_value(c, "unisat_retention_missions_deleted_total{reason=\"retain-missions\"}") == 1);
+    CHECK(server.log().find("retention: mission " + ended[1] + " deleted (--retain-missions)") != std::string::npos);
     CHECK(c.get(kApi + ended[1]).status == 404);
     CHECK(c.get(kApi + ended[2]).status == 200);
     CHECK(c.get(kApi + draft).status == 200);
@@ -803,6 +832,88 @@ TEST_CASE("retention deletes ended missions by age and by count, and leaves the 
   const auto bad = run_cli("serve --retain-days -1 --db " + db.string());
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("--retain-days") != std::string::npos);
+}
+
+TEST_CASE("retention by bytes (--retain-bytes) removes the oldest ended missions' particle snapshots first, then whole ended missions, "
+          "never a running, paused, interrupted or draft one",
+          "[history]") {
+  const auto db = fresh_db("history-retain-bytes.db");
+  std::vector<std::string> ended;  // oldest first
+  std::string interrupted, draft;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    for (int i = 0; i < 3; ++i) {
+      ended.push_back(create(c, short_mission(30, 0, static_cast<std::uint64_t>(i + 1))));
+      run_to_end(c, ended.back());
+    }
+    interrupted = create(c, short_mission(100000, 20, 7));
+    REQUIRE(c.post(kApi + interrupted + "/start", "").status == 200);
+    wait_for(c, interrupted, [](const json& m) { return m.at("ticks").get<int>() >= 5; });
+    draft = create(c, short_mission(30, 0, 8));
+    CHECK(server.stop() == 0);  // the running one is stored interrupted
+  }
+  const auto particle_bytes = [&](const std::string& id) {
+    return std::stoll(sqlite_scalar(db, "SELECT coalesce(sum(length(blob)), 0) FROM particles WHERE mission_id = '" + id + "'"));
+  };
+  for (const auto& id : ended) REQUIRE(particle_bytes(id) > 100000);
+  const std::int64_t in_use = std::stoll(sqlite_scalar(db, "SELECT (page_count - freelist_count) * page_size FROM pragma_page_count, pragma_freelist_count, pragma_page_size"));
+
+  SECTION("a budget that the oldest mission's particles make up: only those go") {
+    const std::int64_t budget = in_use - particle_bytes(ended[0]) / 2;
+    ServerProcess server(db, {"--retain-bytes", std::to_string(budget)});
+    HttpClient c(server.port());
+    wait_for_retention(c);
+    CHECK(metric_value(c, "unisat_retention_particle_removals_total") == 1);
+    CHECK(metric_value(c, "unisat_retention_missions_deleted_total{reason=\"retain-bytes\"}") == 0);
+    CHECK(metric_value(c, "unisat_db_bytes_in_use") <= static_cast<double>(budget));
+    CHECK(particle_bytes(ended[0]) == 0);
+    CHECK(mission(c, ended[0]).at("ticks") == 30);  // its ticks, scans and events stay
+    CHECK(stored_ticks(c, ended[0]).size() == 30);
+    for (const auto& id : {ended[1], ended[2], interrupted}) CHECK(particle_bytes(id) > 100000);
+    CHECK(server.log().find("retention: particle snapshots of mission " + ended[0] + " removed (--retain-bytes)") !=
+          std::string::npos);
+    CHECK(server.stop() == 0);
+    CHECK(stored_problems(db).empty());
+  }
+  SECTION("the smallest budget: every finished mission goes, particles first, and the others stay whole") {
+    ServerProcess server(db, {"--retain-bytes", "1M", "--retention-period", "1"});
+    HttpClient c(server.port());
+    const std::string running = create(c, short_mission(100000, 20, 9));
+    REQUIRE(c.post(kApi + running + "/start", "").status == 200);
+    const std::string paused = create(c, short_mission(100000, 20, 10));
+    REQUIRE(c.post(kApi + paused + "/start", "").status == 200);
+    wait_for(c, paused, [](const json& m) { return m.at("ticks").get<int>() >= 3; });
+    REQUIRE(c.post(kApi + paused + "/pause", "").status == 200);
+    const double passes = metric_value(c, "unisat_retention_passes_total");
+    wait_for_retention(c, passes + 2);  // two whole passes with both active
+    CHECK(metric_value(c, "unisat_retention_particle_removals_total") == 3);
+    CHECK(metric_value(c, "unisat_retention_missions_deleted_total{reason=\"retain-bytes\"}") == 3);
+    CHECK(metric_value(c, "unisat_retention_rows_deleted_total") > 0);
+    for (const auto& id : ended) CHECK(c.get(kApi + id).status == 404);
+    CHECK(mission(c, interrupted).at("state") == "interrupted");
+    CHECK(particle_bytes(interrupted) > 100000);
+    CHECK(mission(c, draft).at("state") == "draft");
+    CHECK(mission(c, running).at("state") == "running");
+    CHECK(mission(c, paused).at("state") == "paused");
+    const std::string log = server.log();
+    for (const auto& id : ended) {
+      const auto stripped = log.find("retention: particle snapshots of mission " + id + " removed");
+      const auto deleted = log.find("retention: mission " + id + " deleted (--retain-bytes)");
+      CHECK(stripped != std::string::npos);
+      CHECK(deleted != std::string::npos);
+      CHECK(stripped < log.find("retention: mission " + ended[0] + " deleted"));  // every strip before any delete
+    }
+    CHECK(log.find("no finished, stopped or failed mission is left to remove") != std::string::npos);
+    // The interrupted mission resumes from its stored ticks.
+    REQUIRE(c.post(kApi + interrupted + "/resume", "").status == 200);
+    CHECK(c.post(kApi + running + "/stop", "").status == 200);
+    CHECK(server.stop() == 0);
+    CHECK(stored_problems(db).empty());
+  }
+  const auto bad = run_cli("serve --retain-bytes 12X --db " + db.string());
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("--retain-bytes must be a number of bytes") != std::string::npos);
 }
 
 TEST_CASE("a 500-tick mission with 20 labels stays under 10 MB on disk", "[history]") {
@@ -845,7 +956,7 @@ TEST_CASE("a 500-tick mission with 20 labels stays under 10 MB on disk", "[histo
   CHECK(other.stop() == 0);
 }
 
-TEST_CASE("unisat serve refuses a file that is not SQLite, a corrupt one or a newer one at start, and leaves it as it was",
+TEST_CASE("unisat serve refuses a file that is not SQLite, one with a corrupt schema, another application's or a newer one at start, and leaves it as it was",
           "[history]") {
   const auto db = fresh_db("history-refuse.db");
   {
@@ -874,13 +985,19 @@ TEST_CASE("unisat serve refuses a file that is not SQLite, a corrupt one or a ne
   REQUIRE(std::system(("sqlite3 " + newer.string() + " 'PRAGMA user_version = 99;'").c_str()) == 0);
   refused(newer.string(), "schema version 99 is newer than this binary's");
 
+  // The schema's page (page 1 past its 100-byte header) broken: the start reads it, so it
+  // refuses the file. (Corruption further in is served and reported: test_startup.)
   const auto corrupt = scratch_dir() / "history-corrupt.db";
   std::string bytes = good;
   REQUIRE(bytes.size() > 16 * 4096);
-  const std::size_t at = (bytes.size() / 4096 / 2) * 4096;
-  for (std::size_t i = at; i < at + 2 * 4096; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
+  for (std::size_t i = 100; i < 4096; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
   std::ofstream(corrupt, std::ios::binary) << bytes;
   refused(corrupt.string(), "malformed");
+
+  const auto foreign = scratch_dir() / "history-foreign.db";
+  std::filesystem::remove(foreign);
+  REQUIRE(std::system(("sqlite3 " + foreign.string() + " 'CREATE TABLE notes (x); INSERT INTO notes VALUES (1);'").c_str()) == 0);
+  refused(foreign.string(), "not a UniSaT mission database");
 }
 
 namespace {
