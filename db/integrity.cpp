@@ -89,6 +89,10 @@ CheckReport check_database(const std::string& path, CheckMode mode, const CheckP
     r.page_size = db.scalar("PRAGMA page_size");
     r.page_count = db.scalar("PRAGMA page_count");
     r.freelist_count = db.scalar("PRAGMA freelist_count");
+    if (progress && !progress(0, r.page_count)) {
+      r.error = path + ": cancelled";
+      return r;
+    }
     ProgressState st{db.handle, &progress, r.page_count};
     if (progress) sqlite3_progress_handler(db.handle, 20000, on_progress, &st);
     const std::int64_t before = cache_misses(db.handle);
