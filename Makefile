@@ -47,6 +47,7 @@ bench: build
 	$(BUILD)/bench_stream 50 30 $(BUILD)/bench/stream.json
 	$(BUILD)/bench_history $(BUILD)/bench/history.json
 	$(BUILD)/bench_tick_size $(BUILD)/bench/tick_size.json
+	$(BUILD)/bench_startup 10 $(BUILD)/bench/startup.json
 	bash scripts/bench_rest.sh $(BUILD) $(BUILD)/bench/rest.json 20 64
 	$(BUILD)/bench_soak 20 100 600 $(BUILD)/bench/soak.json
 	$(BUILD)/unisat bench --scenario base --planners unisat,multiobjective --runs 100 --seed 1 \

@@ -3,15 +3,22 @@
 // a real `unisat serve` on loopback. Reports every 10 s the server's resident memory, ticks
 // run, WebSocket clients and dropped frames; at the end the tick latency p50/p99 after the
 // warm-up (from the server's unisat_tick_seconds histogram), the memory trend after the
-// warm-up, wrk's requests and non-2xx answers, and what the viewers saw.
+// warm-up, wrk's requests and non-2xx answers, and what the viewers saw. Then the crash: the
+// server is SIGKILLed with every mission running, started again on the same file (the time
+// from the fork to its URL and to the first /healthz 200), every mission (interrupted) is
+// resumed and runs RESUME_SECONDS more, the server stops, and every mission's stored ticks are
+// checked: t = 0..n-1 with no gap, missions.ticks = n, no orphan particle row
+// (db::Store::check_mission). The ticks stored and the bytes a tick are the file's.
+// scripts/soak.sh runs it.
 //
-//   bench_soak [MISSIONS=20] [VIEWERS=100] [SECONDS=600] [OUT.json] [WRK_CONNECTIONS=16]
+//   bench_soak [MISSIONS=20] [VIEWERS=100] [SECONDS=600] [OUT.json] [WRK_CONNECTIONS=16] [RESUME_SECONDS=20]
 #include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -19,6 +26,7 @@
 #include <vector>
 
 #include "bench_util.h"
+#include "db/store.h"
 #include "tests/support/cli_runner.h"
 #include "tests/support/http_client.h"
 #include "tests/support/server_process.h"
@@ -88,15 +96,17 @@ int main(int argc, char** argv) {
   const int seconds = argc > 3 ? std::atoi(argv[3]) : 600;
   const std::string out_path = argc > 4 ? argv[4] : "";
   const int wrk_connections = argc > 5 ? std::atoi(argv[5]) : 16;
-  if (missions < 1 || viewers < 0 || seconds < 20 || wrk_connections < 1) {
-    spdlog::error("usage: bench_soak [MISSIONS] [VIEWERS] [SECONDS >= 20] [OUT.json] [WRK_CONNECTIONS]");
+  const int resume_seconds = argc > 6 ? std::atoi(argv[6]) : 20;
+  if (missions < 1 || viewers < 0 || seconds < 20 || wrk_connections < 1 || resume_seconds < 1) {
+    spdlog::error("usage: bench_soak [MISSIONS] [VIEWERS] [SECONDS >= 20] [OUT.json] [WRK_CONNECTIONS] [RESUME_SECONDS >= 1]");
     return 2;
   }
   const int warmup = std::max(10, std::min(60, seconds / 5) / 10 * 10);  // a sample falls on it
   const auto db = scratch_dir() / "bench_soak.db";
   for (const char* s : {"", "-wal", "-shm", ".log"}) std::filesystem::remove(db.string() + s);
-  ServerProcess server(db, {"--particles", "32", "--log-level", "warn"});
-  HttpClient c(server.port());
+  auto server = std::make_unique<ServerProcess>(db, std::vector<std::string>{"--particles", "32", "--log-level", "warn"});
+  auto client = std::make_unique<HttpClient>(server->port());
+  HttpClient& c = *client;
 
   // Missions long enough to run the whole soak at 10 ticks per second.
   std::ifstream base_file(UNISAT_SOURCE_DIR "/data/missions/base.json");
@@ -120,7 +130,7 @@ int main(int argc, char** argv) {
   ViewerStats vst;
   std::vector<std::thread> threads;
   for (int v = 0; v < viewers; ++v)
-    threads.emplace_back(view, server.port(), "/api/v1/missions/" + ids[static_cast<std::size_t>(v % missions)] + "/stream",
+    threads.emplace_back(view, server->port(), "/api/v1/missions/" + ids[static_cast<std::size_t>(v % missions)] + "/stream",
                          std::cref(stop), std::ref(vst));
   for (const auto& id : ids)
     if (c.post("/api/v1/missions/" + id + "/start", "").status != 200) return 1;
@@ -134,7 +144,7 @@ int main(int argc, char** argv) {
                                      "request = function()\n  i = i % #paths + 1\n  return wrk.format(\"GET\", paths[i])\nend\n");
   const auto wrk_out = scratch_dir() / "soak.wrk";
   const std::string wrk_cmd = "wrk -t1 -c" + std::to_string(wrk_connections) + " -d" + std::to_string(seconds) +
-                              "s --latency -s " + lua.string() + " http://127.0.0.1:" + std::to_string(server.port()) +
+                              "s --latency -s " + lua.string() + " http://127.0.0.1:" + std::to_string(server->port()) +
                               " > " + wrk_out.string() + " 2>&1";
   std::thread wrk([&wrk_cmd] {
     if (std::system(wrk_cmd.c_str()) != 0) spdlog::error("wrk failed");
@@ -152,7 +162,7 @@ int main(int argc, char** argv) {
     const auto running = c.get("/api/v1/missions?state=running&limit=500");
     if (running.status != 200) ++api_errors;
     const json sample{{"second", s},
-                      {"rss_kib", server.rss_kib()},
+                      {"rss_kib", server->rss_kib()},
                       {"ticks", metric(m.body, "unisat_ticks_total")},
                       {"running", running.status == 200 ? running.json().at("missions").size() : 0},
                       {"websocket_clients", metric(m.body, "unisat_websocket_clients")},
@@ -194,6 +204,62 @@ int main(int argc, char** argv) {
   const double hours_since = (samples.back().at("second").get<double>() - warm_sample.at("second").get<double>()) / 3600.0;
   const double bytes_per_tick = ticks_since > 0 ? grown / ticks_since : 0.0;
   const double mb_per_hour = hours_since > 0 ? grown / 1e6 / hours_since : 0.0;
+  // The crash: SIGKILL with every mission running, a restart, a resume of every mission.
+  const std::int64_t bytes_before_kill = static_cast<std::int64_t>(std::filesystem::file_size(db));
+  server->kill_now();
+  client.reset();
+  const auto t_restart = Clock::now();
+  server = std::make_unique<ServerProcess>(db, std::vector<std::string>{"--particles", "32", "--log-level", "warn"});
+  const double restart_url_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_restart).count();
+  client = std::make_unique<HttpClient>(server->port());
+  HttpClient& c2 = *client;
+  const int health = c2.get("/healthz").status;
+  const double restart_healthz_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_restart).count();
+  int interrupted = 0, resumed = 0;
+  for (const auto& id : ids) {
+    if (c2.get("/api/v1/missions/" + id).json().at("state") == "interrupted") ++interrupted;
+    if (c2.post("/api/v1/missions/" + id + "/resume", "").status == 200) ++resumed;
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(resume_seconds));
+  long running_after_resume = 0;
+  for (const auto& id : ids) {
+    if (c2.get("/api/v1/missions/" + id).json().at("state") == "running") ++running_after_resume;
+    c2.post("/api/v1/missions/" + id + "/stop", "");
+  }
+  const std::string resumed_metrics = c2.get("/metrics").body;
+  tick_failures += static_cast<long>(metric(resumed_metrics, "unisat_tick_failures_total"));
+  const long restart_rss = server->rss_kib();
+  const int stop_code = server->stop();
+  client.reset();
+  // Every mission's stored ticks, straight from the file.
+  long contiguous = 0, ticks_stored = 0;
+  json broken = json::array();
+  {
+    auto opened = unisat::db::Store::open(db.string());
+    auto& store = *std::get<std::unique_ptr<unisat::db::Store>>(opened);
+    for (const auto& id : ids) {
+      const auto row = store.mission(id);
+      const auto range = store.tick_range(id);
+      long n = 0;
+      store.for_each_tick(id, 0, std::numeric_limits<int>::max(), [&](const unisat::db::TickRow& k) {
+        if (k.t != n) broken.push_back(id + ": tick " + std::to_string(n) + " missing before " + std::to_string(k.t));
+        n = k.t + 1;
+        return true;
+      });
+      std::vector<std::string> problems = store.check_mission(id);
+      if (row && range && range->first == 0 && row->ticks == n && problems.empty())
+        ++contiguous;
+      else
+        broken.push_back(id + ": ticks " + std::to_string(row ? row->ticks : -1) + ", stored up to " +
+                         std::to_string(n) + (problems.empty() ? "" : ", " + problems.front()));
+      ticks_stored += n;
+    }
+  }
+  const auto db_bytes = static_cast<std::int64_t>(std::filesystem::file_size(db));
+  spdlog::info("soak: restart after SIGKILL: URL after {:.0f} ms, /healthz {} after {:.0f} ms; {} of {} interrupted, {} "
+               "resumed; {} of {} missions contiguous, {} ticks stored, {} bytes",
+               restart_url_ms, health, restart_healthz_ms, interrupted, missions, resumed, contiguous, missions,
+               ticks_stored, db_bytes);
   const json report{{"benchmark", "soak"},
                     {"missions", missions},
                     {"viewers", viewers},
@@ -219,23 +285,44 @@ int main(int argc, char** argv) {
                     {"wrk_non_2xx", non2xx.empty() ? "0" : non2xx},
                     {"wrk_socket_errors", socket_errors},
                     {"api_errors", api_errors},
-                    {"db_bytes", samples.back().at("db_bytes")},
+                    {"db_bytes_in_use_before_kill", samples.back().at("db_bytes")},
                     {"db_bytes_per_tick_after_warmup", bytes_per_tick},
                     {"db_mb_per_hour_after_warmup", mb_per_hour},
                     {"db_mb_per_hour_per_mission_at_1_tick_per_s", bytes_per_tick * 3600 / 1e6},
+                    {"db_bytes_at_kill", bytes_before_kill},
+                    {"restart_url_ms", restart_url_ms},
+                    {"restart_healthz_ms", restart_healthz_ms},
+                    {"restart_healthz_status", health},
+                    {"interrupted_after_restart", interrupted},
+                    {"resumed", resumed},
+                    {"running_after_resume", running_after_resume},
+                    {"resume_seconds", resume_seconds},
+                    {"rss_kib_after_resume", restart_rss},
+                    {"stop_exit_code", stop_code},
+                    {"missions_contiguous", contiguous},
+                    {"not_contiguous", broken},
+                    {"ticks_stored", ticks_stored},
+                    {"db_bytes", db_bytes},
+                    {"bytes_per_tick", ticks_stored > 0 ? db_bytes / ticks_stored : 0},
                     {"every_10s", samples}};
   std::printf("soak: %d missions at 10 ticks/s, %d viewers, wrk -c%d, %d s: %s ticks, %d still running, "
               "%ld tick failures; tick latency p50 %.2f ms p99 %.2f ms; RSS %ld KiB after warm-up, max %ld, end %ld "
               "(slope %ld KiB/min); viewers: %ld ticks, %ld gaps, %ld unexpected closes; wrk %s req/s, p99 %s, "
-              "non-2xx %s; API errors %ld; database %.0f bytes a tick, %.1f MB an hour (%.1f MB an hour a mission at 1 tick/s)\n",
+              "non-2xx %s; API errors %ld; database %.0f bytes a tick, %.1f MB an hour (%.1f MB an hour a mission at 1 tick/s); "
+              "SIGKILL and restart: URL after %.0f ms, /healthz after %.0f ms, %d of %d "
+              "interrupted and %d resumed, %ld running after %d s; %ld of %d missions contiguous; %ld ticks stored, "
+              "%lld bytes (%lld a tick)\n",
               missions, viewers, wrk_connections, seconds, samples.back().at("ticks").dump().c_str(), still_running,
               tick_failures, report.at("tick_latency_p50_ms").get<double>(), report.at("tick_latency_p99_ms").get<double>(),
               rss_warm, rss_max, rss_end, report.at("rss_slope_kib_per_min_after_warmup").get<long>(), vst.ticks.load(),
               vst.gaps.load(), vst.unexpected_closes.load(), wrk_field("Requests/sec:").c_str(), wrk_field("99%").c_str(),
-              non2xx.empty() ? "0" : non2xx.c_str(), api_errors, bytes_per_tick, mb_per_hour, bytes_per_tick * 3600 / 1e6);
+              non2xx.empty() ? "0" : non2xx.c_str(), api_errors, bytes_per_tick, mb_per_hour, bytes_per_tick * 3600 / 1e6,
+              restart_url_ms, restart_healthz_ms, interrupted, missions,
+              resumed, running_after_resume, resume_seconds, contiguous, missions, ticks_stored,
+              static_cast<long long>(db_bytes), static_cast<long long>(ticks_stored > 0 ? db_bytes / ticks_stored : 0));
   if (!out_path.empty()) std::ofstream(out_path) << report.dump(2) << "\n";
-  server.stop();
   const bool ok = tick_failures == 0 && still_running == missions && non2xx.empty() && api_errors == 0 &&
-                  vst.unexpected_closes.load() == 0;
+                  vst.unexpected_closes.load() == 0 && health == 200 && resumed == missions &&
+                  contiguous == missions && stop_code == 0;
   return ok ? 0 : 1;
 }
