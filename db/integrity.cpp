@@ -42,9 +42,31 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
+struct CheckCancelAccess {
+  /// Registers the check's connection (nullptr when it ends); false when already cancelled.
+  static bool attach(CheckCancel* c, sqlite3* db) {
+    if (!c) return true;
+    std::lock_guard lock(c->m_);
+    c->db_ = db;
+    return !c->cancelled_;
+  }
+};
+
+void CheckCancel::cancel() {
+  std::lock_guard lock(m_);
+  cancelled_ = true;
+  if (db_) sqlite3_interrupt(db_);  // safe from another thread while the connection is open
+}
+
+bool CheckCancel::cancelled() const {
+  std::lock_guard lock(m_);
+  return cancelled_;
+}
+
 const char* to_string(CheckMode m) { return m == CheckMode::Full ? "full" : "quick"; }
 
-CheckReport check_database(const std::string& path, CheckMode mode, const CheckProgress& progress) {
+CheckReport check_database(const std::string& path, CheckMode mode, const CheckProgress& progress,
+                           CheckCancel* cancel) {
   CheckReport r;
   r.path = path;
   r.mode = mode;
@@ -75,6 +97,15 @@ CheckReport check_database(const std::string& path, CheckMode mode, const CheckP
   }
   sqlite3_extended_result_codes(db.handle, 1);
   sqlite3_busy_timeout(db.handle, 5000);
+  // Detached before the connection closes (Db's destructor runs after this guard's).
+  struct Detach {
+    CheckCancel* c;
+    ~Detach() { CheckCancelAccess::attach(c, nullptr); }
+  } detach{cancel};
+  if (!CheckCancelAccess::attach(cancel, db.handle)) {
+    r.error = path + ": cancelled";
+    return r;
+  }
   try {
     db.exec("PRAGMA query_only = 1");
     Txn snapshot(db, false);  // one snapshot: the counts and the check see the same commit
@@ -117,10 +148,18 @@ CheckReport check_database(const std::string& path, CheckMode mode, const CheckP
     }
     sqlite3_progress_handler(db.handle, 0, nullptr, nullptr);
     r.pages_read = cache_misses(db.handle) - before;
+    // Interrupted inside a b-tree, SQLite may end the check early without saying so: a
+    // cancelled check is never a verdict.
+    if (cancel && cancel->cancelled()) {
+      r.error = path + ": cancelled";
+      r.problems.clear();
+    }
     snapshot.commit();
   } catch (const Failure& f) {
     if (is(f, SQLITE_NOTADB))
       r.error = path + ": not a SQLite database";
+    else if (is(f, SQLITE_INTERRUPT))
+      r.error = path + ": cancelled";
     else if (is(f, SQLITE_CORRUPT) && r.page_count > 0)
       r.problems.push_back(f.what);
     else

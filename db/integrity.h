@@ -8,8 +8,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
+
+struct sqlite3;
 
 namespace unisat::db {
 
@@ -35,15 +38,32 @@ struct CheckReport {
   bool ok() const { return error.empty() && problems.empty(); }
 };
 
-/// Called every few thousand SQLite steps with the pages read so far and the file's pages;
-/// returning false cancels the check (error "cancelled").
+/// Called with the pages read so far and the file's pages: once before the first page, then
+/// between SQLite's steps, which in SQLite 3.40 means once a b-tree (a table or an index) has
+/// been checked: the largest table (particles) is most of a mission database, so the figure
+/// moves in a few large jumps. Returning false cancels the check (error "cancelled").
 using CheckProgress = std::function<bool(std::int64_t pages_read, std::int64_t page_count)>;
+
+/// Cancels a check from another thread at once, also in the middle of a b-tree
+/// (sqlite3_interrupt); a check started after cancel() ends before it reads a page.
+class CheckCancel {
+ public:
+  void cancel();
+  bool cancelled() const;
+
+ private:
+  friend struct CheckCancelAccess;
+  mutable std::mutex m_;
+  sqlite3* db_ = nullptr;  ///< the check's connection while it runs
+  bool cancelled_ = false;
+};
 
 /// Checks the database at `path` without writing to it (it may be in use by a server; the
 /// check then sees one snapshot). A missing file, a file that is not SQLite and another
 /// application's database are errors; a newer schema is checked (integrity does not depend on
 /// it) and its version reported.
-CheckReport check_database(const std::string& path, CheckMode mode, const CheckProgress& progress = {});
+CheckReport check_database(const std::string& path, CheckMode mode, const CheckProgress& progress = {},
+                           CheckCancel* cancel = nullptr);
 
 const char* to_string(CheckMode m);
 

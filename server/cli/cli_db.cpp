@@ -2,8 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
+#include <thread>
 
 #include "db/integrity.h"
 #include "db/store.h"
@@ -17,7 +22,7 @@ constexpr const char* kUsage =
     "  Checks the mission database PATH without writing to it (a running server may hold it):\n"
     "  SQLite's quick_check (every page's structure; the default) or, with --full, its\n"
     "  integrity_check (also every index against its table; slower). Progress goes to stderr\n"
-    "  every 2 s (--quiet: none), the report to stdout.\n"
+    "  every 2 s, as of the last table checked (--quiet: none), the report to stdout.\n"
     "  Exit status: 0 sound, 1 corrupt, 2 bad arguments or a file that cannot be checked\n"
     "  (missing, not SQLite, another application's database).";
 
@@ -35,18 +40,35 @@ std::string gib(std::int64_t bytes) {
 
 int run_check(const std::string& path, db::CheckMode mode, bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto last = t0;
-  const db::CheckReport r = db::check_database(path, mode, [&](std::int64_t read, std::int64_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!quiet && now - last >= std::chrono::seconds(2)) {
-      last = now;
-      std::fprintf(stderr, "unisat db check: %s: %lld of %lld pages read (%.0f%%), %.1f s\n", path.c_str(),
-                   static_cast<long long>(read), static_cast<long long>(total),
-                   total > 0 ? 100.0 * static_cast<double>(read) / static_cast<double>(total) : 0.0,
-                   std::chrono::duration<double>(now - t0).count());
-    }
+  // SQLite reports progress between b-trees only (db/integrity.h), so a line every 2 s comes
+  // from a thread of its own, with the pages read as of the last b-tree checked.
+  std::atomic<std::int64_t> read{0}, total{0};
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread ticker;
+  if (!quiet)
+    ticker = std::thread([&] {
+      std::unique_lock lock(m);
+      while (!cv.wait_for(lock, std::chrono::seconds(2), [&] { return done; })) {
+        const std::int64_t n = total, k = read;
+        std::fprintf(stderr, "unisat db check: %s: %lld of %lld pages read as of the last table checked (%.0f%%), %.0f s\n",
+                     path.c_str(), static_cast<long long>(k), static_cast<long long>(n),
+                     n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+    });
+  const db::CheckReport r = db::check_database(path, mode, [&](std::int64_t pages, std::int64_t of) {
+    read = std::min(pages, of);
+    total = of;
     return true;
   });
+  {
+    std::lock_guard lock(m);
+    done = true;
+  }
+  cv.notify_all();
+  if (ticker.joinable()) ticker.join();
   if (!r.ran()) {
     spdlog::error("db check: {}", r.error);
     return 2;

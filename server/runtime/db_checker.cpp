@@ -31,7 +31,7 @@ void DbChecker::start(const std::string& path, db::CheckMode mode) {
 }
 
 void DbChecker::stop() {
-  stop_ = true;
+  cancel_.cancel();
   std::thread t;
   {
     std::lock_guard lock(m_);
@@ -53,14 +53,14 @@ void DbChecker::run(std::string path, db::CheckMode mode) {
       spdlog::info("db check: {} of {} pages read ({:.0f}%)", read, total,
                    total > 0 ? 100.0 * static_cast<double>(read) / static_cast<double>(total) : 0.0);
     }
-    return !stop_.load();
-  });
+    return true;
+  }, &cancel_);
   pages_read_ = r.pages_read;
   if (r.page_count > 0) page_count_ = r.page_count;
   State st = State::Ok;
   if (!r.ran()) {
     st = State::Failed;
-    if (stop_)
+    if (cancel_.cancelled())
       spdlog::info("db check: {}", r.error);
     else
       spdlog::error("db check: could not check: {}", r.error);

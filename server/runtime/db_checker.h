@@ -29,7 +29,7 @@ class DbChecker {
 
   /// Starts the check of `path` on a thread of its own (once).
   void start(const std::string& path, db::CheckMode mode);
-  /// Cancels a check in progress (at SQLite's next progress call) and joins its thread.
+  /// Cancels a check in progress (at once, sqlite3_interrupt) and joins its thread.
   void stop();
 
   State state() const;
@@ -49,7 +49,7 @@ class DbChecker {
   db::CheckMode mode_ = db::CheckMode::Quick;
   db::CheckReport report_;
   std::atomic<std::int64_t> pages_read_{0}, page_count_{0};
-  std::atomic<bool> stop_{false};
+  db::CheckCancel cancel_;
   std::thread thread_;
 };
 

@@ -746,6 +746,28 @@ TEST_CASE("opening a large database reads its header and schema, not its history
     CHECK(s->pages_read() <= 16);
     CHECK(s->mission(copies.back())->ticks == 500);
   }
+  SECTION("a check cancelled from another thread stops inside the table it reads, and says so") {
+    db::CheckCancel cancel;
+    std::atomic<bool> started{false};
+    std::thread canceller([&] {
+      while (!started) std::this_thread::yield();
+      cancel.cancel();
+    });
+    const db::CheckReport c = db::check_database(big.path, db::CheckMode::Full, [&](std::int64_t, std::int64_t) {
+      started = true;  // called once before the first page is read
+      return true;
+    }, &cancel);
+    canceller.join();
+    CHECK(c.error == big.path + ": cancelled");
+    CHECK(c.problems.empty());
+    INFO("pages read before the cancel took: " << c.pages_read << " of " << pages);
+    CHECK(c.pages_read < pages / 2);
+    db::CheckCancel already;
+    already.cancel();
+    const auto d = db::check_database(big.path, db::CheckMode::Quick, {}, &already);
+    CHECK(d.error == big.path + ": cancelled");
+    CHECK(d.pages_read == 0);
+  }
   INFO("pages read to open: small " << small_read << ", big " << big_read << " of " << pages);
   CHECK(big_read >= 1);
   CHECK(big_read <= 8);
