@@ -1,8 +1,11 @@
-// The missions list in a real browser: states, open, re-run, export and delete (confirmed).
+// The missions list in a real browser: states, open, re-run, export and delete (confirmed), and
+// the database's integrity check shown above it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { createShort, openPage, shot, until, withServerAndBrowser } from './harness.mjs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { createShort, openPage, shot, startServer, until, withServerAndBrowser } from './harness.mjs';
 
 const env = withServerAndBrowser();
 
@@ -48,4 +51,38 @@ test('the list shows every mission and its actions work', async () => {
   await page.click(`[data-id="${done.id}"] [data-action=open]`);
   await page.waitForFunction(() => document.body.dataset.screen === 'live');
   assert.deepEqual(errors, []);
+});
+
+test('a database that fails its integrity check is shown above the list, which is still served', async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'unisat-web-corrupt-'));
+  try {
+    const file = join(dir, 'unisat.db');
+    const first = await startServer({ db: file });
+    const m = await createShort(first, { duration: 200, seed: 3, name: 'stored before the damage' });
+    await first.api('POST', `/missions/${m.id}/start`);
+    await until(async () => (await first.api('GET', `/missions/${m.id}`)).state === 'finished', 'finished', 120000);
+    await first.stop();
+    // Two pages of the history overwritten, past the schema: the server starts and checks it.
+    const bytes = readFileSync(file);
+    const at = Math.floor(bytes.length / 4096 * 3 / 4) * 4096;
+    for (let i = at; i < at + 2 * 4096; ++i) bytes[i] = (i * 31 + 7) & 0xff;
+    writeFileSync(file, bytes);
+    const server = await startServer({ db: file, args: ['--db-check', 'full'] });
+    try {
+      const { page, errors } = await openPage(env.browser, `${server.url}/#/missions`);
+      await until(async () => (await page.locator('[data-testid=mission-row]').count()) === 1, 'the stored mission listed');
+      await page.reload();  // the check of a small file ends within the first load or soon after
+      await until(async () => (await page.getAttribute('[data-testid=db-health]', 'data-state')) === 'corrupt', 'the warning', 30000);
+      assert.ok(await page.isVisible('[data-testid=db-health]'));
+      const text = await page.textContent('[data-testid=db-health]');
+      assert.match(text, /^The database failed its integrity check \(full check, \d+ problems?; first: .+\)\. The server serves what it can read/);
+      assert.equal(await page.locator('[data-testid=mission-row]').count(), 1);
+      await shot(page, 'missions-db-corrupt');
+      assert.deepEqual(errors, []);
+    } finally {
+      await server.stop();
+    }
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
 });

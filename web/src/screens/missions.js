@@ -1,6 +1,8 @@
 // The missions screen (#/missions): every mission (all pages of GET /missions), filtered by
 // state, with open, replay, re-run, export and delete per row, and import of a bundle.
-// While the page is visible and a mission is running, the list refreshes every 2 s.
+// While the page is visible and a mission is running, the list refreshes every 2 s. Above the
+// list, the database's integrity check as /readyz reports it: its progress while it runs (every
+// 5 s), and a warning that stays when it found the file corrupt.
 import { el } from '../dom.js';
 import { del, get, post, request } from '../api.js';
 import './missions.css';
@@ -23,6 +25,8 @@ export function mountMissions(root, { query = {} } = {}) {
   const rows = new Map(); // id -> {tr, key}
 
   const banner = el('div', { class: 'error-banner', role: 'alert', 'data-testid': 'missions-error', hidden: true });
+  const dbHealth = el('div', { 'data-testid': 'db-health', hidden: true });
+  let healthTimer = null;
   const info = el('span', { class: 'muted count' });
   const notice = el('span', { class: 'notice', role: 'status', 'data-testid': 'missions-notice' });
   const filter = el('select', { 'aria-label': 'Filter by state', 'data-testid': 'state-filter' },
@@ -45,7 +49,37 @@ export function mountMissions(root, { query = {} } = {}) {
       el('button', { type: 'button', 'data-testid': 'refresh', onclick: () => load() }, 'Refresh'),
       importBtn, fileInput,
       el('a', { class: 'button primary', href: '#/new' }, 'New mission')),
-    banner, table, empty, dialog));
+    dbHealth, banner, table, empty, dialog));
+
+  // The integrity check of the database (/readyz, public): shown while it runs and when it
+  // found a problem; nothing once it passed.
+  async function checkHealth() {
+    healthTimer = null;
+    let ready = null;
+    try {
+      const res = await fetch('/readyz', { headers: { Accept: 'application/json' } });
+      if (res.ok) ready = await res.json();
+    } catch { /* the list's own error says the server is unreachable */ }
+    if (!mounted) return;
+    const check = ready?.db_check ?? {};
+    dbHealth.dataset.state = check.state ?? 'unknown';
+    if (check.state === 'corrupt') {
+      dbHealth.className = 'error-banner';
+      const n = check.problem_count ?? 0;
+      dbHealth.textContent = `The database failed its integrity check (${check.mode} check, ${n} problem${n === 1 ? '' : 's'}`
+        + `${check.problems?.length ? `; first: ${check.problems[0]}` : ''}). The server serves what it can read; `
+        + 'keep a copy of the file and see the server log (unisat db check lists every problem).';
+      dbHealth.hidden = false;
+    } else if (check.state === 'checking') {
+      dbHealth.className = 'muted';
+      dbHealth.textContent = `Checking the database's integrity in the background: ${Math.round(100 * (check.progress ?? 0))}%`
+        + ' (the missions are served meanwhile).';
+      dbHealth.hidden = false;
+      healthTimer = setTimeout(checkHealth, 5000);
+    } else {
+      dbHealth.hidden = true;
+    }
+  }
 
   function showError(text) {
     banner.textContent = text;
@@ -233,9 +267,11 @@ export function mountMissions(root, { query = {} } = {}) {
   }
 
   load();
+  checkHealth();
 
   return () => {
     mounted = false;
+    if (healthTimer) clearTimeout(healthTimer);
     if (timer) clearInterval(timer);
     timer = null;
     document.removeEventListener('visibilitychange', onVisibility);
