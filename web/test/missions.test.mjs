@@ -77,7 +77,6 @@ test('a database that fails its integrity check is shown above the list, which i
       const text = await page.textContent('[data-testid=db-health]');
       assert.match(text, /^The database failed its integrity check \(full check, \d+ problems?; first: .+\)\. The server serves what it can read/);
       assert.equal(await page.locator('[data-testid=mission-row]').count(), 1);
-      await shot(page, 'missions-db-corrupt');
       assert.deepEqual(errors, []);
     } finally {
       await server.stop();
