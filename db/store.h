@@ -181,8 +181,10 @@ class Store {
   /// still holds particle rows (one index seek each).
   std::vector<std::pair<std::string, bool>> missions_oldest_first(const std::vector<std::string>& states) const;
   /// In one transaction, when mission `id` is in one of `states`: deletes the particle rows of
-  /// its earliest `max_ticks` ticks that have any. Its ticks, scans and events stay (a replay
-  /// then draws no clouds for them). done when it has no particle row left.
+  /// its latest `max_ticks` ticks that have any, and empties the cloud lists of the ticks from
+  /// the first of those on (a tick draws the last cloud stored at or before it, so the ticks
+  /// before keep theirs: consistent after every step). Its ticks, scans and events stay (a
+  /// replay then draws no clouds for them). done when it has no particle row left.
   RetentionStep remove_particles_step(const std::string& id, int max_ticks, const std::vector<std::string>& states);
   /// In one transaction, when mission `id` is in one of `states`: deletes its last `max_ticks`
   /// ticks with their scans, particle rows and events and sets missions.ticks to the last

@@ -77,16 +77,20 @@ RetentionStep Store::remove_particles_step(const std::string& id, int max_ticks,
     Db& db = impl_->db;
     allowed = in_states(db, id, states);
     if (!allowed) return;
-    std::optional<int> last;
+    // The latest ticks' rows first: a tick draws, for each label it lists in `clouds`, the last
+    // cloud stored at or before it, so the ticks before a cut keep every row they draw, and
+    // the ticks from the cut on list no cloud once their rows are gone.
+    std::optional<int> from;
     {
       Stmt s = db.stmt(
-          "SELECT max(t) FROM (SELECT DISTINCT t FROM particles WHERE mission_id = ?1 ORDER BY t LIMIT ?2)",
+          "SELECT min(t) FROM (SELECT DISTINCT t FROM particles WHERE mission_id = ?1 ORDER BY t DESC LIMIT ?2)",
           id, std::max(1, max_ticks));
-      if (s.step() && !s.is_null(0)) last = s.i32(0);
+      if (s.step() && !s.is_null(0)) from = s.i32(0);
     }
-    if (last) {
-      db.exec("DELETE FROM particles WHERE mission_id = ?1 AND t <= ?2", id, *last);
+    if (from) {
+      db.exec("DELETE FROM particles WHERE mission_id = ?1 AND t >= ?2", id, *from);
       r.rows = db.changes();
+      db.exec("UPDATE ticks SET clouds = '' WHERE mission_id = ?1 AND t >= ?2 AND clouds != ''", id, *from);
     }
     Stmt left = db.stmt("SELECT EXISTS (SELECT 1 FROM particles WHERE mission_id = ?1)", id);
     r.done = !left.step() || left.i64(0) == 0;

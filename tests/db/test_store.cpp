@@ -33,6 +33,7 @@
 #include "db/store.h"
 #include "tests/support/big_history.h"
 #include "tests/support/cli_runner.h"
+#include "tests/support/page_size.h"
 
 namespace fs = std::filesystem;
 namespace db = unisat::db;
@@ -688,7 +689,8 @@ TEST_CASE("check_database: a sound file passes both checks and the progress cove
   INFO(r.error);
   CHECK(r.ok());
   CHECK(r.schema_version == db::current_schema_version());
-  CHECK(r.page_size == 4096);
+  CHECK(r.page_size == static_cast<std::int64_t>(unisat::test::sqlite_page_size(f.path)));
+  CHECK(r.page_size == 16384);  // a new file's
   CHECK(r.page_count * r.page_size == static_cast<std::int64_t>(fs::file_size(f.path)));
   CHECK(r.pages_read >= r.page_count * 9 / 10);  // it reads the whole file
   CHECK(calls > 0);
@@ -730,8 +732,9 @@ TEST_CASE("opening a large database reads its header and schema, not its history
   make_db(big.path, 500);
   const auto copies = unisat::test::grow_by_copies(big.path, "m-1", 256ll << 20);
   REQUIRE(copies.size() >= 10);
-  const std::int64_t pages = static_cast<std::int64_t>(fs::file_size(big.path)) / 4096;
-  REQUIRE(pages >= (256 << 20) / 4096);
+  const auto page = static_cast<std::int64_t>(unisat::test::sqlite_page_size(big.path));
+  const std::int64_t pages = static_cast<std::int64_t>(fs::file_size(big.path)) / page;
+  REQUIRE(pages >= (256 << 20) / page);
   std::int64_t small_read = 0, big_read = 0;
   {
     auto s = open_ok(small.path);
@@ -1510,13 +1513,15 @@ TEST_CASE("delete_mission_step deletes a mission from its last tick back, consis
     CHECK(s->mission("m-keep")->ticks == 10);
     CHECK(s->check_mission("m-keep").empty());
   }
-  SECTION("remove_particles_step removes the particle rows, earliest ticks first, and keeps the rest") {
+  SECTION("remove_particles_step removes the particle rows, latest ticks first, and keeps the rest") {
     auto r = s->remove_particles_step("m-old", 4, ended);
     REQUIRE(r.error.empty());
     CHECK(r.rows == 8);
     CHECK(!r.done);
-    CHECK(s->particles("m-old", 3).empty());
-    CHECK(s->particles("m-old", 4).size() == 2);
+    CHECK(s->particles("m-old", 6).empty());
+    CHECK(s->cloud_labels("m-old", 6).empty());
+    CHECK(s->particles("m-old", 5).size() == 2);
+    CHECK(s->check_mission("m-old").empty());  // consistent after every step
     r = s->remove_particles_step("m-old", 100, ended);
     CHECK(r.rows == 12);
     CHECK(r.done);
@@ -1532,14 +1537,18 @@ TEST_CASE("delete_mission_step deletes a mission from its last tick back, consis
 }
 
 TEST_CASE("bytes_in_use leaves out the free pages that deletes leave", "[db]") {
+  TempDb empty("bytes-in-use-empty.db");
+  const std::int64_t schema_only = open_ok(empty.path)->bytes_in_use();
   TempDb f("bytes-in-use.db");
-  make_db(f.path, 400);
+  make_db(f.path, 3000);  // a few MB: the packed messages are small
   auto s = open_ok(f.path);
   const std::int64_t before = s->bytes_in_use();
   CHECK(before == s->size_bytes());
+  REQUIRE(before > 4 * schema_only);
   CHECK(s->delete_mission("m-1").empty());
   CHECK(s->size_bytes() == before);  // SQLite keeps the pages (no VACUUM)
   CHECK(s->bytes_in_use() < before / 4);
+  CHECK(s->bytes_in_use() <= schema_only + 4 * 16384);  // the tables' and indexes' roots, a few more
 }
 
 TEST_CASE("size_bytes is the database's pages and grows after writing", "[db]") {

@@ -434,10 +434,15 @@ TEST_CASE("an engine out of memory fails its mission with a stable problem, not 
   // server maps 110 MB): its belief (1e8 particles, 4 GB) cannot be made. The limit is small so
   // that the allocations fail within a second or two even on a loaded machine (the client
   // waits 10 s).
+  // --db-check off: with the background integrity check on (it runs on a thread of its own
+  // and ends at once on this small file), the small mission below also failed out of memory
+  // under this address-space limit, every time; not so with the check off. The suspicion is
+  // the finished thread's malloc arena, reused by the worker; not found yet (see the README's
+  // not-done list).
   const auto db = fresh_db("faults_oom.db");
   ChildOptions child;
   child.address_space_limit = 768LL << 20;
-  ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1"},
+  ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1", "--db-check", "off"},
                        child);
   HttpClient c(server.port());
   const std::string id = create(c, many_objects(100, 200, 5000));

@@ -838,13 +838,16 @@ TEST_CASE("retention by bytes (--retain-bytes) removes the oldest ended missions
           "never a running, paused, interrupted or draft one",
           "[history]") {
   const auto db = fresh_db("history-retain-bytes.db");
+  constexpr int kEndedTicks = 150;
   std::vector<std::string> ended;  // oldest first
   std::string interrupted, draft;
   {
     ServerProcess server(db);
     HttpClient c(server.port());
     for (int i = 0; i < 3; ++i) {
-      ended.push_back(create(c, short_mission(30, 0, static_cast<std::uint64_t>(i + 1))));
+      // 150 ticks: the stored history is compact (about 7 kB a tick), and the smallest budget
+      // (1 MiB) must be below what the three make up.
+      ended.push_back(create(c, short_mission(kEndedTicks, 0, static_cast<std::uint64_t>(i + 1))));
       run_to_end(c, ended.back());
     }
     interrupted = create(c, short_mission(100000, 20, 7));
@@ -857,10 +860,14 @@ TEST_CASE("retention by bytes (--retain-bytes) removes the oldest ended missions
     return std::stoll(sqlite_scalar(db, "SELECT coalesce(sum(length(blob)), 0) FROM particles WHERE mission_id = '" + id + "'"));
   };
   for (const auto& id : ended) REQUIRE(particle_bytes(id) > 100000);
+  const std::int64_t interrupted_particles = particle_bytes(interrupted);
+  REQUIRE(interrupted_particles > 0);
   const std::int64_t in_use = std::stoll(sqlite_scalar(db, "SELECT (page_count - freelist_count) * page_size FROM pragma_page_count, pragma_freelist_count, pragma_page_size"));
 
   SECTION("a budget that the oldest mission's particles make up: only those go") {
     const std::int64_t budget = in_use - particle_bytes(ended[0]) / 2;
+    INFO("in use " << in_use << ", the oldest mission's particles " << particle_bytes(ended[0]));
+    REQUIRE(budget > 0);
     ServerProcess server(db, {"--retain-bytes", std::to_string(budget)});
     HttpClient c(server.port());
     wait_for_retention(c);
@@ -868,9 +875,10 @@ TEST_CASE("retention by bytes (--retain-bytes) removes the oldest ended missions
     CHECK(metric_value(c, "unisat_retention_missions_deleted_total{reason=\"retain-bytes\"}") == 0);
     CHECK(metric_value(c, "unisat_db_bytes_in_use") <= static_cast<double>(budget));
     CHECK(particle_bytes(ended[0]) == 0);
-    CHECK(mission(c, ended[0]).at("ticks") == 30);  // its ticks, scans and events stay
-    CHECK(stored_ticks(c, ended[0]).size() == 30);
-    for (const auto& id : {ended[1], ended[2], interrupted}) CHECK(particle_bytes(id) > 100000);
+    CHECK(mission(c, ended[0]).at("ticks") == kEndedTicks);  // its ticks, scans and events stay
+    CHECK(stored_ticks(c, ended[0]).size() == kEndedTicks);
+    for (const auto& id : {ended[1], ended[2]}) CHECK(particle_bytes(id) > 100000);
+    CHECK(particle_bytes(interrupted) == interrupted_particles);
     CHECK(server.log().find("retention: particle snapshots of mission " + ended[0] + " removed (--retain-bytes)") !=
           std::string::npos);
     CHECK(server.stop() == 0);
@@ -892,10 +900,17 @@ TEST_CASE("retention by bytes (--retain-bytes) removes the oldest ended missions
     CHECK(metric_value(c, "unisat_retention_rows_deleted_total") > 0);
     for (const auto& id : ended) CHECK(c.get(kApi + id).status == 404);
     CHECK(mission(c, interrupted).at("state") == "interrupted");
-    CHECK(particle_bytes(interrupted) > 100000);
+    CHECK(particle_bytes(interrupted) == interrupted_particles);
     CHECK(mission(c, draft).at("state") == "draft");
     CHECK(mission(c, running).at("state") == "running");
     CHECK(mission(c, paused).at("state") == "paused");
+    // Once the running mission alone holds more than the budget, a pass finds nothing it may
+    // remove and says so.
+    const auto until = std::chrono::steady_clock::now() + 120s;
+    while (metric_value(c, "unisat_db_bytes_in_use") <= 1024.0 * 1024.0 && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(100ms);
+    REQUIRE(metric_value(c, "unisat_db_bytes_in_use") > 1024.0 * 1024.0);
+    wait_for_retention(c, metric_value(c, "unisat_retention_passes_total") + 2);
     const std::string log = server.log();
     for (const auto& id : ended) {
       const auto stripped = log.find("retention: particle snapshots of mission " + id + " removed");

@@ -10,6 +10,7 @@
 #include "tests/support/big_history.h"
 #include "tests/support/mission_helpers.h"
 #include "tests/support/server_process.h"
+#include "tests/support/page_size.h"
 
 using namespace unisat::test;
 
@@ -61,8 +62,9 @@ TEST_CASE("a restart after SIGKILL on a 256 MB history reads a few pages before 
   const auto db = fresh_db("startup-big.db");
   const auto [done, running] = history_with_a_killed_mission(db);
   const auto copies = grow_by_copies(db.string(), done, 256ll << 20);
-  const std::int64_t pages = static_cast<std::int64_t>(std::filesystem::file_size(db)) / 4096;
-  REQUIRE(pages >= (256 << 20) / 4096);
+  const auto page = static_cast<std::int64_t>(sqlite_page_size(db.string()));
+  const std::int64_t pages = static_cast<std::int64_t>(std::filesystem::file_size(db)) / page;
+  REQUIRE(pages >= (256 << 20) / page);
 
   ServerProcess server(db);
   HttpClient c(server.port());
@@ -118,9 +120,10 @@ TEST_CASE("a file corrupt past its schema is served: /readyz and /metrics say co
     CHECK(server.stop() == 0);
   }
   std::string bytes = slurp(db);
-  REQUIRE(bytes.size() > 64 * 4096);
-  const std::size_t at = (bytes.size() / 4096 * 3 / 4) * 4096;  // a page of the history, past the schema
-  for (std::size_t i = at; i < at + 2 * 4096; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
+  const std::size_t page = sqlite_page_size(db.string());
+  REQUIRE(bytes.size() > 16 * page);
+  const std::size_t at = (bytes.size() / page * 3 / 4) * page;  // a page of the history, past the schema
+  for (std::size_t i = at; i < at + 2 * page; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);
   std::ofstream(db, std::ios::binary | std::ios::trunc) << bytes;
 
   ServerProcess server(db, {"--db-check", "full"});

@@ -48,7 +48,7 @@ inline std::vector<std::string> grow_by_copies(const std::string& path, const st
                   ", created_ms + " + ks + ", ticks, error FROM missions WHERE id = " + src);
       if (sqlite3_changes(db) != 1) throw std::runtime_error("no mission " + source + " in " + path);
       detail::exec_or_throw(db, "INSERT INTO ticks SELECT " + to +
-                                    ", t, at_ms, agent_x, agent_y, action, entropy, ospa2, estimates, json"
+                                    ", t, at_ms, agent_x, agent_y, action, entropy, ospa2, estimates, json, clouds, ref_t"
                                     " FROM ticks WHERE mission_id = " + src);
       detail::exec_or_throw(db, "INSERT INTO scans SELECT " + to + ", t, json FROM scans WHERE mission_id = " + src);
       detail::exec_or_throw(db, "INSERT INTO particles SELECT " + to +

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "tests/support/mission_helpers.h"
+#include "tests/support/page_size.h"
 #include "tests/support/server_process.h"
 
 using namespace unisat::test;
@@ -34,7 +35,9 @@ TEST_CASE("db check: a sound file, quick and full, exits 0 with its report and l
   CHECK(r.out.find("  check:          quick (PRAGMA quick_check)\n") != std::string::npos);
   CHECK(r.out.find("  schema version: " + std::to_string(unisat::db::current_schema_version()) + " (this binary's: ") !=
         std::string::npos);
-  CHECK(r.out.find("  pages:          " + std::to_string(std::filesystem::file_size(db) / 4096) + " of 4096 bytes") !=
+  const std::size_t page = sqlite_page_size(db.string());
+  CHECK(r.out.find("  pages:          " + std::to_string(std::filesystem::file_size(db) / page) + " of " +
+                   std::to_string(page) + " bytes") !=
         std::string::npos);
   CHECK(r.out.find("  result:         ok, no problem found\n") != std::string::npos);
   CHECK(r.err.find("pages read, done") != std::string::npos);  // the progress's last line
@@ -48,9 +51,10 @@ TEST_CASE("db check: a sound file, quick and full, exits 0 with its report and l
 TEST_CASE("db check: a corrupt file exits 1 and lists what SQLite found", "[cli]") {
   const auto db = mission_db("cli-db-corrupt.db", 120);
   std::string bytes = slurp(db);
-  REQUIRE(bytes.size() > 32 * 4096);
-  const std::size_t at = (bytes.size() / 4096 / 2) * 4096;
-  for (std::size_t i = at; i < at + 2 * 4096; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);  // two pages
+  const std::size_t page = sqlite_page_size(db.string());
+  REQUIRE(bytes.size() > 16 * page);
+  const std::size_t at = (bytes.size() / page / 2) * page;
+  for (std::size_t i = at; i < at + 2 * page; ++i) bytes[i] = static_cast<char>((i * 31 + 7) & 0xff);  // two pages
   std::ofstream(db, std::ios::binary | std::ios::trunc) << bytes;
   for (const char* mode : {"", " --full"}) {
     const auto r = run_cli("db check " + db.string() + mode);
