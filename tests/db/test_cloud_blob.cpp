@@ -8,21 +8,11 @@
 
 #include "db/cloud_blob.h"
 #include "db/packed_text.h"
+#include "tests/support/float_cloud.h"
 
 using namespace unisat::db;
 
 namespace {
-
-std::string floats(const std::vector<CloudPoint>& pts) {
-  std::string b;
-  for (const auto& p : pts)
-    for (float f : {p.x, p.y, p.w}) {
-      char c[4];
-      std::memcpy(c, &f, 4);
-      b.append(c, 4);
-    }
-  return b;
-}
 
 /// A cloud of n points about (cx, cy), spread `s` metres, weights uneven and summing to 1.
 std::vector<CloudPoint> cloud(std::mt19937& rng, int n, double cx, double cy, double s) {
@@ -43,7 +33,7 @@ std::vector<CloudPoint> cloud(std::mt19937& rng, int n, double cx, double cy, do
 TEST_CASE("a stored cloud is its box and 6 bytes a point, every position within half a step", "[cloud_blob]") {
   std::mt19937 rng(33);
   const auto pts = cloud(rng, 256, 300, 900, 60);
-  const std::string stored = quantise_cloud(floats(pts), 256);
+  const std::string stored = quantise_cloud(unisat::test::float_blob(pts), 256);
   REQUIRE(stored.size() == 20 + 6 * 256);
   REQUIRE(stored.size() == stored_cloud_bytes(256));
   float x0 = pts[0].x, x1 = pts[0].x, y0 = pts[0].y, y1 = pts[0].y, w1 = 0;
@@ -65,17 +55,17 @@ TEST_CASE("a stored cloud is its box and 6 bytes a point, every position within 
   // The box's corners come back exactly; float_cloud is decode_cloud as float32 triples.
   CHECK(std::count_if(back.begin(), back.end(), [&](const CloudPoint& p) { return p.x == x0; }) >= 1);
   CHECK(std::count_if(back.begin(), back.end(), [&](const CloudPoint& p) { return p.y == y1; }) >= 1);
-  CHECK(float_cloud(stored, 256) == floats(back));
+  CHECK(float_cloud(stored, 256) == unisat::test::float_blob(back));
 }
 
 TEST_CASE("a cloud of one point, of equal weights, and blobs of the wrong size", "[cloud_blob]") {
-  const std::string one = quantise_cloud(floats({{12.5f, -3.25f, 1.0f}}), 1);
+  const std::string one = quantise_cloud(unisat::test::float_blob({{12.5f, -3.25f, 1.0f}}), 1);
   const auto p = decode_cloud(one, 1);
   REQUIRE(p.size() == 1);
   CHECK(p[0].x == 12.5f);
   CHECK(p[0].y == -3.25f);
   CHECK(p[0].w == 1.0f);
-  const std::string even = quantise_cloud(floats({{0, 0, 0.25f}, {1, 1, 0.25f}, {2, 0, 0.25f}, {3, 1, 0.25f}}), 4);
+  const std::string even = quantise_cloud(unisat::test::float_blob({{0, 0, 0.25f}, {1, 1, 0.25f}, {2, 0, 0.25f}, {3, 1, 0.25f}}), 4);
   for (const auto& q : decode_cloud(even, 4)) CHECK(q.w == 0.25f);
   CHECK(quantise_cloud(std::string(11, '\0'), 1).empty());
   CHECK(decode_cloud(one, 2).empty());
@@ -98,7 +88,7 @@ TEST_CASE("the thinner stores a cloud when it is new, back, resized or moved, an
       p.x = static_cast<float>(p.x + walk(rng));
       p.y = static_cast<float>(p.y + walk(rng));
     }
-    const auto kept = thinner.keep(t, {TickCloud{"c0:1", 256, floats(pts)}});
+    const auto kept = thinner.keep(t, {TickCloud{"c0:1", 256, unisat::test::float_blob(pts)}});
     if (t == 0) REQUIRE(kept.size() == 1);
     if (!kept.empty()) {
       ++stored;
@@ -121,7 +111,7 @@ TEST_CASE("the thinner stores a cloud when it is new, back, resized or moved, an
 
   // New labels, a label back after a tick without it, another size, a jump: all stored.
   CloudThinner th;
-  const std::string a = floats(pts);
+  const std::string a = unisat::test::float_blob(pts);
   CHECK(th.keep(0, {{"a", 256, a}, {"b", 256, a}}).size() == 2);
   CHECK(th.keep(1, {{"a", 256, a}, {"b", 256, a}}).empty());
   CHECK(th.keep(2, {{"a", 256, a}}).empty());  // b is gone
@@ -130,17 +120,17 @@ TEST_CASE("the thinner stores a cloud when it is new, back, resized or moved, an
   CHECK(back[0].label == "b");
   auto fewer = pts;
   fewer.pop_back();
-  CHECK(th.keep(4, {{"a", 255, floats(fewer)}, {"b", 256, a}}).size() == 1);
+  CHECK(th.keep(4, {{"a", 255, unisat::test::float_blob(fewer)}, {"b", 256, a}}).size() == 1);
   auto jumped = pts;
   jumped[17].x += static_cast<float>(tol.max_m + 0.5);
-  const auto moved = th.keep(5, {{"a", 255, floats(fewer)}, {"b", 256, floats(jumped)}});
+  const auto moved = th.keep(5, {{"a", 255, unisat::test::float_blob(fewer)}, {"b", 256, unisat::test::float_blob(jumped)}});
   REQUIRE(moved.size() == 1);
   CHECK(moved[0].label == "b");
   auto reweighed = jumped;
   reweighed[3].w *= 1.5f;
-  CHECK(th.keep(6, {{"a", 255, floats(fewer)}, {"b", 256, floats(reweighed)}}).size() == 1);
+  CHECK(th.keep(6, {{"a", 255, unisat::test::float_blob(fewer)}, {"b", 256, unisat::test::float_blob(reweighed)}}).size() == 1);
   // A skipped tick (a live mission's t may jump): stored again.
-  CHECK(th.keep(8, {{"a", 255, floats(fewer)}, {"b", 256, floats(reweighed)}}).size() == 2);
+  CHECK(th.keep(8, {{"a", 255, unisat::test::float_blob(fewer)}, {"b", 256, unisat::test::float_blob(reweighed)}}).size() == 2);
 }
 
 TEST_CASE("a packed tick message unpacks to the same text, and a broken one is refused", "[cloud_blob]") {

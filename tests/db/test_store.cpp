@@ -33,6 +33,7 @@
 #include "db/store.h"
 #include "tests/support/big_history.h"
 #include "tests/support/cli_runner.h"
+#include "tests/support/float_cloud.h"
 #include "tests/support/page_size.h"
 
 namespace fs = std::filesystem;
@@ -1775,16 +1776,7 @@ TEST_CASE("migration 2: the missions stored before flew the paper's planner, now
 
 namespace {
 
-std::string float_blob(const std::vector<db::CloudPoint>& pts) {
-  std::string b;
-  for (const auto& p : pts)
-    for (float f : {p.x, p.y, p.w}) {
-      char c[4];
-      std::memcpy(c, &f, 4);
-      b.append(c, 4);
-    }
-  return b;
-}
+using unisat::test::float_blob;
 
 }  // namespace
 
