@@ -30,12 +30,17 @@ RetentionStep refused_step() {
   return r;
 }
 
-/// The first t of the mission's latest `max_ticks` distinct t in `table` (ticks or particles),
-/// or nothing when it has none: a step removes everything from it on.
-std::optional<int> latest_cut(Db& db, const std::string& table, const std::string& id, int max_ticks) {
-  const std::string sql =
-      "SELECT min(t) FROM (SELECT DISTINCT t FROM " + table + " WHERE mission_id = ?1 ORDER BY t DESC LIMIT ?2)";
-  Stmt s = db.stmt(sql.c_str(), id, std::max(1, max_ticks));
+/// Where retention's step cuts a mission: the first t of its latest `max_ticks` distinct t in
+/// the ticks or in the particle rows, or nothing when there are none; a step removes
+/// everything from it on.
+enum class CutOf { Ticks, Particles };
+std::optional<int> latest_cut(Db& db, CutOf of, const std::string& id, int max_ticks) {
+  Stmt s = of == CutOf::Ticks
+               ? db.stmt("SELECT min(t) FROM (SELECT t FROM ticks WHERE mission_id = ?1 ORDER BY t DESC LIMIT ?2)",
+                         id, std::max(1, max_ticks))
+               : db.stmt("SELECT min(t) FROM (SELECT DISTINCT t FROM particles WHERE mission_id = ?1 "
+                         "ORDER BY t DESC LIMIT ?2)",
+                         id, std::max(1, max_ticks));
   if (s.step() && !s.is_null(0)) return s.i32(0);
   return std::nullopt;
 }
@@ -90,7 +95,7 @@ RetentionStep Store::remove_particles_step(const std::string& id, int max_ticks,
     // The latest ticks' rows first: a tick draws, for each label it lists in `clouds`, the last
     // cloud stored at or before it, so the ticks before a cut keep every row they draw, and
     // the ticks from the cut on list no cloud once their rows are gone.
-    const std::optional<int> from = latest_cut(db, "particles", id, max_ticks);
+    const std::optional<int> from = latest_cut(db, CutOf::Particles, id, max_ticks);
     if (from) {
       db.exec("DELETE FROM particles WHERE mission_id = ?1 AND t >= ?2", id, *from);
       r.rows = db.changes();
@@ -113,7 +118,7 @@ RetentionStep Store::delete_mission_step(const std::string& id, int max_ticks,
     allowed = in_states(db, id, states);
     if (!allowed) return;
     // The smallest t of the last max_ticks ticks: everything from it on goes.
-    const std::optional<int> from = latest_cut(db, "ticks", id, max_ticks);
+    const std::optional<int> from = latest_cut(db, CutOf::Ticks, id, max_ticks);
     std::optional<int> first;
     {
       Stmt s = db.stmt("SELECT t FROM ticks WHERE mission_id = ?1 ORDER BY t LIMIT 1", id);
