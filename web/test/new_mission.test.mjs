@@ -116,6 +116,9 @@ test('a mission drawn on the map is refused with a field error, then created, st
 test('a built-in scenario starts with one click', async () => {
   const { page, errors } = await openPage(env.browser, `${env.server.url}/#/new?scenario=bimodal`);
   await page.waitForSelector('.new-mission[data-scenario=bimodal]');
+  // The editor's test hook comes once the map has its size (map.ready), which can be after the
+  // scenario is loaded: seen once in a clean-clone run.
+  await page.waitForFunction(() => window.__unisatEditor !== undefined);
   assert.ok((await page.evaluate(() => window.__unisatEditor.clusters().length)) > 0, 'its clusters are on the map');
   await page.click('[data-testid=scenario-start]');
   await page.waitForFunction(() => document.body.dataset.screen === 'live');
