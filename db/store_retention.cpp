@@ -24,9 +24,22 @@ bool in_states(Db& db, const std::string& id, const std::vector<std::string>& st
   return std::find(states.begin(), states.end(), state) != states.end();
 }
 
-RetentionStep refused_step() {
+/// One retention step in one transaction of `impl`'s, only while mission `id` is in one of
+/// `states`: `body(db, step)` removes and counts; refused, with nothing written, otherwise.
+template <class Impl, class Body>
+RetentionStep step_in_states(Impl& impl, const std::string& id, const std::vector<std::string>& states, Body body) {
   RetentionStep r;
-  r.refused = true;
+  bool allowed = true;
+  r.error = impl.write([&] {
+    allowed = in_states(impl.db, id, states);
+    if (allowed) body(impl.db, r);
+  });
+  if (!r.error.empty()) return RetentionStep{r.error, 0, false, false};
+  if (!allowed) {
+    RetentionStep refused;
+    refused.refused = true;
+    return refused;
+  }
   return r;
 }
 
@@ -86,12 +99,7 @@ std::vector<std::pair<std::string, bool>> Store::missions_oldest_first(const std
 
 RetentionStep Store::remove_particles_step(const std::string& id, int max_ticks,
                                            const std::vector<std::string>& states) {
-  RetentionStep r;
-  bool allowed = true;
-  r.error = impl_->write([&] {
-    Db& db = impl_->db;
-    allowed = in_states(db, id, states);
-    if (!allowed) return;
+  return step_in_states(*impl_, id, states, [&](Db& db, RetentionStep& r) {
     // The latest ticks' rows first: a tick draws, for each label it lists in `clouds`, the last
     // cloud stored at or before it, so the ticks before a cut keep every row they draw, and
     // the ticks from the cut on list no cloud once their rows are gone.
@@ -104,19 +112,11 @@ RetentionStep Store::remove_particles_step(const std::string& id, int max_ticks,
     Stmt left = db.stmt("SELECT EXISTS (SELECT 1 FROM particles WHERE mission_id = ?1)", id);
     r.done = !left.step() || left.i64(0) == 0;
   });
-  if (!r.error.empty()) return RetentionStep{r.error, 0, false, false};
-  if (!allowed) return refused_step();
-  return r;
 }
 
 RetentionStep Store::delete_mission_step(const std::string& id, int max_ticks,
                                          const std::vector<std::string>& states) {
-  RetentionStep r;
-  bool allowed = true;
-  r.error = impl_->write([&] {
-    Db& db = impl_->db;
-    allowed = in_states(db, id, states);
-    if (!allowed) return;
+  return step_in_states(*impl_, id, states, [&](Db& db, RetentionStep& r) {
     // The smallest t of the last max_ticks ticks: everything from it on goes.
     const std::optional<int> from = latest_cut(db, CutOf::Ticks, id, max_ticks);
     std::optional<int> first;
@@ -145,9 +145,6 @@ RetentionStep Store::delete_mission_step(const std::string& id, int max_ticks,
     db.exec("UPDATE missions SET ticks = ?2 WHERE id = ?1", id, ticks);
     r.rows = rows;
   });
-  if (!r.error.empty()) return RetentionStep{r.error, 0, false, false};
-  if (!allowed) return refused_step();
-  return r;
 }
 
 }  // namespace unisat::db
