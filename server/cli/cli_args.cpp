@@ -45,4 +45,13 @@ std::optional<unsigned long long> parse_seed(const std::string& s) {
   return v;
 }
 
+std::optional<std::string> read_seed(const Args& args, std::uint64_t& seed) {
+  const auto s = args.get("--seed");
+  if (!s) return std::nullopt;
+  const auto v = parse_seed(*s);
+  if (!v) return "--seed must be a non-negative integer, got '" + *s + "'";
+  seed = *v;
+  return std::nullopt;
+}
+
 }  // namespace unisat::cli

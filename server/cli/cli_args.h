@@ -2,6 +2,7 @@
 // switches, with unknown flags and missing values reported as errors.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -33,5 +34,9 @@ int usage_error(const char* command, const char* usage, const std::string& msg);
 
 /// Parses a non-negative integer seed; nullopt when the text is not one.
 std::optional<unsigned long long> parse_seed(const std::string& s);
+
+/// Reads `--seed` into `seed` when it is given (`seed` is left as it is otherwise); the error
+/// message when its text is not a non-negative integer.
+std::optional<std::string> read_seed(const Args& args, std::uint64_t& seed);
 
 }  // namespace unisat::cli

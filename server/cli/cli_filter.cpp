@@ -58,12 +58,8 @@ int run_filter(const std::vector<std::string>& argv) {
   const auto scans_path = args->get("--scans");
   if (!mission_path) return fail("--mission is required");
   if (!scans_path) return fail("--scans is required");
-  unsigned long long seed = 1;
-  if (auto s = args->get("--seed")) {
-    auto v = parse_seed(*s);
-    if (!v) return fail("--seed must be a non-negative integer, got '" + *s + "'");
-    seed = *v;
-  }
+  std::uint64_t seed = 1;
+  if (auto e = read_seed(*args, seed)) return fail(*e);
   const std::string format = args->get("--format").value_or("json");
   if (format != "json" && format != "summary") return fail("--format must be json or summary");
 

@@ -38,11 +38,7 @@ int run_sense(const std::vector<std::string>& argv) {
   const auto scen = args->get("--scenario");
   if (!scen) return fail("--scenario is required");
   SimulationSetup setup;
-  if (auto s = args->get("--seed")) {
-    auto v = parse_seed(*s);
-    if (!v) return fail("--seed must be a non-negative integer, got '" + *s + "'");
-    setup.seed = *v;
-  }
+  if (auto e = read_seed(*args, setup.seed)) return fail(*e);
   auto loaded = api::load_scenario(*scen);
   if (auto* e = std::get_if<std::string>(&loaded)) return fail(*e);
   setup.scenario = std::get<Scenario>(loaded);

@@ -46,11 +46,7 @@ int run_simulate(const std::vector<std::string>& argv) {
   if (!scen) return fail("--scenario is required");
   SimulationSetup setup;
   setup.planner = args->get("--planner").value_or("unisat");
-  if (auto s = args->get("--seed")) {
-    auto v = parse_seed(*s);
-    if (!v) return fail("--seed must be a non-negative integer, got '" + *s + "'");
-    setup.seed = *v;
-  }
+  if (auto e = read_seed(*args, setup.seed)) return fail(*e);
   const std::string tracks = args->get("--ospa-tracks").value_or("all");
   if (tracks != "found" && tracks != "all") return fail("--ospa-tracks must be found or all, got '" + tracks + "'");
   setup.ospa_tracks = tracks == "all" ? OspaTracks::All : OspaTracks::Found;
