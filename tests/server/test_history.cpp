@@ -127,6 +127,15 @@ void run_to_end(HttpClient& c, const std::string& id) {
   REQUIRE(m.at("state") == "finished");
 }
 
+/// Resumes an interrupted mission at speed 0 and waits until it has finished.
+void resume_to_end(HttpClient& c, const std::string& id) {
+  REQUIRE(mission(c, id).at("state") == "interrupted");
+  const auto resumed = c.post(kApi + id + "/resume", R"({"speed": 0})");
+  INFO(resumed.body);
+  REQUIRE(resumed.status == 200);
+  CHECK(wait_for(c, id, [](const json& j) { return !in_state(j, "running"); }, 120s).at("state") == "finished");
+}
+
 /// The value of the /metrics line that starts with `name` and a space (labels included in
 /// `name`), -1 when absent.
 double metric_value(HttpClient& c, const std::string& name) {
@@ -445,11 +454,7 @@ TEST_CASE("a mission interrupted on a build before the compact history resumes o
 
   ServerProcess server(db);
   HttpClient c(server.port());
-  REQUIRE(mission(c, sim).at("state") == "interrupted");
-  const auto resumed = c.post(kApi + sim + "/resume", R"({"speed": 0})");
-  INFO(resumed.body);
-  REQUIRE(resumed.status == 200);
-  CHECK(wait_for(c, sim, [](const json& j) { return !in_state(j, "running"); }, 120s).at("state") == "finished");
+  resume_to_end(c, sim);
   const std::string ref = create(c, short_mission(40, 0, 31));
   run_to_end(c, ref);
   const auto a = stored_ticks(c, sim), b = stored_ticks(c, ref);
@@ -1065,11 +1070,7 @@ TEST_CASE("a two-agent mission resumes after SIGKILL and replays byte for byte l
   CHECK(stored_problems(db).empty());
   ServerProcess server(db);
   HttpClient c(server.port());
-  REQUIRE(mission(c, sim).at("state") == "interrupted");
-  const auto resumed = c.post(kApi + sim + "/resume", R"({"speed": 0})");
-  INFO(resumed.body);
-  REQUIRE(resumed.status == 200);
-  CHECK(wait_for(c, sim, [](const json& j) { return !in_state(j, "running"); }, 120s).at("state") == "finished");
+  resume_to_end(c, sim);
   const std::string ref = create(c, team_mission(short_mission(40, 0, 41)));
   run_to_end(c, ref);
   const auto a = stored_ticks(c, sim), b = stored_ticks(c, ref);
