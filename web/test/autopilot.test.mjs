@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { openPage, shot, until, withServerAndBrowser } from './harness.mjs';
+import { openPage, shot, stopProcess, until, withServerAndBrowser } from './harness.mjs';
 import { enuFrame } from '../src/geo/enu.js';
 import { SimAutopilot } from '../../server/mavlink/sim/autopilot.mjs';
 
@@ -44,11 +44,7 @@ const env = withServerAndBrowser({}, async (server) => {
 });
 after(async () => {
   await sim?.stop();
-  if (bridge && bridge.exitCode === null) {
-    const done = new Promise((r) => bridge.on('exit', r));
-    bridge.kill('SIGTERM');
-    await done;
-  }
+  if (bridge) await stopProcess(bridge);
 });
 
 const rowState = (page, agent) => page.$eval(`[data-testid=autopilot-row][data-agent=${agent}]`, (r) => ({

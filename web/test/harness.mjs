@@ -15,6 +15,14 @@ const env = (name) => {
   return v;
 };
 
+// Sends SIGTERM to a child process that is still running and waits until it has exited.
+export async function stopProcess(proc) {
+  if (proc.exitCode !== null) return;
+  const done = new Promise((r) => proc.on('exit', r));
+  proc.kill('SIGTERM');
+  await done;
+}
+
 // Starts a server; resolves when it printed its URL. opts.tokens: [{name, token, role}];
 // opts.db: a database file of the caller's, kept when the server stops (so that another server
 // can be started on it), instead of a fresh one in a folder of its own.
@@ -60,11 +68,7 @@ export async function startServer(opts = {}) {
     api,
     log: () => log,
     async stop() {
-      if (proc.exitCode === null) {
-        const done = new Promise((r) => proc.on('exit', r));
-        proc.kill('SIGTERM');
-        await done;
-      }
+      await stopProcess(proc);
       rmSync(dir, { recursive: true, force: true });
     },
   };

@@ -8,7 +8,7 @@ import { createInterface } from 'node:readline';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { enuFrame } from '../../../web/src/geo/enu.js';
-import { startServer } from '../../../web/test/harness.mjs';
+import { startServer, stopProcess } from '../../../web/test/harness.mjs';
 import { SimAutopilot } from '../sim/autopilot.mjs';
 
 export { startServer, SimAutopilot, enuFrame };
@@ -67,13 +67,7 @@ export function startBridge(server, mission) {
   proc.stderr.on('data', (d) => { log += d; });
   return {
     log: () => log,
-    async stop() {
-      if (proc.exitCode === null) {
-        const done = new Promise((r) => proc.on('exit', r));
-        proc.kill('SIGTERM');
-        await done;
-      }
-    },
+    stop: () => stopProcess(proc),
   };
 }
 
