@@ -2,6 +2,7 @@
 add_library(unisat_engine
   belief/adaptive_birth.cpp
   belief/association.cpp
+  belief/birth_places.cpp
   belief/belief_init.cpp
   belief/entropy.cpp
   belief/estimator.cpp

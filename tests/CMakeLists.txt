@@ -53,6 +53,7 @@ endfunction()
 
 foreach(t
     engine/belief/test_adaptive_birth
+    engine/belief/test_birth_places
     engine/belief/test_association
     engine/belief/test_belief_init
     engine/belief/test_entropy

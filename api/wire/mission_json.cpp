@@ -194,10 +194,12 @@ Mission read_mission(const json& j, const std::vector<std::string>& extra) {
   o.opt("prior_survival", m.prior_survival, num);
   o.opt("sensor", m.sensor, sensor_params);
   o.opt("birth", m.birth, [](const json& v, const std::string& p) {
-    Object s(v, p, {"enabled", "rule", "r_b", "lambda_b", "sigma"});
+    Object s(v, p, {"enabled", "rule", "places", "learn_places", "r_b", "lambda_b", "sigma"});
     BirthParams r;
     s.opt("enabled", r.enabled, boolean);
     s.opt("rule", r.rule, choice(kBirthRuleNames));
+    s.opt("places", r.places_m, [](const json& b, const std::string& bp) { return list(b, bp, BirthParams::kMaxPlaces, vec2); });
+    s.opt("learn_places", r.learn_places, boolean);
     s.opt("r_b", r.r_b, num);
     s.opt("lambda_b", r.lambda_b, num);
     s.opt("sigma", r.sigma_m, num);
@@ -364,6 +366,8 @@ json mission_to_json(const Mission& m) {
   json clusters = clusters_to_json(m.prior.clusters);
   const auto& s = m.sensor;
   const auto& f = m.filter;
+  json birth_places = json::array();
+  for (const Vec2& p : m.birth.places_m) birth_places.push_back(vec2_json(p));
   json j{
       {"name", m.name},
       {"workspace", workspace_json(m.workspace)},
@@ -375,6 +379,8 @@ json mission_to_json(const Mission& m) {
       {"birth",
        {{"enabled", m.birth.enabled},
         {"rule", name_of(kBirthRuleNames, m.birth.rule)},
+        {"places", birth_places},
+        {"learn_places", m.birth.learn_places},
         {"r_b", m.birth.r_b},
         {"lambda_b", m.birth.lambda_b},
         {"sigma", m.birth.sigma_m}}},

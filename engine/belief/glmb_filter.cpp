@@ -189,6 +189,7 @@ GlmbFilter::GlmbFilter(const Mission& mission, std::uint64_t seed)
     : mission_(mission), motion_(mission.motion), rng_(seed) {
   assert(!mission.validate());
   for (int i = 0; i < mission_.team_size(); ++i) sensors_.emplace_back(mission_.sensor_of(i));
+  for (const Vec2& p : mission_.birth.places_m) places_.push_back(BirthPlace{p, 0, true});
   init_ = initialise_belief(mission_.prior, mission_.filter, motion_, rng_);
   glmb_ = std::move(init_.glmb);
   init_.glmb = FactoredGlmb{};  // the summary keeps only the figures
@@ -198,6 +199,7 @@ GlmbFilter::GlmbFilter(const Mission& mission, FactoredGlmb belief, std::uint64_
     : mission_(mission), motion_(mission.motion), rng_(seed), glmb_(std::move(belief)) {
   assert(!mission.validate());
   for (int i = 0; i < mission_.team_size(); ++i) sensors_.emplace_back(mission_.sensor_of(i));
+  for (const Vec2& p : mission_.birth.places_m) places_.push_back(BirthPlace{p, 0, true});
 }
 
 namespace {
@@ -235,11 +237,14 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     belief_before = glmb_;
     births_before = births_;
   }
+  const std::size_t pending = births_.size();
+  if (mission_.birth.enabled && !places_.empty()) add_place_births(ts.scans.front());
   const auto restore = [&] {
     if (belief_before) {
       glmb_ = std::move(*belief_before);
       births_ = std::move(births_before);
     }
+    births_.resize(pending);  // without the place candidates
     rng_ = rng_before;
   };
   std::vector<BirthCandidate> next;
@@ -260,6 +265,8 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     restore();
     throw;
   }
+  if (mission_.birth.enabled && mission_.birth.learn_places) learn_places(births_);
+  next_birth_index_ = offset;
   // The candidates' existences, over the whole tick's measurements (adaptive_birth.h); the
   // negligible ones are dropped.
   const std::vector<double> r_b = birth_existence(mission_.birth, unexplained);
@@ -282,6 +289,57 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     summary->groups = tally.groups;
   }
   return std::nullopt;
+}
+
+double GlmbFilter::birth_sigma(const SensorModel& sensor) const {
+  return mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
+}
+
+void GlmbFilter::add_place_births(const Scan& scan) {
+  const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
+  const double sb = birth_sigma(sensor);
+  const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
+  offered_places_.clear();
+  for (std::size_t i = 0; i < places_.size(); ++i) {
+    const Vec2& at = places_[i].at_m;
+    if (sensor.p_d(scan.agent_m, at.x(), at.y()) <= 0.0) continue;
+    const double r = places_[i].existence(mission_.birth.r_b);
+    BirthCandidate bc;
+    // After the labels of the last tick's detections: b<t>:<detections + i>.
+    bc.label = Label::birth(glmb_.t, next_birth_index_ + static_cast<int>(i));
+    bc.density.mean << at.x(), at.y(), 0.0, 0.0;
+    bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
+    bc.log_r = std::log(r);
+    births_.push_back(bc);
+    offered_places_.push_back(i);
+  }
+}
+
+void GlmbFilter::learn_places(const std::vector<BirthCandidate>& used) {
+  for (std::size_t i : offered_places_) ++places_[i].scans_seen;
+  // The existence of every birth label of the belief: the weight of the hypotheses holding it.
+  std::map<Label, double> r;
+  for (const Glmb& f : glmb_.factors)
+    for (const Hypothesis& h : f.hyps)
+      for (int i : h.tracks)
+        if (const Label& l = f.tracks[static_cast<std::size_t>(i)].label; l.kind == Label::Kind::Birth)
+          r[l] += std::exp(h.log_w);
+  const double sb = birth_sigma(sensors_.front());
+  // Two starts of one place, each a measurement, differ by the gate's bound at most.
+  const double merge_m = std::sqrt(2.0 * gate_d2_of(mission_.filter.gate)) * sb;
+  for (const auto& [label, existence] : r) {
+    auto it = origins_.find(label);
+    if (it == origins_.end()) {
+      const auto c = std::find_if(used.begin(), used.end(), [&](const BirthCandidate& b) { return b.label == label; });
+      if (c == used.end()) continue;  // not born this step nor known: cannot happen
+      it = origins_.emplace(label, BirthOrigin{Vec2(c->density.mean(0), c->density.mean(1))}).first;
+    }
+    if (!it->second.learnt && existence > 0.5 && mission_.birth.learn_places) {
+      learn_birth_place(places_, it->second.at_m, merge_m, BirthParams::kMaxPlaces);
+      it->second.learnt = true;
+    }
+  }
+  std::erase_if(origins_, [&](const auto& kv) { return !r.contains(kv.first); });
 }
 
 Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int birth_offset,
@@ -599,7 +657,7 @@ Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int 
   // inside the search area, carrying how unexplained it is, u(z) = 1 - r_U(z), until step()
   // has every sensor's candidates and gives them their existence.
   if (mission_.birth.enabled && mission_.birth.r_b > 0.0) {
-    const double sb = mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
+    const double sb = birth_sigma(sensor);
     const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
     for (int j = 0; j < m; ++j) {
       const Vec2& z = scan.detections_m[static_cast<std::size_t>(j)];

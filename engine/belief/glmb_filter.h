@@ -34,9 +34,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "engine/belief/belief_init.h"
+#include "engine/belief/birth_places.h"
 #include "engine/belief/factored_glmb.h"
 #include "engine/belief/glmb.h"
 #include "engine/models/mission.h"
@@ -103,6 +105,8 @@ class GlmbFilter {
   const FactoredGlmb& belief() const { return glmb_; }
   const BeliefInit& init_info() const { return init_; }
   const std::vector<BirthCandidate>& pending_births() const { return births_; }
+  /// The birth places learnt so far (BirthPlaceMode::Learned; empty otherwise).
+  const std::vector<BirthPlace>& birth_places() const { return places_; }
   const Mission& mission() const { return mission_; }
   /// The sensor of agent 0 (the mission's when it has none of its own), and of agent i.
   const SensorModel& sensor() const { return sensors_.front(); }
@@ -120,6 +124,25 @@ class GlmbFilter {
   FactoredGlmb glmb_;
   std::vector<BirthCandidate> births_;
   int updates_ = 0;
+  /// Learnt birth places: the places, where each birth-labelled track of the belief began
+  /// (and whether its start is learnt), and the first free birth label index of the last
+  /// tick (after its detections), for the place candidates.
+  struct BirthOrigin {
+    Vec2 at_m;
+    bool learnt = false;
+  };
+  std::vector<BirthPlace> places_;
+  std::map<Label, BirthOrigin> origins_;
+  std::vector<std::size_t> offered_places_;  ///< the places add_place_births offered this step
+  int next_birth_index_ = 0;
+
+  /// Standard deviation of a birth's position around its measurement or place.
+  double birth_sigma(const SensorModel& sensor) const;
+  /// The candidates at the learnt places the sensor of `scan` sees, appended to births_.
+  void add_place_births(const Scan& scan);
+  /// After a step with the candidates `used`: learns the start of each birth track that
+  /// reached existence 1/2, forgets the labels the belief no longer holds.
+  void learn_places(const std::vector<BirthCandidate>& used);
 
   /// What one sensor's update adds to the step's summary.
   struct UpdateTally {

@@ -23,6 +23,13 @@ Validation BirthParams::validate() const {
   if (!is_finite(lambda_b) || lambda_b < 0.0 || lambda_b > 1000.0)
     return ParamError{"/lambda_b", "must be a number in [0, 1000]"};
   if (!is_finite(sigma_m) || sigma_m < 0.0) return ParamError{"/sigma", "must be a finite number >= 0"};
+  if (places_m.size() > kMaxPlaces)
+    return ParamError{"/places", "must hold at most " + std::to_string(kMaxPlaces) + " places"};
+  for (std::size_t i = 0; i < places_m.size(); ++i)
+    if (!is_finite(places_m[i].x()) || !is_finite(places_m[i].y()))
+      return ParamError{"/places/" + std::to_string(i), "must be two finite numbers"};
+  if ((!places_m.empty() || learn_places) && r_b <= 0.0)
+    return ParamError{"/r_b", "must be > 0 when there are birth places (each is a birth of existence r_b)"};
   return std::nullopt;
 }
 

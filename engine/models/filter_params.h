@@ -1,7 +1,10 @@
 // Parameters of the GLMB filter and of adaptive birth, with their documented defaults.
 #pragma once
 
+#include <vector>
+
 #include "engine/core/param_error.h"
+#include "engine/core/state.h"
 
 namespace unisat {
 
@@ -52,8 +55,18 @@ enum class BirthRule {
 };
 
 struct BirthParams {
+  /// Most birth places, given and learnt together.
+  static constexpr std::size_t kMaxPlaces = 1000;
   bool enabled = true;
   BirthRule rule = BirthRule::Spread;
+  /// Birth places (birth_places.h): where objects are known to enter (a gate, a road, a
+  /// trail head). Each place the sensor sees is a birth of existence r_b in every prediction,
+  /// at the place, so an object that enters there is a track at its first detection. Adaptive
+  /// birth from the measurements goes on beside them (lambda_b 0 turns it off).
+  std::vector<Vec2> places_m;
+  /// Learn more places from where births became tracks (birth_places.h); each learnt place a
+  /// birth of existence min(r_b, its starts / the scans it was seen).
+  bool learn_places = false;
   /// Largest existence of a birth (r_B,max); r_U(z) is the probability that measurement z was
   /// associated to an existing track.
   double r_b = 0.05;

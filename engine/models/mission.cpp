@@ -13,6 +13,9 @@ Validation Mission::validate() const {
     return ParamError{"/prior_survival", "must be in (0, 1]"};
   if (auto e = sensor.validate()) return e->prefixed("/sensor");
   if (auto e = birth.validate()) return e->prefixed("/birth");
+  for (std::size_t i = 0; i < birth.places_m.size(); ++i)
+    if (!workspace.contains(birth.places_m[i]))
+      return ParamError{"/birth/places/" + std::to_string(i), "must lie inside the workspace"};
   if (agents.empty()) return ParamError{"/agents", "must hold at least one agent"};
   if (agents.size() > static_cast<std::size_t>(kMaxAgents))
     return ParamError{"/agents", "must hold at most " + std::to_string(kMaxAgents) + " agents"};

@@ -1,6 +1,8 @@
 // The filter on the scene of the GM-GLMB demo of Vo and Vo's RFS toolbox (demo_scene.h): 100
 // scans of a 2 km square seen whole, 12 objects appearing and disappearing, P_D 0.98, 30
-// clutter a scan, every object entering by adaptive birth (no birth places given). Per seed:
+// clutter a scan, every object entering by adaptive birth (no birth places given), and beside it
+// the filter with birth places learnt, and told the demo's four (the toolbox's setting, to
+// compare with its published 0.15). Per seed:
 // the mean |count error| and the mean OSPA (c = 100 m, p = 1, per scan, as the demo reports)
 // over the 100 scans, the count error's parts (too many and too few estimates; at the 11 scans
 // of a birth or a death, bench::demo_transition, and at the others), and the step time (update
@@ -9,10 +11,12 @@
 // Seeds 1..N draw the scans and seed the filter.
 //
 // usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement]
-//                         [--lambda-b X] [--r-b X] [--per-step]
+//                         [--places none|learned|given] [--lambda-b X] [--r-b X] [--per-step]
 //        bench_demo_scene --write SEED DIR
-// (defaults: 10 seeds, the scene's mission as demo_scene.h states it, both birth rules: the
-// mission's default and the rule before issue 31). --write puts seed SEED's scene in DIR as
+// (defaults: 10 seeds, the scene's mission as demo_scene.h states it, and five settings: the
+// mission's default (spread rule, no places), places learnt, the demo's four places given
+// with adaptive birth and without it (lambda_b 0, the toolbox's filter), and the rule before
+// issue 31; any of --rule, --places, --lambda-b, --r-b runs that one setting). --write puts seed SEED's scene in DIR as
 // mission.json, scans.jsonl and truth.jsonl, for `unisat filter --mission DIR/mission.json
 // --scans DIR/scans.jsonl --seed SEED` (the same filter from the mission's empty prior: the
 // same count at every scan).
@@ -111,16 +115,24 @@ SeedFigures run(std::uint64_t seed, const BirthParams& birth) {
   return fig;
 }
 
+const char* places_name(const BirthParams& b) {
+  return b.learn_places ? "learned" : b.places_m.empty() ? "none" : "given";
+}
+
 const char* rule_name(BirthRule r) { return r == BirthRule::Spread ? "spread" : "per-measurement"; }
 
 /// The table of one birth rule over the seeds; its figures into `out`.
 void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json& out) {
   std::printf("\nbirth rule %s, r_b %.3g", rule_name(birth.rule), birth.r_b);
   if (birth.rule == BirthRule::Spread) std::printf(", lambda_b %.3g", birth.lambda_b);
+  std::printf(", places %s", places_name(birth));
   std::printf("\n%6s %10s %6s %6s %7s %7s %8s %8s %8s %10s %10s %10s %10s %10s\n", "seed",
               "count err", "excess", "missing", "transit", "other", "OSPA", "loc", "card", "median ms", "mean ms", "p90 ms",
               "max ms", "cpu ms");
-  out = {{"rule", rule_name(birth.rule)}, {"r_b", birth.r_b}, {"lambda_b", birth.lambda_b}};
+  out = {{"rule", rule_name(birth.rule)},
+         {"places", places_name(birth)},
+         {"r_b", birth.r_b},
+         {"lambda_b", birth.lambda_b}};
   double ce = 0, ex = 0, mi = 0, tr = 0, el = 0, os = 0, cpu = 0;
   std::vector<double> all_ms;
   for (int s = 1; s <= seeds; ++s) {
@@ -174,7 +186,7 @@ void run_rule(const BirthParams& birth, int seeds, bool per_step, nlohmann::json
 int usage() {
   std::fprintf(stderr,
                "usage: bench_demo_scene REPORT.json [--seeds N] [--rule spread|per-measurement] "
-               "[--lambda-b X] [--r-b X] [--per-step]\n"
+               "[--places none|learned|given] [--lambda-b X] [--r-b X] [--per-step]\n"
                "       bench_demo_scene --write SEED DIR\n");
   return 2;
 }
@@ -227,10 +239,18 @@ int main(int argc, char** argv) {
         if (r != "spread" && r != "per-measurement") return usage();
         birth.rule = r == "spread" ? BirthRule::Spread : BirthRule::PerMeasurement;
         one_rule = true;
+      } else if (a == "--places" && has_value) {
+        const std::string r = argv[++i];
+        if (r != "none" && r != "learned" && r != "given") return usage();
+        birth.learn_places = r == "learned";
+        birth.places_m = r == "given" ? bench::demo_birth_places() : std::vector<Vec2>{};
+        one_rule = true;
       } else if (a == "--lambda-b" && has_value) {
         birth.lambda_b = std::stod(argv[++i]);
+        one_rule = true;
       } else if (a == "--r-b" && has_value) {
         birth.r_b = std::stod(argv[++i]);
+        one_rule = true;
       } else {
         return usage();
       }
@@ -256,9 +276,13 @@ int main(int argc, char** argv) {
               seeds);
   std::vector<BirthParams> rules{birth};
   if (!one_rule) {
-    BirthParams before = birth;
+    BirthParams learnt = birth, given = birth, toolbox = birth, before = birth;
+    learnt.learn_places = true;
+    given.places_m = bench::demo_birth_places();
+    toolbox.places_m = bench::demo_birth_places();
+    toolbox.lambda_b = 0.0;
     before.rule = BirthRule::PerMeasurement;
-    rules.push_back(before);
+    rules = {birth, learnt, given, toolbox, before};
   }
   for (const BirthParams& b : rules) {
     nlohmann::json r;

@@ -69,6 +69,13 @@ inline const std::vector<DemoBirth>& demo_births() {
   return b;
 }
 
+/// The demo filter's four birth places (gen_model: m_birth), in our frame: what the toolbox's
+/// filter is told and ours is not, but for `--places given` (its setting, to compare).
+inline std::vector<Vec2> demo_birth_places() {
+  return {Vec2(kDemoHalfSideM + 0, kDemoHalfSideM + 0), Vec2(kDemoHalfSideM + 400, kDemoHalfSideM - 600),
+          Vec2(kDemoHalfSideM - 800, kDemoHalfSideM - 200), Vec2(kDemoHalfSideM - 200, kDemoHalfSideM + 800)};
+}
+
 /// The filter's model of the scene (the figures above).
 inline Mission demo_mission() {
   Mission m;

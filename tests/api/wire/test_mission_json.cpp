@@ -33,7 +33,8 @@ const char* kExample = R"({"name": "base",
  "survival": 0.99,
  "prior_survival": 1.0,
  "sensor": {"p_d": 0.8825, "r_in": 80, "r_out": 120, "sigma": 5, "clutter_rate": 0.01},
- "birth": {"enabled": true, "rule": "spread", "r_b": 0.05, "lambda_b": 0.1, "sigma": 0},
+ "birth": {"enabled": true, "rule": "spread", "places": [], "learn_places": false, "r_b": 0.05, "lambda_b": 0.1,
+           "sigma": 0},
  "agent": {"start": [600, 600], "speed": 10, "headings": 12},
  "filter": {"particles": 1000, "max_hypotheses": 1000, "association": "gibbs",
             "prune_threshold": 1e-9, "gm_threshold": 10, "resample_ess_ratio": 0.5, "smc_entropy": "weights", "entropy_cell": 10,
@@ -198,7 +199,7 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   m.survival = 0.95 + 1e-15;
   m.prior_survival = 0.999;
   m.sensor = {0.7, 33.3, 99.9, 4.4, 1e-6};
-  m.birth = {false, BirthRule::PerMeasurement, 0.0123, 0.37, 7.7};
+  m.birth = {false, BirthRule::PerMeasurement, {Vec2(3, 4), Vec2(1.0 / 3.0, 7)}, true, 0.0123, 0.37, 7.7};
   m.agents[0].start_m = Vec2(1.0 / 7.0, 100.0 / 3.0);
   m.agents[0].speed_mps = 12.345;
   m.agents[0].headings = 7;
@@ -224,6 +225,8 @@ TEST_CASE("mission_to_json -> mission_from_json round-trips exactly") {
   CHECK(!back2.birth.enabled);
   CHECK(back2.birth.rule == BirthRule::PerMeasurement);
   CHECK(back2.birth.lambda_b == 0.37);
+  CHECK(back2.birth.places_m == m.birth.places_m);
+  CHECK(back2.birth.learn_places);
   CHECK(back2.prior.clusters[0].cardinality == m.prior.clusters[0].cardinality);
   const auto& o = std::get<std::shared_ptr<MixtureSpatial>>(back2.prior.clusters[0].spatial);
   const auto& in = std::get<std::shared_ptr<MixtureSpatial>>(o->components[0].density);
@@ -410,6 +413,18 @@ TEST_CASE("mission_from_json rejects bad input with the exact pointer") {
       {"birth sigma negative", [](json& j) { j["birth"]["sigma"] = -1; }, "/birth/sigma"},
       {"birth enabled a string", [](json& j) { j["birth"]["enabled"] = "yes"; }, "/birth/enabled"},
       {"birth rule unknown", [](json& j) { j["birth"]["rule"] = "poisson"; }, "/birth/rule"},
+      {"birth places not a list", [](json& j) { j["birth"]["places"] = "gate"; }, "/birth/places"},
+      {"birth place not a point", [](json& j) { j["birth"]["places"] = json::array({json::array({1.0})}); }, "/birth/places/0"},
+      {"birth place outside the workspace",
+       [](json& j) { j["birth"]["places"] = json::array({json::array({10.0, 10.0}), json::array({-5.0, 10.0})}); },
+       "/birth/places/1"},
+      {"birth learn_places a string", [](json& j) { j["birth"]["learn_places"] = "yes"; }, "/birth/learn_places"},
+      {"birth places with r_b 0",
+       [](json& j) {
+         j["birth"]["places"] = json::array({json::array({10.0, 10.0})});
+         j["birth"]["r_b"] = 0;
+       },
+       "/birth/r_b"},
       {"birth lambda_b negative", [](json& j) { j["birth"]["lambda_b"] = -0.1; }, "/birth/lambda_b"},
       {"birth lambda_b a string", [](json& j) { j["birth"]["lambda_b"] = "0.1"; }, "/birth/lambda_b"},
       {"motion model unknown", [](json& j) { j["motion"]["model"] = "brownian"; }, "/motion/model"},

@@ -11,11 +11,14 @@
 #include "engine/belief/glmb_filter.h"
 #include "engine/belief/lmb.h"
 #include "tests/bench/demo_scene.h"
+#include "tests/support/filter_support.h"
 #include "tests/support/test_support.h"
 
 using namespace unisat;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
+using test::empty_filter;
+using test::existence;
 
 namespace {
 
@@ -48,18 +51,6 @@ std::vector<Vec2> grid(Vec2 shift) {
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 5; ++j) z.push_back(Vec2(150.0 + 300.0 * i, 250.0 + 300.0 * j) + shift);
   return z;
-}
-
-double existence(const Lmb& lmb, const Label& l) {
-  for (const auto& c : lmb.components)
-    if (c.label == l) return c.r;
-  return 0.0;
-}
-
-GlmbFilter empty_filter(const Mission& m) {
-  Glmb empty;
-  empty.hyps.push_back(Hypothesis{{}, 0.0});
-  return GlmbFilter(m, empty, 1);
 }
 
 }  // namespace

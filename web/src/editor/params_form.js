@@ -52,6 +52,7 @@ const SECTIONS = [
     { ptr: '/birth/enabled', label: 'Adaptive birth', type: 'checkbox' },
     { ptr: '/birth/r_b', label: 'Birth r_b', type: 'number', min: 0, max: 1, step: 0.01, when: (m) => m.def.birth?.enabled !== false },
     { ptr: '/birth/lambda_b', label: 'Births per scan λ_B', type: 'number', min: 0, step: 0.05, title: 'Expected objects entering per scan, spread over the detections no track explains (empty: 0.2)', when: (m) => m.def.birth?.enabled !== false && m.def.birth?.rule !== 'per_measurement' },
+    { ptr: '/birth/learn_places', label: 'Learn birth places', type: 'checkbox', title: 'Where births became tracks, objects are expected to enter again: each learnt place is a birth in every prediction, so an object entering there is a track at its first detection', when: (m) => m.def.birth?.enabled !== false },
     { ptr: '/motion/sigma', label: 'Motion sigma', type: 'number', min: 0, step: 0.1, title: 'Process noise (m per step for a random walk)' },
   ] },
 ];
