@@ -238,7 +238,7 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     births_before = births_;
   }
   const std::size_t pending = births_.size();
-  if (mission_.birth.enabled && !places_.empty()) add_place_births(ts.scans.front());
+  if (mission_.birth.enabled && !places_.empty()) add_place_births(ts);
   const auto restore = [&] {
     if (belief_before) {
       glmb_ = std::move(*belief_before);
@@ -266,7 +266,6 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     throw;
   }
   if (mission_.birth.enabled && mission_.birth.learn_places) learn_places(births_);
-  next_birth_index_ = offset;
   // The candidates' existences, over the whole tick's measurements (adaptive_birth.h); the
   // negligible ones are dropped.
   const std::vector<double> r_b = birth_existence(mission_.birth, unexplained);
@@ -295,7 +294,12 @@ double GlmbFilter::birth_sigma(const SensorModel& sensor) const {
   return mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
 }
 
-void GlmbFilter::add_place_births(const Scan& scan) {
+void GlmbFilter::add_place_births(const TeamScan& ts) {
+  const Scan& scan = ts.scans.front();
+  // Labels b<t>:<k>, t this tick's time and k after this tick's detections (whose candidates,
+  // for the next tick, are b<t>:0 ..): unique whatever the steps between ticks.
+  int first = 0;
+  for (const Scan& s : ts.scans) first += static_cast<int>(s.detections_m.size());
   const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
   const double sb = birth_sigma(sensor);
   const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
@@ -305,8 +309,7 @@ void GlmbFilter::add_place_births(const Scan& scan) {
     if (sensor.p_d(scan.agent_m, at.x(), at.y()) <= 0.0) continue;
     const double r = places_[i].existence(mission_.birth.r_b);
     BirthCandidate bc;
-    // After the labels of the last tick's detections: b<t>:<detections + i>.
-    bc.label = Label::birth(glmb_.t, next_birth_index_ + static_cast<int>(i));
+    bc.label = Label::birth(ts.t, first + static_cast<int>(i));
     bc.density.mean << at.x(), at.y(), 0.0, 0.0;
     bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
     bc.log_r = std::log(r);

@@ -90,7 +90,8 @@ class GlmbFilter {
   /// sensors' detections at once; without truncation or resampling it is that update exactly,
   /// and the order of the sensors does not matter. Births for the next step come from every
   /// sensor's unexplained detections: label b<t>:<j> numbers the detections of the tick across
-  /// the scans in order. Scans of one agent with no other give exactly step(scan).
+  /// the scans in order; the births at the places the tick's first sensor sees (birth_places.h)
+  /// join this tick's prediction as b<t>:<n + i>, n the tick's detections. Scans of one agent with no other give exactly step(scan).
   /// An invalid team scan, or one that fails part-way, leaves the filter as it was (belief,
   /// births, random stream); pointers are into {"t", "scans": [...]}.
   Validation step(const TeamScan& scans, StepSummary* summary = nullptr, const std::atomic<bool>* cancel = nullptr);
@@ -124,9 +125,8 @@ class GlmbFilter {
   FactoredGlmb glmb_;
   std::vector<BirthCandidate> births_;
   int updates_ = 0;
-  /// Learnt birth places: the places, where each birth-labelled track of the belief began
-  /// (and whether its start is learnt), and the first free birth label index of the last
-  /// tick (after its detections), for the place candidates.
+  /// Birth places: the places, and where each birth-labelled track of the belief began (and
+  /// whether its start is learnt).
   struct BirthOrigin {
     Vec2 at_m;
     bool learnt = false;
@@ -134,12 +134,11 @@ class GlmbFilter {
   std::vector<BirthPlace> places_;
   std::map<Label, BirthOrigin> origins_;
   std::vector<std::size_t> offered_places_;  ///< the places add_place_births offered this step
-  int next_birth_index_ = 0;
 
   /// Standard deviation of a birth's position around its measurement or place.
   double birth_sigma(const SensorModel& sensor) const;
-  /// The candidates at the learnt places the sensor of `scan` sees, appended to births_.
-  void add_place_births(const Scan& scan);
+  /// The candidates at the places the first sensor of the tick sees, appended to births_.
+  void add_place_births(const TeamScan& ts);
   /// After a step with the candidates `used`: learns the start of each birth track that
   /// reached existence 1/2, forgets the labels the belief no longer holds.
   void learn_places(const std::vector<BirthCandidate>& used);

@@ -94,8 +94,8 @@ TEST_CASE("an object entering at a given place is a track at its first detection
   const double L = ratio(m, 12.0);
   const double r = after_detection(m.birth.r_b, L, m.sensor.p_d);
   CHECK(r > 0.5);
-  // The place's candidate is labelled after the last tick's detections (none): b0:0.
-  const Label at_place = Label::birth(0, 0);
+  // The place's candidate is labelled after its tick's detections (one): b1:1.
+  const Label at_place = Label::birth(1, 1);
   CHECK_THAT(existence(lmb, at_place), WithinAbs(r, 1e-9));
   const auto est = estimate(f.belief(), lmb);
   REQUIRE(est.size() == 1);
@@ -126,9 +126,9 @@ TEST_CASE("a place is a birth only where the sensor sees it", "[birth]") {
   const Lmb lmb = to_lmb(f.belief());
   // The one it sees was born and missed, or not born: r_b (1 - P_D) / (1 - r_b P_D).
   const double r = m.birth.r_b * (1.0 - m.sensor.p_d) / (1.0 - m.birth.r_b * m.sensor.p_d);
-  CHECK_THAT(existence(lmb, Label::birth(0, 0)), WithinRel(r, 1e-9));
+  CHECK_THAT(existence(lmb, Label::birth(1, 0)), WithinRel(r, 1e-9));
   // The other is no birth at all: nothing of it in the belief.
-  CHECK(existence(lmb, Label::birth(0, 1)) == 0.0);
+  CHECK(existence(lmb, Label::birth(1, 1)) == 0.0);
   CHECK(lmb.components.size() == 1);
 }
 
@@ -156,11 +156,11 @@ TEST_CASE("a place is learnt where an adaptive birth became a track, and the nex
   const Lmb lmb = to_lmb(f.belief());
   const auto est = estimate(f.belief(), lmb);
   REQUIRE(est.size() == 2);
-  // Its label is this step's place candidate, b19:1 (after t = 19's one detection), and its
+  // Its label is this step's place candidate, b20:2 (after t = 20's two detections), and its
   // existence the closed form's but for the share the place's earlier births take: the one of
   // t = 19, born and missed in 0.6% of the belief, can explain the detection too.
   const double r = after_detection(m.birth.r_b, ratio(m, 8.0), m.sensor.p_d);
-  const auto at_b = std::find_if(est.begin(), est.end(), [&](const Estimate& e) { return e.label == Label::birth(19, 1); });
+  const auto at_b = std::find_if(est.begin(), est.end(), [&](const Estimate& e) { return e.label == Label::birth(20, 2); });
   REQUIRE(at_b != est.end());
   CHECK((at_b->moments.pos_mean() - b).norm() < 6.0);
   CHECK(at_b->r > 0.5);
@@ -200,4 +200,30 @@ TEST_CASE("birth places change nothing when a mission has none", "[birth]") {
     CHECK(a.components[i].label == b.components[i].label);
     CHECK(a.components[i].r == b.components[i].r);
   }
+}
+
+TEST_CASE("a place's birth label is never a detection's, on the first update without prediction too", "[birth]") {
+  // The first scan at the belief's own time: no prediction, and this tick's detections make the
+  // candidates b0:0 and b0:1 (for the next tick); the place's candidate of this tick is b0:2.
+  Mission m = bench::demo_mission();
+  const Vec2 place(600, 700);
+  m.birth.places_m = {place};
+  GlmbFilter f = empty_filter(m);
+  const std::vector<Vec2> z{place + Vec2(3, 0), Vec2(1500, 300)};
+  REQUIRE(f.step(test::scan_at(0, Vec2(1000, 1000), z)) == std::nullopt);
+  CHECK(existence(to_lmb(f.belief()), Label::birth(0, 2)) > 0.5);
+  REQUIRE(f.pending_births().size() == 2);
+  CHECK(f.pending_births()[0].label == Label::birth(0, 0));
+  CHECK(f.pending_births()[1].label == Label::birth(0, 1));
+  // The next update holds the place's track and the candidates together: no hypothesis holds a
+  // label twice.
+  REQUIRE(f.step(test::scan_at(1, Vec2(1000, 1000), z)) == std::nullopt);
+  for (const Glmb& fa : f.belief().factors)
+    for (const Hypothesis& h : fa.hyps)
+      for (std::size_t i = 1; i < h.tracks.size(); ++i)
+        for (std::size_t k = 0; k < i; ++k)
+          CHECK(fa.tracks[static_cast<std::size_t>(h.tracks[i])].label != fa.tracks[static_cast<std::size_t>(h.tracks[k])].label);
+  // The place's candidate of tick 2 (one detection) is b2:1.
+  REQUIRE(f.step(test::scan_at(2, Vec2(1000, 1000), {place + Vec2(0, 2)})) == std::nullopt);
+  CHECK(existence(to_lmb(f.belief()), Label::birth(2, 1)) > 0.0);
 }
