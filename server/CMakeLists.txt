@@ -25,6 +25,7 @@ add_library(unisat_cli
   runtime/basemap_set.cpp
   runtime/cot_push.cpp
   runtime/db_checker.cpp
+  runtime/malloc_arenas.cpp
   runtime/tick_watchdog.cpp
   runtime/mission_manager.cpp
   runtime/autopilot_board.cpp

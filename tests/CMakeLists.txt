@@ -97,6 +97,7 @@ foreach(t
     server/http/test_static_files
     server/runtime/test_autopilot
     server/runtime/test_cot_push
+    server/runtime/test_malloc_arenas
     server/runtime/test_tick_watchdog
     server/test_faults
     server/test_history

@@ -28,6 +28,7 @@
 #include "server/runtime/basemap_set.h"
 #include "server/runtime/cot_push.h"
 #include "server/runtime/db_checker.h"
+#include "server/runtime/malloc_arenas.h"
 #include "server/runtime/mission_manager.h"
 #include "server/telemetry/log_format.h"
 #include "server/telemetry/metrics.h"
@@ -121,6 +122,10 @@ int run_serve(const std::vector<std::string>& argv) {
   const auto from = [&config](const char* flag) { return config->source_note(flag); };
   if (!server::set_log_format(args->get("--log-format").value_or("text")))
     return fail("--log-format must be text or json" + from("--log-format"));
+  if (const long long limit = server::cap_malloc_arenas_under_address_limit(); limit > 0)
+    spdlog::info("memory: address space limited to {} MiB: malloc arenas capped at {} so that the threads reuse "
+                 "what the others free (malloc_arenas.h)",
+                 limit >> 20, server::kLimitedArenas);
   server::HttpServerOptions http_opts;
   http_opts.host = args->get("--host").value_or("127.0.0.1");
   long port = 8080, threads = 2, workers = 0, particles = 256, max_missions = 64;

@@ -434,15 +434,13 @@ TEST_CASE("an engine out of memory fails its mission with a stable problem, not 
   // server maps 110 MB): its belief (1e8 particles, 4 GB) cannot be made. The limit is small so
   // that the allocations fail within a second or two even on a loaded machine (the client
   // waits 10 s).
-  // --db-check off: with the background integrity check on (it runs on a thread of its own
-  // and ends at once on this small file), the small mission below also failed out of memory
-  // under this address-space limit, every time; not so with the check off. The suspicion is
-  // the finished thread's malloc arena, reused by the worker; not found yet (see the README's
-  // not-done list).
+  // The background database check runs (the default): its thread's malloc arena, left when it
+  // ends, once made the small mission below fail out of memory too, every time; the server now
+  // caps the arenas under an address-space limit (server/runtime/malloc_arenas.h), and logs it.
   const auto db = fresh_db("faults_oom.db");
   ChildOptions child;
   child.address_space_limit = 768LL << 20;
-  ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1", "--db-check", "off"},
+  ServerProcess server(db, {"--max-particles", "1e9", "--max-plan-work", "1e15", "--max-tick-kb", "1e9", "--workers", "1"},
                        child);
   HttpClient c(server.port());
   const std::string id = create(c, many_objects(100, 200, 5000));
@@ -460,6 +458,7 @@ TEST_CASE("an engine out of memory fails its mission with a stable problem, not 
   const std::string small = create(c, short_mission(5, 0));
   run_to_end(c, small);
   CHECK(server.log().find("out of memory") != std::string::npos);
+  CHECK(server.log().find("malloc arenas capped at 2") != std::string::npos);
   CHECK(server.stop() == 0);
 }
 #endif
