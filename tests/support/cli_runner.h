@@ -24,11 +24,26 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-/// A scratch folder of this test process.
+/// A scratch folder of this test process: emptied when first used (a folder of an earlier
+/// process with the same pid is not this one's), removed when the process exits (set
+/// UNISAT_KEEP_SCRATCH=1 to keep it for a look; a process that crashes leaves it).
 inline std::filesystem::path scratch_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("unisat_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
+  struct Folder {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("unisat_test_" + std::to_string(::getpid()));
+    Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+    ~Folder() {
+      if (std::getenv("UNISAT_KEEP_SCRATCH")) return;
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static Folder folder;
+  std::filesystem::create_directories(folder.path);
+  return folder.path;
 }
 
 /// Writes `text` to a file of the scratch folder and returns its path.
