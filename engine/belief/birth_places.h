@@ -13,9 +13,11 @@
 // start is a new place. Each scan, every place the sensor can see (P_D > 0 there) is a birth
 // candidate of existence r_b at the place, zero velocity with the birth's velocity spread, as
 // adaptive birth's candidates are; a detection it explains is not also an adaptive birth
-// (r_U(z) counts it). A place learnt from a false track makes false births at a spot with
-// little clutter (a place the sensor sees gets one clutter point in its gate about once in 60
-// scans on the demo scene) and they die at their next missed detection.
+// (r_U(z) counts it). A place, given or learnt, makes a false track now and then where a false
+// detection falls near it (on the demo scene, 30 false detections a scan over 2 km, each of
+// the toolbox's four places about once in 45 scans, for a scan or two: bench_demo_scene); a
+// place learnt from a false track does only that, its rate of starts falls, and it is
+// forgotten once that rate is a tenth of r_b.
 #pragma once
 
 #include <vector>
@@ -33,6 +35,10 @@ struct BirthPlace {
   /// starts over the scans it was seen, starts / scans_seen, at most r_max (so a place learnt
   /// from a false track, or from an object found again mid-way, fades).
   double existence(double r_max) const;
+  /// A learnt place whose existence has fallen below r_max / 10 (seen 10 / r_max scans for
+  /// each of its starts: 333 with r_b 0.03) is forgotten, so that the places learnt from false
+  /// tracks, which a long mission under clutter keeps making, do not pile up as candidates.
+  bool forgotten(double r_max) const { return !given && existence(r_max) < 0.1 * r_max; }
 };
 
 /// Adds a track's start to the places: to the nearest place within merge_m (a learnt place's

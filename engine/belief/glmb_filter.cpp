@@ -320,6 +320,8 @@ void GlmbFilter::add_place_births(const TeamScan& ts) {
 
 void GlmbFilter::learn_places(const std::vector<BirthCandidate>& used) {
   for (std::size_t i : offered_places_) ++places_[i].scans_seen;
+  // A learnt place whose rate of starts has fallen below r_b / 10 is forgotten (birth_places.h).
+  std::erase_if(places_, [&](const BirthPlace& p) { return p.forgotten(mission_.birth.r_b); });
   // The existence of every birth label of the belief: the weight of the hypotheses holding it.
   std::map<Label, double> r;
   for (const Glmb& f : glmb_.factors)

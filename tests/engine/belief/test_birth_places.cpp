@@ -79,6 +79,28 @@ TEST_CASE("a learnt place's existence is the rate of its starts over the scans i
   CHECK(p.existence(0.03) == 3.0 / 200.0);
   // A given place: r_b always.
   CHECK(BirthPlace{Vec2(0, 0), 0, true, 1000}.existence(0.03) == 0.03);
+  // Forgotten below r_b / 10: one start in 333 scans is 0.003003, in 334 0.002994.
+  CHECK(!BirthPlace{Vec2(0, 0), 1, false, 333}.forgotten(0.03));
+  CHECK(BirthPlace{Vec2(0, 0), 1, false, 334}.forgotten(0.03));
+  CHECK(!BirthPlace{Vec2(0, 0), 2, false, 334}.forgotten(0.03));
+  CHECK(!BirthPlace{Vec2(0, 0), 0, true, 100000}.forgotten(0.03));
+}
+
+TEST_CASE("a learnt place no object enters again is forgotten after 10 / r_b scans", "[birth]") {
+  Mission m = bench::demo_mission();
+  m.birth.learn_places = true;
+  GlmbFilter f = empty_filter(m);
+  // One object, learnt at t = 2 (as below), then seen standing still far from its place.
+  const Vec2 a(500, 500), v(10, 0);
+  int t = 1;
+  for (; t <= 30; ++t) REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + std::min(t - 1, 29) * v})) == std::nullopt);
+  REQUIRE(f.birth_places().size() == 1);
+  // Offered from t = 3: seen 333 times at t = 335, forgotten at the 334th.
+  for (; t <= 335; ++t) REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + 29.0 * v})) == std::nullopt);
+  REQUIRE(f.birth_places().size() == 1);
+  CHECK(f.birth_places().front().scans_seen == 333);
+  REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + 29.0 * v})) == std::nullopt);
+  CHECK(f.birth_places().empty());
 }
 
 TEST_CASE("an object entering at a given place is a track at its first detection, closed form", "[birth]") {
