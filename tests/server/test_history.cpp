@@ -1046,6 +1046,50 @@ std::vector<std::string> team_scans(int n) {
 
 }  // namespace
 
+TEST_CASE("a live mission that learns birth places resumes after SIGKILL and learns them again from its ticks",
+          "[history][birth]") {
+  // An object enters at (560, 1110) and moves off (t = 0..9): its track's start is learnt as a
+  // birth place. After the kill (12 scans) and the resume, a second object enters at the same
+  // place (t = 15..23): the place's birth takes it (label b15:1, after the tick's one
+  // detection; without the place an adaptive birth, b15:0), as in a mission that never stopped.
+  const auto db = fresh_db("history-places.db");
+  std::vector<std::string> scans;
+  for (int t = 0; t < 24; ++t) {
+    json det = json::array();
+    if (t <= 9) det.push_back(json::array({560 + 6 * t, 1110}));
+    if (t >= 15) det.push_back(json::array({560, 1110}));
+    scans.push_back(json{{"t", t}, {"agent", {{"x", 600}, {"y", 1100}}}, {"detections", det}}.dump());
+  }
+  json def = live_definition(5);
+  def["duration"] = 24;
+  def["birth"]["learn_places"] = true;
+  std::string id;
+  {
+    ServerProcess server(db);
+    HttpClient c(server.port());
+    id = create(c, def);
+    REQUIRE(c.post(kApi + id + "/start", "").status == 200);
+    for (std::size_t i = 0; i < 12; ++i) REQUIRE(c.post(kApi + id + "/scans", scans[i]).status == 200);
+    server.kill_now();
+  }
+  CHECK(stored_problems(db).empty());
+  ServerProcess server(db);
+  HttpClient c(server.port());
+  REQUIRE(mission(c, id).at("state") == "interrupted");
+  REQUIRE(c.post(kApi + id + "/resume", "").status == 200);
+  for (std::size_t i = 12; i < scans.size(); ++i) REQUIRE(c.post(kApi + id + "/scans", scans[i]).status == 200);
+  const std::string ref = create(c, def);
+  REQUIRE(c.post(kApi + ref + "/start", "").status == 200);
+  for (const auto& sc : scans) REQUIRE(c.post(kApi + ref + "/scans", sc).status == 200);
+  const auto a = stored_ticks(c, id), b = stored_ticks(c, ref);
+  REQUIRE(a.size() == 24);
+  CHECK(a == b);
+  CHECK(a[15].find("\"b15:1\"") != std::string::npos);
+  CHECK(a[20].find("\"b15:1\"") != std::string::npos);
+  CHECK(a[20].find("\"b15:0\"") == std::string::npos);
+  CHECK(server.stop() == 0);
+}
+
 TEST_CASE("a two-agent mission resumes after SIGKILL and replays byte for byte like a one-agent one", "[history][team]") {
   const auto db = fresh_db("history-team.db");
   const auto scans = team_scans(24);
