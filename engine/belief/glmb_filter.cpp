@@ -238,6 +238,7 @@ Validation GlmbFilter::step(const TeamScan& ts, StepSummary* summary, const std:
     births_before = births_;
   }
   const std::size_t pending = births_.size();
+  offered_places_.clear();
   if (mission_.birth.enabled && !places_.empty()) add_place_births(ts);
   const auto restore = [&] {
     if (belief_before) {
@@ -303,7 +304,6 @@ void GlmbFilter::add_place_births(const TeamScan& ts) {
   const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
   const double sb = birth_sigma(sensor);
   const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
-  offered_places_.clear();
   for (std::size_t i = 0; i < places_.size(); ++i) {
     const Vec2& at = places_[i].at_m;
     if (sensor.p_d(scan.agent_m, at.x(), at.y()) <= 0.0) continue;
@@ -320,6 +320,7 @@ void GlmbFilter::add_place_births(const TeamScan& ts) {
 
 void GlmbFilter::learn_places(const std::vector<BirthCandidate>& used) {
   for (std::size_t i : offered_places_) ++places_[i].scans_seen;
+  offered_places_.clear();  // indices into places_, which the next line may shorten
   // A learnt place whose rate of starts has fallen below r_b / 10 is forgotten (birth_places.h).
   std::erase_if(places_, [&](const BirthPlace& p) { return p.forgotten(mission_.birth.r_b); });
   // The existence of every birth label of the belief: the weight of the hypotheses holding it.
@@ -339,7 +340,7 @@ void GlmbFilter::learn_places(const std::vector<BirthCandidate>& used) {
       if (c == used.end()) continue;  // not born this step nor known: cannot happen
       it = origins_.emplace(label, BirthOrigin{Vec2(c->density.mean(0), c->density.mean(1))}).first;
     }
-    if (!it->second.learnt && existence > 0.5 && mission_.birth.learn_places) {
+    if (!it->second.learnt && existence > 0.5) {
       learn_birth_place(places_, it->second.at_m, merge_m, BirthParams::kMaxPlaces);
       it->second.learnt = true;
     }

@@ -101,6 +101,15 @@ TEST_CASE("a learnt place no object enters again is forgotten after 10 / r_b sca
   CHECK(f.birth_places().front().scans_seen == 333);
   REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + 29.0 * v})) == std::nullopt);
   CHECK(f.birth_places().empty());
+  // The filter goes on without places, and learns the next one where a new object begins.
+  for (++t; t <= 340; ++t) REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + 29.0 * v})) == std::nullopt);
+  CHECK(f.birth_places().empty());
+  const Vec2 c(1400, 1400);
+  for (int k = 0; k < 3; ++k, ++t)
+    REQUIRE(f.step(test::scan_at(t, Vec2(1000, 1000), {a + 29.0 * v, c + k * v})) == std::nullopt);
+  REQUIRE(f.birth_places().size() == 1);
+  CHECK(f.birth_places().front().at_m == c);
+  CHECK(f.birth_places().front().scans_seen <= 1);
 }
 
 TEST_CASE("an object entering at a given place is a track at its first detection, closed form", "[birth]") {
