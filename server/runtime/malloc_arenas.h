@@ -7,7 +7,9 @@
 // that thread's arena), a thread that starts later (the next mission's, or one whose arena is a
 // finished thread's, such as the background database check's) fails even a small allocation
 // with most of the space free (test_faults: a 5-tick mission after a 4 GB one under 768 MiB).
-// With the arenas capped at two, threads share them and reuse what others freed.
+// With the arenas capped at one, every thread allocates from the main arena and reuses what
+// any other freed (capped at two, a thread could still be handed the arena that cannot grow:
+// test_faults failed 1 run in 6; at one, 15 in 15, three at a time).
 #pragma once
 
 namespace unisat::server {
@@ -16,6 +18,6 @@ namespace unisat::server {
 /// returns that limit in bytes; returns 0 (and changes nothing) without a limit.
 long long cap_malloc_arenas_under_address_limit();
 
-inline constexpr int kLimitedArenas = 2;
+inline constexpr int kLimitedArenas = 1;
 
 }  // namespace unisat::server

@@ -458,7 +458,7 @@ TEST_CASE("an engine out of memory fails its mission with a stable problem, not 
   const std::string small = create(c, short_mission(5, 0));
   run_to_end(c, small);
   CHECK(server.log().find("out of memory") != std::string::npos);
-  CHECK(server.log().find("malloc arenas capped at 2") != std::string::npos);
+  CHECK(server.log().find("malloc arenas capped at 1") != std::string::npos);
   CHECK(server.stop() == 0);
 }
 #endif
