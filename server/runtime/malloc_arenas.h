@@ -9,7 +9,7 @@
 // with most of the space free (test_faults: a 5-tick mission after a 4 GB one under 768 MiB).
 // With the arenas capped at one, every thread allocates from the main arena and reuses what
 // any other freed (capped at two, a thread could still be handed the arena that cannot grow:
-// test_faults failed 1 run in 6; at one, 15 in 15, three at a time).
+// test_faults failed 1 run in 6, two at a time; at one, 15 in 15, three at a time).
 #pragma once
 
 namespace unisat::server {
