@@ -751,21 +751,37 @@ TEST_CASE("opening a large database reads its header and schema, not its history
     CHECK(s->mission(copies.back())->ticks == 500);
   }
   SECTION("a check cancelled from another thread stops inside the table it reads, and says so") {
+    // The other thread cancels while the check is inside its statement: the check's progress
+    // callback (called once before the first page, then every 20 000 SQLite steps) waits at its
+    // second call, mid-statement, until the other thread has cancelled; the check then stops
+    // before the end, having read fewer pages than a whole check. (A canceller that raced the
+    // check, and a bound of half the file, lost under load: the whole file was read once before
+    // the first progress step, in the b-tree walk, which has none.)
+    const db::CheckReport whole = db::check_database(big.path, db::CheckMode::Full);
+    REQUIRE(whole.error.empty());
     db::CheckCancel cancel;
-    std::atomic<bool> started{false};
+    std::atomic<bool> reading{false}, cancelled{false};
     std::thread canceller([&] {
-      while (!started) std::this_thread::yield();
+      while (!reading) std::this_thread::yield();
       cancel.cancel();
+      cancelled = true;
     });
+    int calls = 0;
     const db::CheckReport c = db::check_database(big.path, db::CheckMode::Full, [&](std::int64_t, std::int64_t) {
-      started = true;  // called once before the first page is read
+      if (++calls == 2) {
+        reading = true;
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+        while (!cancelled && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+      }
       return true;
     }, &cancel);
     canceller.join();
+    CHECK(calls >= 2);
     CHECK(c.error == big.path + ": cancelled");
     CHECK(c.problems.empty());
-    INFO("pages read before the cancel took: " << c.pages_read << " of " << pages);
-    CHECK(c.pages_read < pages / 2);
+    INFO("pages read before the cancel took: " << c.pages_read << " of " << pages << "; a whole check reads "
+                                                 << whole.pages_read);
+    CHECK(c.pages_read < whole.pages_read);
     db::CheckCancel already;
     already.cancel();
     const auto d = db::check_database(big.path, db::CheckMode::Quick, {}, &already);
