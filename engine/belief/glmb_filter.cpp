@@ -295,6 +295,15 @@ double GlmbFilter::birth_sigma(const SensorModel& sensor) const {
   return mission_.birth.sigma_m > 0.0 ? mission_.birth.sigma_m : sensor.params().sigma;
 }
 
+Gaussian GlmbFilter::birth_density(const SensorModel& sensor, const Vec2& at) const {
+  const double sb = birth_sigma(sensor);
+  const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
+  Gaussian g;
+  g.mean << at.x(), at.y(), 0.0, 0.0;
+  g.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
+  return g;
+}
+
 void GlmbFilter::add_place_births(const TeamScan& ts) {
   const Scan& scan = ts.scans.front();
   // Labels b<t>:<k>, t this tick's time and k after this tick's detections (whose candidates,
@@ -302,16 +311,13 @@ void GlmbFilter::add_place_births(const TeamScan& ts) {
   int first = 0;
   for (const Scan& s : ts.scans) first += static_cast<int>(s.detections_m.size());
   const SensorModel& sensor = sensors_[static_cast<std::size_t>(scan.agent)];
-  const double sb = birth_sigma(sensor);
-  const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
   for (std::size_t i = 0; i < places_.size(); ++i) {
     const Vec2& at = places_[i].at_m;
     if (sensor.p_d(scan.agent_m, at.x(), at.y()) <= 0.0) continue;
     const double r = places_[i].existence(mission_.birth.r_b);
     BirthCandidate bc;
     bc.label = Label::birth(ts.t, first + static_cast<int>(i));
-    bc.density.mean << at.x(), at.y(), 0.0, 0.0;
-    bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
+    bc.density = birth_density(sensor, at);
     bc.log_r = std::log(r);
     births_.push_back(bc);
     offered_places_.push_back(i);
@@ -663,16 +669,13 @@ Validation GlmbFilter::update(const Scan& scan, int steps, bool use_births, int 
   // inside the search area, carrying how unexplained it is, u(z) = 1 - r_U(z), until step()
   // has every sensor's candidates and gives them their existence.
   if (mission_.birth.enabled && mission_.birth.r_b > 0.0) {
-    const double sb = birth_sigma(sensor);
-    const double sv = motion_.has_velocity() ? mission_.motion.velocity_sigma : 0.0;
     for (int j = 0; j < m; ++j) {
       const Vec2& z = scan.detections_m[static_cast<std::size_t>(j)];
       const double u = std::clamp(1.0 - r_u[static_cast<std::size_t>(j)], 0.0, 1.0);
       if (u <= 0.0 || !mission_.workspace.contains(z)) continue;
       BirthCandidate bc;
       bc.label = Label::birth(scan.t, birth_offset + j);
-      bc.density.mean << z.x(), z.y(), 0.0, 0.0;
-      bc.density.cov = Vec4(sb * sb, sb * sb, sv * sv, sv * sv).asDiagonal();
+      bc.density = birth_density(sensor, z);
       next.push_back(bc);
       next_unexplained.push_back(u);
     }

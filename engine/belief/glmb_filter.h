@@ -137,6 +137,9 @@ class GlmbFilter {
 
   /// Standard deviation of a birth's position around its measurement or place.
   double birth_sigma(const SensorModel& sensor) const;
+  /// A birth's density at `at`: that position with birth_sigma, zero velocity with the
+  /// motion's velocity_sigma (adaptive births and place births alike).
+  Gaussian birth_density(const SensorModel& sensor, const Vec2& at) const;
   /// The candidates at the places the first sensor of the tick sees, appended to births_.
   void add_place_births(const TeamScan& ts);
   /// After a step with the candidates `used`: learns the start of each birth track that
