@@ -128,6 +128,21 @@ void run_to_end(HttpClient& c, const std::string& id) {
 }
 
 /// Resumes an interrupted mission at speed 0 and waits until it has finished.
+/// Resumes the interrupted live mission `id`, which had taken scans[0 .. taken), posts it the
+/// rest, and flies `def` uninterrupted on all of `scans`: the two store the same ticks, returned.
+std::vector<std::string> resume_live_as_uninterrupted(HttpClient& c, const std::string& id, const json& def,
+                                                      const std::vector<std::string>& scans, std::size_t taken) {
+  REQUIRE(c.post(kApi + id + "/resume", "").status == 200);
+  for (std::size_t i = taken; i < scans.size(); ++i) REQUIRE(c.post(kApi + id + "/scans", scans[i]).status == 200);
+  const std::string ref = create(c, def);
+  REQUIRE(c.post(kApi + ref + "/start", "").status == 200);
+  for (const auto& s : scans) REQUIRE(c.post(kApi + ref + "/scans", s).status == 200);
+  const auto a = stored_ticks(c, id), b = stored_ticks(c, ref);
+  REQUIRE(a.size() == scans.size());
+  CHECK(a == b);
+  return a;
+}
+
 void resume_to_end(HttpClient& c, const std::string& id) {
   REQUIRE(mission(c, id).at("state") == "interrupted");
   const auto resumed = c.post(kApi + id + "/resume", R"({"speed": 0})");
@@ -1076,14 +1091,7 @@ TEST_CASE("a live mission that learns birth places resumes after SIGKILL and lea
   ServerProcess server(db);
   HttpClient c(server.port());
   REQUIRE(mission(c, id).at("state") == "interrupted");
-  REQUIRE(c.post(kApi + id + "/resume", "").status == 200);
-  for (std::size_t i = 12; i < scans.size(); ++i) REQUIRE(c.post(kApi + id + "/scans", scans[i]).status == 200);
-  const std::string ref = create(c, def);
-  REQUIRE(c.post(kApi + ref + "/start", "").status == 200);
-  for (const auto& sc : scans) REQUIRE(c.post(kApi + ref + "/scans", sc).status == 200);
-  const auto a = stored_ticks(c, id), b = stored_ticks(c, ref);
-  REQUIRE(a.size() == 24);
-  CHECK(a == b);
+  const auto a = resume_live_as_uninterrupted(c, id, def, scans, 12);
   CHECK(a[15].find("\"b15:1\"") != std::string::npos);
   CHECK(a[20].find("\"b15:1\"") != std::string::npos);
   CHECK(a[20].find("\"b15:0\"") == std::string::npos);
@@ -1136,16 +1144,9 @@ TEST_CASE("a two-agent mission resumes after SIGKILL and replays byte for byte l
   }
 
   // The live team resumes and takes the rest of its scans like an uninterrupted one.
-  REQUIRE(c.post(kApi + live + "/resume", "").status == 200);
-  for (std::size_t i = 12; i < scans.size(); ++i) REQUIRE(c.post(kApi + live + "/scans", scans[i]).status == 200);
   json ld = team_mission(live_definition(9));
   ld["duration"] = 24;
-  const std::string live_ref = create(c, ld);
-  REQUIRE(c.post(kApi + live_ref + "/start", "").status == 200);
-  for (const auto& s : scans) REQUIRE(c.post(kApi + live_ref + "/scans", s).status == 200);
-  const auto la = stored_ticks(c, live), lb = stored_ticks(c, live_ref);
-  REQUIRE(la.size() == 24);
-  CHECK(la == lb);
+  const auto la = resume_live_as_uninterrupted(c, live, ld, scans, 12);
   CHECK(json::parse(la[1]).at("agents")[1].at("scanned") == false);  // bravo scans every other tick
 
   // The replay sends the stored ticks byte for byte, as for one aircraft.
